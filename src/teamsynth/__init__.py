@@ -1,0 +1,3 @@
+"""teamsynth: correct-by-construction task planning for heterogeneous robot teams."""
+
+__version__ = "0.1.0"

@@ -1,0 +1,1 @@
+"""SLUGS's file formats: structured slugs, slugsin and JSON automata (nothing else)."""

@@ -1,0 +1,118 @@
+"""JSON automata in SLUGS's schema: {"version", "slugs", "variables", "nodes"}.
+
+Node ids are the keys of "nodes" ("0", "1", ...); SLUGS numbers the initial states first.
+teamsynth adds one key of its own, "teamsynth", for what SLUGS does not record (how many
+nodes are initial, the semantics, decoded integers, the spec's hash); readers of SLUGS's
+own files simply find it absent.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from teamsynth.errors import AutomatonFormatError, Location
+
+
+@dataclass(frozen=True)
+class AutomatonNode:
+    rank: int
+    state: tuple[int, ...]
+    trans: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class Automaton:
+    """An explicit strategy. `nodes[i]` is node i; `initial` nodes 0..initial-1 (None: unknown)."""
+
+    variables: tuple[str, ...]
+    nodes: tuple[AutomatonNode, ...]
+    initial: int | None = None
+    version: int = 0
+    slugs: str = "0.0.1"
+    meta: Mapping[str, Any] = field(default_factory=dict)
+
+    def valuation(self, node: int) -> dict[str, bool]:
+        return dict(zip(self.variables, map(bool, self.nodes[node].state), strict=True))
+
+
+def automaton_to_json(a: Automaton) -> str:
+    """Deterministic JSON text: same automaton, same bytes."""
+    meta = dict(a.meta)
+    if a.initial is not None:
+        meta["initial_nodes"] = a.initial
+    doc: dict[str, Any] = {"version": a.version, "slugs": a.slugs, "variables": list(a.variables)}
+    if meta:
+        doc["teamsynth"] = meta
+    lines = [json.dumps(doc, sort_keys=False)[:-1] + ', "nodes": {']
+    for i, n in enumerate(a.nodes):
+        sep = "," if i + 1 < len(a.nodes) else ""
+        body = json.dumps({"rank": n.rank, "state": list(n.state), "trans": list(n.trans)})
+        lines.append(f'  "{i}": {body}{sep}')
+    lines.append("}}")
+    return "\n".join(lines) + "\n"
+
+
+def automaton_from_json(text: str, source: str = "<automaton>") -> Automaton:
+    """Read SLUGS's or teamsynth's JSON automaton; errors name the offending node."""
+    loc = Location(source)
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise AutomatonFormatError(f"not JSON: {e.msg}", Location(source, e.lineno, e.colno)) from e
+    if not isinstance(doc, dict):
+        raise AutomatonFormatError("expected a JSON object at the top", loc)
+    for key in ("variables", "nodes"):
+        if key not in doc:
+            raise AutomatonFormatError(f"missing key '{key}' (SLUGS's schema)", loc)
+    variables = doc["variables"]
+    if not isinstance(variables, list) or not all(isinstance(v, str) for v in variables):
+        raise AutomatonFormatError("'variables' must be a list of names", loc)
+    raw_nodes = doc["nodes"]
+    if not isinstance(raw_nodes, dict):
+        raise AutomatonFormatError("'nodes' must be an object keyed by node id", loc)
+    count = len(raw_nodes)
+    by_id: dict[int, AutomatonNode] = {}
+    for key, n in raw_nodes.items():
+        if not (isinstance(key, str) and key.isdigit()) or int(key) >= count:
+            raise AutomatonFormatError(f"node id '{key}' is not in 0..{count - 1}", loc)
+        where = f"node {key}"
+        if not isinstance(n, dict) or not {"rank", "state", "trans"} <= n.keys():
+            raise AutomatonFormatError(f"{where}: needs 'rank', 'state' and 'trans'", loc)
+        state, trans = n["state"], n["trans"]
+        if not isinstance(state, list) or len(state) != len(variables) or any(
+            v not in (0, 1) for v in state
+        ):
+            raise AutomatonFormatError(
+                f"{where}: 'state' must hold {len(variables)} values 0/1", loc
+            )
+        if not isinstance(trans, list) or any(
+            not isinstance(t, int) or not 0 <= t < count for t in trans
+        ):
+            raise AutomatonFormatError(f"{where}: 'trans' must list node ids 0..{count - 1}", loc)
+        if not isinstance(n["rank"], int):
+            raise AutomatonFormatError(f"{where}: 'rank' must be an integer", loc)
+        by_id[int(key)] = AutomatonNode(n["rank"], tuple(state), tuple(trans))
+    meta = doc.get("teamsynth", {})
+    if not isinstance(meta, dict):
+        raise AutomatonFormatError("'teamsynth' must be an object", loc)
+    initial = meta.get("initial_nodes")
+    return Automaton(
+        variables=tuple(variables),
+        nodes=tuple(by_id[i] for i in range(count)),
+        initial=initial if isinstance(initial, int) else None,
+        version=doc.get("version", 0),
+        slugs=doc.get("slugs", ""),
+        meta={k: v for k, v in meta.items() if k != "initial_nodes"},
+    )
+
+
+def read_automaton(path: str | Path) -> Automaton:
+    try:
+        text = Path(path).read_text()
+    except OSError as e:
+        raise AutomatonFormatError(f"cannot read file: {e.strerror}", Location(str(path))) from e
+    return automaton_from_json(text, str(path))

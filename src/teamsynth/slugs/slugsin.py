@@ -1,0 +1,252 @@
+"""The slugsin format: sections of prefix-notation formulas, one per line.
+
+Which variables a section may mention follows SLUGS: ENV_INIT inputs only; SYS_INIT inputs
+and outputs; ENV_TRANS those plus primed inputs; SYS_TRANS and both liveness sections
+everything, primed outputs included.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from teamsynth.errors import Location, SpecSyntaxError
+from teamsynth.slugs.formula import FALSE, TRUE, Formula
+
+#: the eight GR(1) sections, in the order SLUGS writes them
+SECTIONS = (
+    "INPUT",
+    "OUTPUT",
+    "ENV_INIT",
+    "SYS_INIT",
+    "ENV_TRANS",
+    "SYS_TRANS",
+    "ENV_LIVENESS",
+    "SYS_LIVENESS",
+)
+#: sections of SLUGS's imperfect-information and controllable-input modes: kept, not solved
+EXTRA_SECTIONS = ("OBSERVABLE_INPUT", "UNOBSERVABLE_INPUT", "CONTROLLABLE_INPUT")
+FORMULA_SECTIONS = SECTIONS[2:]
+
+
+@dataclass(frozen=True)
+class Clause:
+    """One formula line of a section, with its source text and line number."""
+
+    formula: Formula
+    text: str
+    line: int
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A GR(1) specification in slugsin form. Variables keep declaration order."""
+
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    env_init: tuple[Clause, ...] = ()
+    sys_init: tuple[Clause, ...] = ()
+    env_trans: tuple[Clause, ...] = ()
+    sys_trans: tuple[Clause, ...] = ()
+    env_liveness: tuple[Clause, ...] = ()
+    sys_liveness: tuple[Clause, ...] = ()
+    #: OBSERVABLE_INPUT etc.: (section name, raw lines) for backends that understand them
+    extra: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    source: str = "<spec>"
+    text: str = field(default="", repr=False, compare=False)
+
+    def section(self, name: str) -> tuple[Clause, ...]:
+        return getattr(self, name.lower())
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return self.inputs + self.outputs
+
+
+def _allowed(section: str, inputs: tuple[str, ...], outputs: tuple[str, ...]) -> set[str]:
+    pre_in, pre_out = set(inputs), set(outputs)
+    post_in = {v + "'" for v in inputs}
+    post_out = {v + "'" for v in outputs}
+    return {
+        "ENV_INIT": pre_in,
+        "SYS_INIT": pre_in | pre_out,
+        "ENV_TRANS": pre_in | pre_out | post_in,
+    }.get(section, pre_in | pre_out | post_in | post_out)
+
+
+def _describe(section: str) -> str:
+    return {
+        "ENV_INIT": "only unprimed inputs",
+        "SYS_INIT": "only unprimed inputs and outputs",
+        "ENV_TRANS": "no primed outputs",
+    }.get(section, "any declared variable")
+
+
+class _FormulaParser:
+    """Reads one prefix formula from whitespace-separated tokens, column-aware."""
+
+    def __init__(self, text: str, line: int, source: str, allowed: set[str], section: str):
+        self.tokens: list[tuple[str, int]] = []
+        col = 0
+        for tok in text.split():
+            col = text.index(tok, col)
+            self.tokens.append((tok, col + 1))
+            col += len(tok)
+        self.pos = 0
+        self.line = line
+        self.source = source
+        self.allowed = allowed
+        self.section = section
+        self.declared: set[str] = set()
+        self.end_col = len(text) + 1
+
+    def error(self, message: str, col: int) -> SpecSyntaxError:
+        return SpecSyntaxError(message, Location(self.source, self.line, col))
+
+    def parse(self) -> Formula:
+        f = self.formula([])
+        if self.pos < len(self.tokens):
+            tok, col = self.tokens[self.pos]
+            raise self.error(f"stray characters after the end of the formula: '{tok}'", col)
+        return f
+
+    def next_token(self, what: str) -> tuple[str, int]:
+        if self.pos >= len(self.tokens):
+            raise self.error(f"premature end of formula: expected {what}", self.end_col)
+        tok = self.tokens[self.pos]
+        self.pos += 1
+        return tok
+
+    def number(self, what: str) -> int:
+        tok, col = self.next_token(what)
+        if not tok.isdigit():
+            raise self.error(f"expected {what}, found '{tok}'", col)
+        return int(tok)
+
+    def formula(self, memory: list[Formula]) -> Formula:
+        # An explicit stack would avoid recursion, but formulas nest only as deep as their
+        # operators chain (SLUGS recurses too); the limit is raised by the caller.
+        tok, col = self.next_token("a formula")
+        if tok in ("&", "|", "^"):
+            left = self.formula(memory)
+            return Formula(tok, (left, self.formula(memory)))
+        if tok == "!":
+            return Formula("!", (self.formula(memory),))
+        if tok == "1":
+            return TRUE
+        if tok == "0":
+            return FALSE
+        if tok == "$":
+            n = self.number("the size of a memory buffer")
+            if n == 0:
+                raise self.error("a memory buffer '$ 0' holds no formula", col)
+            buffer: list[Formula] = []
+            for _ in range(n):
+                buffer.append(self.formula(buffer))
+            return buffer[-1]
+        if tok == "?":
+            i = self.number("a memory index")
+            if i >= len(memory):
+                held = f"0..{len(memory) - 1}" if memory else "none yet"
+                raise self.error(f"bad recall '? {i}': the buffer holds entries {held}", col)
+            return memory[i]
+        if tok not in self.allowed:
+            if tok.rstrip("'") in self.declared:
+                raise self.error(
+                    f"variable '{tok}' is not allowed in {self.section} "
+                    f"({_describe(self.section)})",
+                    col,
+                )
+            raise self.error(f"unknown variable '{tok}'", col)
+        return Formula("var", name=tok)
+
+
+def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
+    """Parse slugsin text. Raises SpecSyntaxError with file:line:col on any problem."""
+    import sys
+
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 100_000))
+    inputs: list[str] = []
+    outputs: list[str] = []
+    clauses: dict[str, list[Clause]] = {s: [] for s in FORMULA_SECTIONS}
+    extra: dict[str, list[str]] = {}
+    section: str | None = None
+    pending: list[tuple[str, int, str]] = []  # formulas are parsed once all variables are known
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        if line.startswith("["):
+            name = line[1:-1] if line.endswith("]") else None
+            if name not in SECTIONS and name not in EXTRA_SECTIONS:
+                valid = ", ".join(f"[{s}]" for s in SECTIONS + EXTRA_SECTIONS)
+                raise SpecSyntaxError(
+                    f"unknown section '{line}'; sections are: {valid}",
+                    Location(source, lineno, 1),
+                )
+            section = name
+            if name in EXTRA_SECTIONS:
+                extra.setdefault(name, [])
+            continue
+        col = raw.index(line[0]) + 1
+        if section is None:
+            raise SpecSyntaxError(
+                "text before the first section header", Location(source, lineno, col)
+            )
+        if section in ("INPUT", "OUTPUT"):
+            if len(line.split()) != 1 or line in ("1", "0") or line[0] in "&|^!$?'":
+                raise SpecSyntaxError(
+                    f"'{line}' is not a variable name", Location(source, lineno, col)
+                )
+            if line in inputs or line in outputs:
+                raise SpecSyntaxError(
+                    f"variable '{line}' declared twice", Location(source, lineno, col)
+                )
+            (inputs if section == "INPUT" else outputs).append(line)
+        elif section in EXTRA_SECTIONS:
+            extra[section].append(line)
+        else:
+            pending.append((section, lineno, raw))
+    ins, outs = tuple(inputs), tuple(outputs)
+    declared = set(ins) | set(outs)
+    for section, lineno, raw in pending:
+        parser = _FormulaParser(raw, lineno, source, _allowed(section, ins, outs), section)
+        parser.declared = declared
+        clauses[section].append(Clause(parser.parse(), raw.strip(), lineno))
+    return Spec(
+        inputs=ins,
+        outputs=outs,
+        **{s.lower(): tuple(c) for s, c in clauses.items()},
+        extra=tuple((k, tuple(v)) for k, v in extra.items()),
+        source=source,
+        text=text,
+    )
+
+
+def read_slugsin(path: str | Path) -> Spec:
+    p = Path(path)
+    try:
+        text = p.read_text()
+    except OSError as e:
+        raise SpecSyntaxError(f"cannot read file: {e.strerror}", Location(str(path))) from e
+    return parse_slugsin(text, str(path))
+
+
+def write_slugsin(spec: Spec) -> str:
+    """slugsin text of `spec`, sections in SLUGS's order (each formula line as it was read)."""
+    out: list[str] = []
+    for name in SECTIONS:
+        if name == "INPUT":
+            lines = list(spec.inputs)
+        elif name == "OUTPUT":
+            lines = list(spec.outputs)
+        else:
+            lines = [c.text for c in spec.section(name)]
+        out.append(f"[{name}]")
+        out.extend(lines)
+        out.append("")
+    for name, lines in spec.extra:
+        out.append(f"[{name}]")
+        out.extend(lines)
+        out.append("")
+    return "\n".join(out)

@@ -1,0 +1,1 @@
+"""Synthesis backends behind one interface, strategy extraction and the independent verifier."""

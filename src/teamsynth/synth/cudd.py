@@ -1,0 +1,35 @@
+"""The one adapter around dd.cudd: everything outside dd's common BDD interface lives here.
+
+One manager per symbolic spec (per agent, kept for resynthesis): handles of two managers
+must never meet, so every BDD here is created through the SymbolicSpec that owns it.
+"""
+
+from __future__ import annotations
+
+from dd import cudd
+
+BDD = cudd.BDD
+Function = cudd.Function
+
+
+def new_manager(reorder: bool) -> cudd.BDD:
+    mgr = cudd.BDD()
+    mgr.configure(reordering=reorder)
+    return mgr
+
+
+def and_exists(u: cudd.Function, v: cudd.Function, qvars: set[str]) -> cudd.Function:
+    """∃ qvars. u ∧ v in one CUDD pass (no intermediate conjunction)."""
+    return cudd.and_exists(u, v, qvars)
+
+
+def set_reordering(mgr: cudd.BDD, on: bool) -> None:
+    mgr.configure(reordering=on)
+
+
+def reorder_now(mgr: cudd.BDD) -> None:
+    cudd.reorder(mgr)
+
+
+def node_count(u: cudd.Function) -> int:
+    return u.dag_size

@@ -1,0 +1,83 @@
+"""What a synthesis run returns, whichever backend ran it."""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any
+
+from teamsynth.errors import InvariantViolation
+from teamsynth.slugs.automaton import Automaton
+
+
+class Verdict(enum.Enum):
+    REALIZABLE = "realizable"
+    UNREALIZABLE = "unrealizable"
+    TIMEOUT = "timeout"
+    BACKEND_ERROR = "backend error"
+    UNSUPPORTED = "unsupported"
+
+    @property
+    def exit_code(self) -> int:
+        """CLI exit code: 0 realizable, 1 unrealizable, 2 the tool could not decide."""
+        return {Verdict.REALIZABLE: 0, Verdict.UNREALIZABLE: 1}.get(self, 2)
+
+
+class Semantics(enum.Enum):
+    #: every initial input allowed by ENV_INIT has a SYS_INIT output that wins
+    STANDARD = "standard"
+    #: SLUGS's --sysInitRoboticsSemantics: every state allowed by both init sections wins
+    ROBOTICS = "robotics"
+
+
+@dataclass(frozen=True)
+class SynthOptions:
+    semantics: Semantics = Semantics.STANDARD
+    #: build the explicit automaton (the strategy/counterstrategy in SLUGS's JSON schema)
+    explicit: bool = True
+    counterstrategy: bool = False
+    #: warm-start the inner fixpoints from the previous outer iteration (same verdict, fewer steps)
+    recycle: bool = True
+    reorder: bool = True
+    timeout: float | None = None
+    slugs_path: str | None = None
+
+
+@dataclass(frozen=True)
+class Sizes:
+    variables: int
+    winning_bdd_nodes: int | None = None
+    strategy_nodes: int | None = None
+
+
+@dataclass(frozen=True)
+class Timings:
+    realizability_s: float = 0.0
+    extraction_s: float = 0.0
+
+    @property
+    def total_s(self) -> float:
+        return self.realizability_s + self.extraction_s
+
+
+@dataclass(frozen=True)
+class SynthResult:
+    """Verdict plus evidence. Realizable means a strategy is attached (explicit or symbolic)."""
+
+    verdict: Verdict
+    backend: str
+    semantics: Semantics
+    sizes: Sizes
+    timings: Timings = field(default_factory=Timings)
+    strategy: Automaton | None = None
+    #: the builtin engine's in-memory strategy (teamsynth.synth.strategy.SymbolicStrategy)
+    symbolic: Any = None
+    counterstrategy: Automaton | None = None
+    log: str = ""
+    message: str = ""
+
+    def __post_init__(self) -> None:
+        if self.verdict is Verdict.REALIZABLE and self.strategy is None and self.symbolic is None:
+            raise InvariantViolation("a realizable result must carry a strategy")
+        if self.verdict is not Verdict.REALIZABLE and self.strategy is not None:
+            raise InvariantViolation(f"a {self.verdict.value} result cannot carry a strategy")
