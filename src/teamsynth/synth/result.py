@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 from teamsynth.errors import InvariantViolation
@@ -37,10 +38,12 @@ class SynthOptions:
     explicit: bool = True
     counterstrategy: bool = False
     #: warm-start the inner fixpoints from the previous outer iteration (same verdict, fewer steps)
-    recycle: bool = True
+    recycle: bool = False
     reorder: bool = True
     timeout: float | None = None
     slugs_path: str | None = None
+    #: called now and then with a short note of what the backend is doing (for progress bars)
+    progress: Callable[[str], None] | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)

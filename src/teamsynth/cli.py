@@ -1,0 +1,205 @@
+"""The `teamsynth` command line: thin commands over the library."""
+
+from __future__ import annotations
+
+import functools
+import json
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+
+from teamsynth import __version__
+from teamsynth.errors import Location, TeamsynthError
+from teamsynth.io import write_atomically
+from teamsynth.synth.result import Semantics, SynthOptions
+from teamsynth.view.terminal import consoles, progress, render_result
+
+
+def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The one place a TeamsynthError becomes a single stderr line and an exit code."""
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return command(*args, **kwargs)
+        except TeamsynthError as e:
+            click.echo(f"error: {e}", err=True)
+            sys.exit(e.exit_code)
+
+    return wrapper
+
+
+def output_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    command = click.option("--no-color", is_flag=True, help="No colour (NO_COLOR is honoured too).")(
+        command
+    )
+    command = click.option("-q", "--quiet", is_flag=True, help="No progress on stderr.")(command)
+    return command
+
+
+def semantics_option(command: Callable[..., Any]) -> Callable[..., Any]:
+    return click.option(
+        "--robotics-semantics",
+        is_flag=True,
+        help="SLUGS's --sysInitRoboticsSemantics: every state allowed by both init sections "
+        "must be winning (default: every ENV_INIT input has a winning SYS_INIT output).",
+    )(command)
+
+
+def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    for option in reversed(
+        [
+            click.option(
+                "--backend",
+                type=click.Choice(["builtin", "slugs"]),
+                default="builtin",
+                show_default=True,
+                help="builtin: teamsynth's engine on CUDD; slugs: an external SLUGS binary.",
+            ),
+            click.option(
+                "--slugs",
+                "slugs_path",
+                type=click.Path(dir_okay=False),
+                help="The slugs binary (else $TEAMSYNTH_SLUGS, else slugs on PATH).",
+            ),
+            click.option(
+                "--timeout", type=click.FloatRange(min=0, min_open=True), help="Seconds allowed."
+            ),
+            click.option(
+                "--recycle/--no-recycle",
+                default=False,
+                show_default=True,
+                help="Warm-start inner fixpoints from the previous outer iteration (builtin).",
+            ),
+            click.option(
+                "--reorder/--no-reorder",
+                default=True,
+                show_default=True,
+                help="CUDD's dynamic variable reordering during the fixpoints (builtin).",
+            ),
+        ]
+    ):
+        command = option(command)
+    return semantics_option(command)
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="teamsynth")
+def main() -> None:
+    """Correct-by-construction task planning for heterogeneous robot teams.
+
+    Specifications are SLUGS's formats: structured slugs (.structuredslugs) or slugsin.
+    """
+
+
+@main.command()
+@click.argument("spec", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False), help="Write slugsin here.")
+@reports_errors
+def compile(spec: str, output: str | None) -> None:
+    """Translate structured slugs into slugsin (integers to bits, infix to prefix).
+
+    Example: teamsynth compile examples/corridor.structuredslugs -o corridor.slugsin
+    """
+    from teamsynth.slugs.structured import read_structured
+
+    text = read_structured(spec)
+    if output:
+        write_atomically(Path(output), text)
+    else:
+        click.echo(text, nl=False)
+
+
+@main.command()
+@click.argument("spec", type=click.Path(dir_okay=False))
+@click.option(
+    "-o", "--output", type=click.Path(dir_okay=False), help="Write the strategy (JSON) here."
+)
+@click.option(
+    "--counterstrategy",
+    type=click.Path(dir_okay=False),
+    help="If unrealizable, write the environment's winning strategy (JSON) here.",
+)
+@click.option(
+    "--check-only",
+    is_flag=True,
+    help="Decide realizability only; skip building the explicit strategy.",
+)
+@click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
+@backend_options
+@output_options
+@reports_errors
+def synthesize(spec: str, output: str | None, counterstrategy: str | None, check_only: bool,
+               as_json: bool,
+               backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
+               reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
+    """Decide realizability of SPEC and, with -o, write its strategy.
+
+    Exit status: 0 realizable, 1 unrealizable, 2 bad input or tool failure.
+
+    Example: teamsynth synthesize examples/corridor.structuredslugs -o corridor.json
+    """
+    from teamsynth.synth.run import synthesize_file
+
+    if check_only and output:
+        raise click.UsageError("--check-only builds no strategy to write with -o")
+    out, err = consoles(no_color, quiet or as_json)
+    options = SynthOptions(
+        semantics=Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD,
+        explicit=not check_only,
+        counterstrategy=counterstrategy is not None,
+        recycle=recycle,
+        reorder=reorder,
+        timeout=timeout,
+        slugs_path=slugs_path,
+    )
+    with progress(err, f"synthesizing {spec}") as bar:
+        result, summary = synthesize_file(spec, options, backend, output, counterstrategy, bar.update)
+    if as_json:
+        click.echo(json.dumps(summary))
+    else:
+        render_result(out, summary)
+    sys.exit(result.verdict.exit_code)
+
+
+@main.command()
+@click.argument("spec", type=click.Path(dir_okay=False))
+@click.argument("automaton", type=click.Path(dir_okay=False))
+@semantics_option
+@click.option("--json", "as_json", is_flag=True, help="The report as one JSON object on stdout.")
+@reports_errors
+def verify(spec: str, automaton: str, robotics_semantics: bool, as_json: bool) -> None:
+    """Check AUTOMATON (SLUGS's or teamsynth's JSON) against SPEC without the engine.
+
+    Checks initial nodes, SYS_TRANS on every transition, a successor for every input
+    ENV_TRANS allows, and that no reachable cycle meets every assumption but misses a
+    guarantee. Exit status: 0 accepted, 1 rejected, 2 bad input.
+
+    Example: teamsynth verify examples/corridor.structuredslugs corridor.json
+    """
+    from teamsynth.slugs.automaton import read_automaton
+    from teamsynth.slugs.load import load_spec
+    from teamsynth.synth.verify import verify as check_automaton
+
+    a = read_automaton(automaton)
+    declared = a.meta.get("semantics")
+    if robotics_semantics:
+        semantics = Semantics.ROBOTICS
+    elif declared in {s.value for s in Semantics}:
+        semantics = Semantics(declared)
+    else:
+        semantics = Semantics.STANDARD
+    report = check_automaton(load_spec(spec), a, semantics)
+    if as_json:
+        click.echo(json.dumps({"ok": report.ok, "semantics": semantics.value,
+                               "problems": [str(p) for p in report.problems]}))
+    elif report.ok:
+        click.echo(f"{automaton}: accepted ({len(a.nodes)} nodes, {semantics.value} semantics)")
+    else:
+        for p in report.problems:
+            click.echo(f"{Location(automaton)}: {p}", err=True)
+        click.echo(f"{automaton}: rejected ({len(report.problems)} problems)", err=True)
+    sys.exit(0 if report.ok else 1)

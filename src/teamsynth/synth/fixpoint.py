@@ -1,0 +1,160 @@
+"""The GR(1) winning set, as SLUGS computes it: environment first, Mealy system.
+
+    W = νZ. ⋀_j μY. ⋁_i νX. CPre( (J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X') )
+
+J_j (guarantees) and A_i (assumptions) are *transition* predicates: they may mention primed
+variables, and Z', Y', X' are the sets renamed to the successor state. CPre is the system's
+controllable predecessor with the environment's move quantified first:
+
+    CPre(T) = ∀ in'. ( ENV_TRANS → ∃ out'. SYS_TRANS ∧ T )
+
+so a state whose environment has no legal move is winning (SLUGS treats the environment's
+safety as an implication). The sets of transitions found in the last outer iteration are
+what strategy extraction needs; they come back in `WinningIterates`.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from teamsynth.errors import SynthesisTimeout, check
+from teamsynth.synth import cudd
+from teamsynth.synth.symbolic import SymbolicSpec
+
+
+@dataclass(frozen=True)
+class WinningIterates:
+    """The winning states and, per guarantee j, its strategy layers in order of discovery.
+
+    `layers[j]` lists the transition sets `(J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')` (SYS_TRANS not yet
+    conjoined) at
+    the innermost fixpoint, for every Y-iteration and assumption i, in the order computed:
+    earlier layers lead closer to J_j. `outer_iterations` counts Z-iterations.
+    """
+
+    winning: cudd.Function
+    layers: tuple[tuple[cudd.Function, ...], ...]
+    outer_iterations: int
+
+
+class _Budget:
+    """Deadline and progress reporting shared by the loops of one solve."""
+
+    def __init__(self, timeout: float | None, progress: Callable[[str], None] | None):
+        self.start = time.monotonic()
+        self.deadline = None if timeout is None else self.start + timeout
+        self.progress = progress
+
+    def tick(self, what: str) -> None:
+        if self.deadline is not None and time.monotonic() > self.deadline:
+            raise SynthesisTimeout(f"synthesis did not finish within {self.deadline - self.start:g} s")
+        if self.progress is not None:
+            self.progress(what)
+
+
+def cpre(sym: SymbolicSpec, target: cudd.Function) -> cudd.Function:
+    """∀ in'. (ENV_TRANS → ∃ out'. SYS_TRANS ∧ T), the input quantified before the output.
+
+    Computed as ¬∃ in'. ENV_TRANS ∧ ¬(∃ out'. SYS_TRANS ∧ T): two and-exists passes, so the
+    conjunctions with the (large) transition relations are never built.
+    """
+    sys_move = cudd.and_exists(sym.sys_trans, target, sym.post_outputs)
+    return ~cudd.and_exists(sym.env_trans, ~sys_move, sym.post_inputs)
+
+
+def _innermost(
+    sym: SymbolicSpec,
+    towards_goal: cudd.Function,
+    assumption: cudd.Function,
+    start: cudd.Function,
+    budget: _Budget,
+) -> tuple[cudd.Function, cudd.Function]:
+    """νX. CPre(towards_goal ∨ (¬A_i ∧ X')), from `start` ⊇ the answer; returns X and its target.
+
+    The target (transitions that make progress or stay in X) is returned without SYS_TRANS
+    conjoined: the strategy needs it only for the last Z-iteration, and conjoins it then.
+    """
+    x_old = None
+    x = start
+    target = sym.mgr.false
+    while x != x_old:
+        budget.tick("X")
+        x_old = x
+        target = towards_goal | (sym.prime(x) & ~assumption)
+        x = cpre(sym, target)
+    return x, target
+
+
+def _middle(
+    sym: SymbolicSpec,
+    goal: cudd.Function,
+    z: cudd.Function,
+    warm: dict[tuple[int, int], cudd.Function],
+    budget: _Budget,
+) -> tuple[cudd.Function, list[cudd.Function], dict[tuple[int, int], cudd.Function]]:
+    """μY. ⋁_i νX. CPre((J ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')); also the strategy layers for J."""
+    mgr = sym.mgr
+    reach_goal = goal & sym.prime(z)
+    y_old = None
+    y = mgr.false
+    layers: list[cudd.Function] = []
+    found: dict[tuple[int, int], cudd.Function] = {}
+    k = 0
+    while y != y_old:
+        budget.tick("Y")
+        y_old = y
+        towards_goal = reach_goal | sym.prime(y_old)
+        y = y_old
+        for i, assumption in enumerate(sym.env_liveness):
+            x, paths = _innermost(sym, towards_goal, assumption, warm.get((k, i), mgr.true), budget)
+            found[(k, i)] = x
+            layers.append(paths)
+            y = y | x
+        k += 1
+    return y, layers, found
+
+
+def winning_set(
+    sym: SymbolicSpec,
+    recycle: bool = True,
+    timeout: float | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> WinningIterates:
+    """νZ. ⋀_j μY. ⋁_i νX. CPre((J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')), with its strategy layers.
+
+    With `recycle`, each X-fixpoint starts from its value in the previous Z-iteration instead
+    of TRUE: Z only shrinks, so by monotonicity that value contains the new greatest fixpoint
+    and the iteration reaches the same set in fewer steps.
+    """
+    budget = _Budget(timeout, progress)
+    mgr = sym.mgr
+    warm: list[dict[tuple[int, int], cudd.Function]] = [{} for _ in sym.sys_liveness]
+    z_old = None
+    z = mgr.true
+    layers: list[list[cudd.Function]] = []
+    rounds = 0
+    while z != z_old:
+        budget.tick(f"Z iteration {rounds + 1}")
+        z_old = z
+        layers = []
+        z = mgr.true
+        for j, goal in enumerate(sym.sys_liveness):
+            y, goal_layers, found = _middle(sym, goal, z_old, warm[j], budget)
+            if recycle:
+                warm[j] = found
+            layers.append(goal_layers)
+            z = z & y
+        rounds += 1
+    check(z == z_old, "Z reached its fixpoint")
+    return WinningIterates(z, tuple(tuple(g) for g in layers), rounds)
+
+
+def realizable(sym: SymbolicSpec, winning: cudd.Function, robotics: bool) -> bool:
+    """Standard: ∀ in. ENV_INIT → ∃ out. SYS_INIT ∧ W.  Robotics: ENV_INIT ∧ SYS_INIT → W."""
+    mgr = sym.mgr
+    if robotics:
+        return (sym.env_init & sym.sys_init & ~winning) == mgr.false
+    has_output = mgr.exist(set(sym.outputs), sym.sys_init & winning)
+    return (sym.env_init & ~has_output) == mgr.false

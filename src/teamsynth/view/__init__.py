@@ -1,0 +1,1 @@
+"""Everything that writes to the terminal (besides click's own usage errors)."""

@@ -1,0 +1,109 @@
+"""The contract every synthesizer backend is held to, over the registry of example specs.
+
+Not collected itself (no `Test` prefix): a backend's test module subclasses it as
+`class TestXxxContract(BackendContract)` and implements `backend()` (and `options()` if the
+backend needs more than the semantics, e.g. a path to a binary).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from registry import EXAMPLES, Example
+from teamsynth.slugs.automaton import Automaton
+from teamsynth.slugs.formula import evaluate
+from teamsynth.slugs.slugsin import Clause, Spec
+from teamsynth.synth.backend import Backend
+from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
+
+CASES = [
+    pytest.param(example, semantics, id=f"{example.name}-{semantics.value}")
+    for example in EXAMPLES
+    for semantics in Semantics
+]
+#: one solve per (contract class, example, semantics), shared by the tests that inspect it
+_SOLVED: dict[tuple[str, str, Semantics], SynthResult] = {}
+
+
+def _holds(clauses: tuple[Clause, ...], valuation: dict[str, bool]) -> bool:
+    return all(evaluate(c.formula, valuation) for c in clauses)
+
+
+def _bad_edges(spec: Spec, strategy: Automaton) -> list[str]:
+    """Edges of the strategy that break ENV_TRANS or SYS_TRANS (a strategy only takes moves
+    the environment is allowed and answers them as the system must)."""
+    bad = []
+    for i, node in enumerate(strategy.nodes):
+        pre = strategy.valuation(i)
+        for j in node.trans:
+            move = {**pre, **{v + "'": b for v, b in strategy.valuation(j).items()}}
+            for section in ("env_trans", "sys_trans"):
+                if not _holds(spec.section(section), move):
+                    bad.append(f"{i} -> {j} breaks {section.upper()}")
+    return bad
+
+
+class BackendContract:
+    def backend(self) -> Backend:
+        raise NotImplementedError("a contract subclass says which backend it tests")
+
+    def options(self, semantics: Semantics) -> SynthOptions:
+        return SynthOptions(semantics=semantics)
+
+    def solve(self, example: Example, semantics: Semantics) -> SynthResult:
+        key = (f"{type(self).__module__}.{type(self).__qualname__}", example.name, semantics)
+        if key not in _SOLVED:
+            _SOLVED[key] = self.backend().solve(example.spec(), self.options(semantics))
+        return _SOLVED[key]
+
+    def test_backend_names_itself_and_its_semantics(self) -> None:
+        backend = self.backend()
+        assert backend.name
+        assert backend.semantics and backend.semantics <= frozenset(Semantics)
+
+    @pytest.mark.parametrize(("example", "semantics"), CASES)
+    def test_verdict_is_the_registrys(self, example: Example, semantics: Semantics) -> None:
+        result = self.solve(example, semantics)
+        expected = example.expected(semantics)
+        assert result.verdict is expected, (
+            f"{example.name} under {semantics.value} semantics: expected {expected.value}, "
+            f"got {result.verdict.value} ({result.message})\nwhy: {example.why}\n"
+            f"spec:\n{example.slugsin}"
+        )
+
+    @pytest.mark.parametrize(("example", "semantics"), CASES)
+    def test_result_records_backend_semantics_and_size(
+        self, example: Example, semantics: Semantics
+    ) -> None:
+        result = self.solve(example, semantics)
+        assert result.backend == self.backend().name
+        assert result.semantics is semantics
+        spec = example.spec()
+        assert result.sizes.variables == len(spec.inputs) + len(spec.outputs)
+
+    @pytest.mark.parametrize(
+        ("example", "semantics"),
+        [c for c in CASES if c.values[0].expected(c.values[1]) is Verdict.REALIZABLE],
+    )
+    def test_realizable_results_carry_a_safe_strategy(
+        self, example: Example, semantics: Semantics
+    ) -> None:
+        result = self.solve(example, semantics)
+        assert result.verdict is Verdict.REALIZABLE
+        assert result.strategy is not None or result.symbolic is not None
+        if result.strategy is not None:
+            spec = example.spec()
+            assert result.strategy.variables == spec.inputs + spec.outputs
+            assert result.sizes.strategy_nodes == len(result.strategy.nodes)
+            assert _bad_edges(spec, result.strategy) == []
+
+    @pytest.mark.parametrize(
+        ("example", "semantics"),
+        [c for c in CASES if c.values[0].expected(c.values[1]) is Verdict.UNREALIZABLE],
+    )
+    def test_unrealizable_results_carry_no_strategy(
+        self, example: Example, semantics: Semantics
+    ) -> None:
+        result = self.solve(example, semantics)
+        assert result.verdict is Verdict.UNREALIZABLE
+        assert result.strategy is None
