@@ -15,6 +15,7 @@ from teamsynth.slugs.formula import evaluate
 from teamsynth.slugs.slugsin import Clause, Spec
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
+from teamsynth.synth.verify import verify
 
 CASES = [
     pytest.param(example, semantics, id=f"{example.name}-{semantics.value}")
@@ -96,6 +97,19 @@ class BackendContract:
             assert result.strategy.variables == spec.inputs + spec.outputs
             assert result.sizes.strategy_nodes == len(result.strategy.nodes)
             assert _bad_edges(spec, result.strategy) == []
+
+    @pytest.mark.parametrize(
+        ("example", "semantics"),
+        [c for c in CASES if c.values[0].expected(c.values[1]) is Verdict.REALIZABLE],
+    )
+    def test_realizable_strategies_pass_the_verifier(
+        self, example: Example, semantics: Semantics
+    ) -> None:
+        result = self.solve(example, semantics)
+        if result.strategy is None:
+            pytest.skip(f"{result.backend} kept its strategy symbolic")
+        report = verify(example.spec(), result.strategy, semantics)
+        assert report.ok, "\n".join(map(str, report.problems))
 
     @pytest.mark.parametrize(
         ("example", "semantics"),

@@ -27,15 +27,18 @@ def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
             return command(*args, **kwargs)
         except TeamsynthError as e:
             click.echo(f"error: {e}", err=True)
-            sys.exit(e.exit_code)
+            code = e.exit_code
+        # exit outside the handler: SystemExit must not drag e's traceback (frames holding
+        # BDDs) along as its __context__, where a collected cycle frees the manager too early
+        sys.exit(code)
 
     return wrapper
 
 
 def output_options(command: Callable[..., Any]) -> Callable[..., Any]:
-    command = click.option("--no-color", is_flag=True, help="No colour (NO_COLOR is honoured too).")(
-        command
-    )
+    command = click.option(
+        "--no-color", is_flag=True, help="No colour (NO_COLOR is honoured too)."
+    )(command)
     command = click.option("-q", "--quiet", is_flag=True, help="No progress on stderr.")(command)
     return command
 
@@ -157,12 +160,18 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         slugs_path=slugs_path,
     )
     with progress(err, f"synthesizing {spec}") as bar:
-        result, summary = synthesize_file(spec, options, backend, output, counterstrategy, bar.update)
+        result, summary = synthesize_file(
+            spec, options, backend, output, counterstrategy, bar.update
+        )
     if as_json:
         click.echo(json.dumps(summary))
     else:
         render_result(out, summary)
-    sys.exit(result.verdict.exit_code)
+    code = result.verdict.exit_code
+    # free the BDDs now, Functions before their manager; left in this frame, SystemExit's
+    # traceback keeps them alive and a later cyclic collection may free the manager first
+    del result
+    sys.exit(code)
 
 
 @main.command()

@@ -23,7 +23,7 @@ class Location:
 
 
 class TeamsynthError(Exception):
-    """Root of every error teamsynth reports to a user. Exit code 2 unless a child says otherwise."""
+    """Root of every error teamsynth reports to a user; exit code 2 unless a child says so."""
 
     exit_code = 2
 

@@ -56,6 +56,11 @@ def automaton_to_json(a: Automaton) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _is_int(v: object) -> bool:
+    """A JSON integer: not a bool (True == 1 in Python) and not a float like 1.0."""
+    return type(v) is int
+
+
 def automaton_from_json(text: str, source: str = "<automaton>") -> Automaton:
     """Read SLUGS's or teamsynth's JSON automaton; errors name the offending node."""
     loc = Location(source)
@@ -77,23 +82,23 @@ def automaton_from_json(text: str, source: str = "<automaton>") -> Automaton:
     count = len(raw_nodes)
     by_id: dict[int, AutomatonNode] = {}
     for key, n in raw_nodes.items():
-        if not (isinstance(key, str) and key.isdigit()) or int(key) >= count:
+        if not (key.isascii() and key.isdigit()) or int(key) >= count:
             raise AutomatonFormatError(f"node id '{key}' is not in 0..{count - 1}", loc)
         where = f"node {key}"
         if not isinstance(n, dict) or not {"rank", "state", "trans"} <= n.keys():
             raise AutomatonFormatError(f"{where}: needs 'rank', 'state' and 'trans'", loc)
         state, trans = n["state"], n["trans"]
-        if not isinstance(state, list) or len(state) != len(variables) or any(
-            v not in (0, 1) for v in state
+        if (
+            not isinstance(state, list)
+            or len(state) != len(variables)
+            or any(not _is_int(v) or v not in (0, 1) for v in state)
         ):
             raise AutomatonFormatError(
                 f"{where}: 'state' must hold {len(variables)} values 0/1", loc
             )
-        if not isinstance(trans, list) or any(
-            not isinstance(t, int) or not 0 <= t < count for t in trans
-        ):
+        if not isinstance(trans, list) or any(not _is_int(t) or not 0 <= t < count for t in trans):
             raise AutomatonFormatError(f"{where}: 'trans' must list node ids 0..{count - 1}", loc)
-        if not isinstance(n["rank"], int):
+        if not _is_int(n["rank"]):
             raise AutomatonFormatError(f"{where}: 'rank' must be an integer", loc)
         by_id[int(key)] = AutomatonNode(n["rank"], tuple(state), tuple(trans))
     meta = doc.get("teamsynth", {})

@@ -104,7 +104,7 @@ class _FormulaParser:
         return SpecSyntaxError(message, Location(self.source, self.line, col))
 
     def parse(self) -> Formula:
-        f = self.formula([])
+        f = self.formula(None)
         if self.pos < len(self.tokens):
             tok, col = self.tokens[self.pos]
             raise self.error(f"stray characters after the end of the formula: '{tok}'", col)
@@ -123,7 +123,8 @@ class _FormulaParser:
             raise self.error(f"expected {what}, found '{tok}'", col)
         return int(tok)
 
-    def formula(self, memory: list[Formula]) -> Formula:
+    def formula(self, memory: list[Formula] | None) -> Formula:
+        """`memory`: the innermost buffer's entries so far (None outside any buffer)."""
         # An explicit stack would avoid recursion, but formulas nest only as deep as their
         # operators chain (SLUGS recurses too); the limit is raised by the caller.
         tok, col = self.next_token("a formula")
@@ -146,12 +147,15 @@ class _FormulaParser:
             return buffer[-1]
         if tok == "?":
             i = self.number("a memory index")
+            if memory is None:
+                raise self.error(f"bad recall '? {i}' outside any memory buffer '$ N'", col)
             if i >= len(memory):
                 held = f"0..{len(memory) - 1}" if memory else "none yet"
                 raise self.error(f"bad recall '? {i}': the buffer holds entries {held}", col)
             return memory[i]
         if tok not in self.allowed:
-            if tok.rstrip("'") in self.declared:
+            base = tok[:-1] if tok.endswith("'") else tok
+            if base in self.declared:
                 raise self.error(
                     f"variable '{tok}' is not allowed in {self.section} "
                     f"({_describe(self.section)})",
@@ -176,25 +180,25 @@ def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
         line = raw.strip()
         if not line or line.startswith("#"):
             continue
+        col = raw.index(line[0]) + 1
         if line.startswith("["):
             name = line[1:-1] if line.endswith("]") else None
             if name not in SECTIONS and name not in EXTRA_SECTIONS:
                 valid = ", ".join(f"[{s}]" for s in SECTIONS + EXTRA_SECTIONS)
                 raise SpecSyntaxError(
                     f"unknown section '{line}'; sections are: {valid}",
-                    Location(source, lineno, 1),
+                    Location(source, lineno, col),
                 )
             section = name
             if name in EXTRA_SECTIONS:
                 extra.setdefault(name, [])
             continue
-        col = raw.index(line[0]) + 1
         if section is None:
             raise SpecSyntaxError(
                 "text before the first section header", Location(source, lineno, col)
             )
         if section in ("INPUT", "OUTPUT"):
-            if len(line.split()) != 1 or line in ("1", "0") or line[0] in "&|^!$?'":
+            if len(line.split()) != 1 or line in ("1", "0") or line[0] in "&|^!$?" or "'" in line:
                 raise SpecSyntaxError(
                     f"'{line}' is not a variable name", Location(source, lineno, col)
                 )
@@ -208,9 +212,14 @@ def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
         else:
             pending.append((section, lineno, raw))
     ins, outs = tuple(inputs), tuple(outputs)
-    declared = set(ins) | set(outs)
+    extra_vars = tuple(v for lines in extra.values() for v in lines)
+    declared = set(ins) | set(outs) | set(extra_vars)
     for section, lineno, raw in pending:
-        parser = _FormulaParser(raw, lineno, source, _allowed(section, ins, outs), section)
+        # variables of the extra sections are inputs of SLUGS's other modes: allowed where
+        # inputs are, so such specs read (backends then decide whether they can solve them)
+        parser = _FormulaParser(
+            raw, lineno, source, _allowed(section, ins + extra_vars, outs), section
+        )
         parser.declared = declared
         clauses[section].append(Clause(parser.parse(), raw.strip(), lineno))
     return Spec(

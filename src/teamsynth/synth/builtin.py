@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import time
 from dataclasses import dataclass
 
+from teamsynth import __version__
 from teamsynth.errors import SynthesisTimeout
+from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
@@ -20,6 +24,16 @@ class SymbolicStrategy:
 
     spec: SymbolicSpec
     iterates: WinningIterates
+
+
+class _Deadline:
+    def __init__(self, start: float, timeout: float | None):
+        self.timeout = timeout
+        self.at = None if timeout is None else start + timeout
+
+    def __call__(self) -> None:
+        if self.at is not None and time.monotonic() > self.at:
+            raise SynthesisTimeout(f"extraction did not finish within {self.timeout:g} s")
 
 
 class BuiltinBackend:
@@ -40,46 +54,7 @@ class BuiltinBackend:
             )
         start = time.monotonic()
         try:
-            sym = build(spec, reorder=options.reorder)
-            it = winning_set(sym, options.recycle, options.timeout, options.progress)
-            ok = realizable(sym, it.winning, options.semantics is Semantics.ROBOTICS)
-            solved = time.monotonic()
-            sizes = Sizes(sizes.variables, winning_bdd_nodes=cudd.node_count(it.winning))
-            if not ok:
-                return SynthResult(
-                    Verdict.UNREALIZABLE,
-                    self.name,
-                    options.semantics,
-                    sizes,
-                    Timings(solved - start),
-                    log=f"{it.outer_iterations} outer iterations",
-                )
-            strategy = None
-            if options.explicit:
-                # Reordering pays during the fixpoints; extraction only cofactors, where
-                # a reorder between steps costs more than it saves (SLUGS also turns it off).
-                cudd.set_reordering(sym.mgr, False)
-                deadline = None if options.timeout is None else start + options.timeout
-
-                def timeout_check() -> None:
-                    if deadline is not None and time.monotonic() > deadline:
-                        raise SynthesisTimeout(
-                            f"strategy extraction did not finish within {options.timeout:g} s"
-                        )
-
-                strategy = extract(sym, it, timeout_check)
-                strategy = _with_meta(strategy, spec, options)
-                sizes = Sizes(sizes.variables, sizes.winning_bdd_nodes, len(strategy.nodes))
-            return SynthResult(
-                Verdict.REALIZABLE,
-                self.name,
-                options.semantics,
-                sizes,
-                Timings(solved - start, time.monotonic() - solved),
-                strategy=strategy,
-                symbolic=SymbolicStrategy(sym, it),
-                log=f"{it.outer_iterations} outer iterations",
-            )
+            return self._solve(spec, options, sizes, start)
         except SynthesisTimeout as e:
             return SynthResult(
                 Verdict.TIMEOUT,
@@ -90,14 +65,57 @@ class BuiltinBackend:
                 message=e.message,
             )
 
+    def _solve(self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float) -> SynthResult:
+        sym = build(spec, reorder=options.reorder)
+        it = winning_set(sym, options.recycle, options.timeout, options.progress)
+        robotics = options.semantics is Semantics.ROBOTICS
+        ok = realizable(sym, it.winning, robotics)
+        solved = time.monotonic()
+        sizes = dataclasses.replace(sizes, winning_bdd_nodes=cudd.node_count(it.winning))
+        log = f"{it.outer_iterations} outer iterations"
+        # Reordering pays during the fixpoints; extraction only cofactors, where a reorder
+        # between steps costs more than it saves (SLUGS turns it off there too).
+        cudd.set_reordering(sym.mgr, False)
+        deadline = _Deadline(start, options.timeout)
+        if not ok:
+            counter = None
+            if options.counterstrategy:
+                from teamsynth.synth.counterstrategy import counterstrategy
 
-def _with_meta(a, spec: Spec, options: SynthOptions):
-    import dataclasses
-    import hashlib
+                if options.progress is not None:
+                    options.progress("counterstrategy")
+                counter = _with_meta(counterstrategy(sym, robotics, deadline), spec, options)
+            return SynthResult(
+                Verdict.UNREALIZABLE,
+                self.name,
+                options.semantics,
+                sizes,
+                Timings(solved - start, time.monotonic() - solved),
+                counterstrategy=counter,
+                log=log,
+            )
+        strategy = None
+        if options.explicit:
+            if options.progress is not None:
+                options.progress("strategy extraction")
+            strategy = _with_meta(extract(sym, it, deadline), spec, options)
+            sizes = dataclasses.replace(sizes, strategy_nodes=len(strategy.nodes))
+        return SynthResult(
+            Verdict.REALIZABLE,
+            self.name,
+            options.semantics,
+            sizes,
+            Timings(solved - start, time.monotonic() - solved),
+            strategy=strategy,
+            symbolic=SymbolicStrategy(sym, it),
+            log=log,
+        )
 
-    from teamsynth import __version__
 
+def _with_meta(a: Automaton, spec: Spec, options: SynthOptions) -> Automaton:
+    """Provenance added to an automaton's own "teamsynth" keys (which it keeps)."""
     meta = {
+        **a.meta,
         "generator": f"teamsynth {__version__} builtin",
         "semantics": options.semantics.value,
         "spec_sha256": hashlib.sha256(spec.text.encode()).hexdigest() if spec.text else None,

@@ -12,8 +12,13 @@ BDD = cudd.BDD
 Function = cudd.Function
 
 
+#: CUDD's default computed-table size costs ~25 ms to allocate per manager, which dominates
+#: small specs; CUDD grows the table on its own when the hit rate calls for it.
+INITIAL_CACHE_SLOTS = 2**12
+
+
 def new_manager(reorder: bool) -> cudd.BDD:
-    mgr = cudd.BDD()
+    mgr = cudd.BDD(initial_cache_size=INITIAL_CACHE_SLOTS)
     mgr.configure(reordering=reorder)
     return mgr
 

@@ -49,7 +49,9 @@ class _Budget:
 
     def tick(self, what: str) -> None:
         if self.deadline is not None and time.monotonic() > self.deadline:
-            raise SynthesisTimeout(f"synthesis did not finish within {self.deadline - self.start:g} s")
+            raise SynthesisTimeout(
+                f"synthesis did not finish within {self.deadline - self.start:g} s"
+            )
         if self.progress is not None:
             self.progress(what)
 

@@ -14,15 +14,14 @@ stuttering avoidance), stopping when it comes back round to where it started.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 
-from teamsynth.errors import SynthesisTimeout, check
+from teamsynth.errors import check
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.synth import cudd
+from teamsynth.synth.choice import State, sorted_valuations
 from teamsynth.synth.fixpoint import WinningIterates
 from teamsynth.synth.symbolic import SymbolicSpec
-
-State = tuple[int, ...]
 
 
 def positional_strategies(sym: SymbolicSpec, it: WinningIterates) -> tuple[cudd.Function, ...]:
@@ -41,22 +40,20 @@ def positional_strategies(sym: SymbolicSpec, it: WinningIterates) -> tuple[cudd.
     return tuple(out)
 
 
-def _least(mgr: cudd.BDD, u: cudd.Function, names: Iterable[str]) -> tuple[dict[str, bool], cudd.Function]:
-    """The least valuation of `names` (in order, FALSE first) satisfying u, and u under it."""
-    values: dict[str, bool] = {}
-    for name in names:
-        low = mgr.let({name: False}, u)
-        if low != mgr.false:
-            values[name], u = False, low
-        else:
-            values[name], u = True, mgr.let({name: True}, u)
-    return values, u
+def least_outputs(sym: SymbolicSpec, moves: cudd.Function) -> cudd.Function:
+    """Keep, for every (state, next input), only the least next output (declaration order,
+    FALSE first): for each output bit in turn, forbid TRUE where FALSE is still possible.
 
-
-def _all_sorted(mgr: cudd.BDD, u: cudd.Function, names: tuple[str, ...]) -> list[State]:
-    """Every valuation of `names` satisfying u (u mentions only those), in lexicographic order."""
-    picks = mgr.pick_iter(u, care_vars=set(names))
-    return sorted(tuple(int(p[n]) for n in names) for p in picks)
+    Done once per goal on the whole positional strategy, this is SLUGS's per-state
+    `determinize` over the outputs, and leaves one move per next input to enumerate.
+    """
+    mgr = sym.mgr
+    later = [v + "'" for v in sym.outputs]
+    for name in list(later):
+        later.remove(name)
+        low_possible = mgr.exist(set(later), mgr.let({name: False}, moves))
+        moves &= ~mgr.var(name) | ~low_possible
+    return moves
 
 
 def extract(
@@ -67,9 +64,10 @@ def extract(
     """The explicit strategy (Mealy automaton) in SLUGS's JSON schema; deterministic."""
     mgr = sym.mgr
     pre, post = sym.pre, sym.post
-    post_in = tuple(v + "'" for v in sym.inputs)
-    post_out = tuple(v + "'" for v in sym.outputs)
-    strategies = positional_strategies(sym, it)
+    # one move per (state, next input) allowed by ENV_TRANS, computed once per goal
+    strategies = [
+        least_outputs(sym, strategy & sym.env_trans) for strategy in positional_strategies(sym, it)
+    ]
     goals = sym.sys_liveness
     index: dict[tuple[State, int], int] = {}
     nodes: list[tuple[State, int]] = []
@@ -84,7 +82,7 @@ def extract(
             todo.append(index[key])
         return index[key]
 
-    for state in _all_sorted(mgr, it.winning & sym.sys_init & sym.env_init, pre):
+    for state in sorted_valuations(mgr, it.winning & sym.sys_init & sym.env_init, pre):
         node_for(state, 0)
     initial = len(nodes)
     while todo:
@@ -93,19 +91,20 @@ def extract(
             timeout_check()
         state, rank = nodes[n]
         here = dict(zip(pre, map(bool, state), strict=True))
-        moves = mgr.let(here, strategies[rank] & sym.env_trans)
+        moves = mgr.let(here, strategies[rank])
+        meets: dict[int, set[State]] = {}  # goal -> the moves from here that satisfy it
         successors = []
-        for inputs in _all_sorted(mgr, mgr.exist(set(post_out), moves), post_in):
-            chosen = dict(zip(post_in, map(bool, inputs), strict=True))
-            outputs, _ = _least(mgr, mgr.let(chosen, moves), post_out)
-            chosen.update(outputs)
-            step = here | chosen
+        for target in sorted_valuations(mgr, moves, post):
             next_rank = rank
             first = True
-            while (next_rank != rank or first) and mgr.let(step, goals[next_rank]) == mgr.true:
+            while next_rank != rank or first:
+                if next_rank not in meets:
+                    hits = moves & mgr.let(here, goals[next_rank])
+                    meets[next_rank] = set(sorted_valuations(mgr, hits, post))
+                if target not in meets[next_rank]:
+                    break
                 next_rank = (next_rank + 1) % len(goals)
                 first = False
-            target = tuple(int(chosen[v]) for v in post)
             successors.append(node_for(target, next_rank))
         trans.append(tuple(successors))
     check(len(trans) == len(nodes), "every node was expanded")
@@ -116,6 +115,3 @@ def extract(
         ),
         initial=initial,
     )
-
-
-__all__ = ["extract", "positional_strategies", "SynthesisTimeout"]

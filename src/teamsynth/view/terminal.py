@@ -16,9 +16,12 @@ from teamsynth.synth.result import SynthResult, Verdict
 
 def consoles(no_color: bool, quiet: bool) -> tuple[Console, Console]:
     """(stdout, stderr) consoles; NO_COLOR in the environment is honoured as --no-color."""
-    plain = no_color or "NO_COLOR" in os.environ
-    out = Console(no_color=plain, highlight=False, soft_wrap=True)
-    err = Console(stderr=True, no_color=plain, highlight=False, quiet=quiet, soft_wrap=True)
+    plain = no_color or bool(os.environ.get("NO_COLOR"))  # no-color.org: set and non-empty
+    # rich's no_color drops colours but still writes bold/dim escapes; no colour system, none
+    system = None if plain else "auto"
+    out = Console(no_color=plain, color_system=system, highlight=False, soft_wrap=True)
+    err = Console(stderr=True, no_color=plain, color_system=system, highlight=False, quiet=quiet,
+                  soft_wrap=True)
     return out, err
 
 

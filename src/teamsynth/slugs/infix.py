@@ -1,0 +1,317 @@
+"""One infix formula line of structured slugs, translated to a prefix slugsin formula.
+
+The grammar is SLUGS's (tools/StructuredSlugsParser/grammar.wi, Parser.py), weakest first:
+`<->`, `->` (both left-associative, like every binary operator here), `^`, `|`, `&`, the
+temporal `U`/`W`, then the prefix operators `! ~ X next ()` (and temporal `F <> G []`), then
+comparisons `= != < <= > >=` between sums, whose terms are integer variables, numbers and
+parenthesised sums. A comparison is an atom, so `! x = 1` is `!(x = 1)`. As in SLUGS, 0 and 1
+are numbers here (truth values are TRUE and FALSE), the temporal operators parse but are
+refused (a GR(1) section line is a state or transition formula), and `*` is refused.
+
+Beyond SLUGS: `^` is translated (SLUGS parses it, then fails), and `-` is subtraction. A
+comparison is decided over the true integers, so `x - y < 0` holds exactly when x < y: sums
+never wrap around or saturate, whatever the variables' ranges.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from functools import cache
+
+from lark import Lark, Token, Tree
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.lexer import Lexer
+
+from teamsynth.errors import Location, SpecSyntaxError
+from teamsynth.slugs import integers
+from teamsynth.slugs.integers import Variable
+
+GRAMMAR = r"""
+?start: iff
+?iff: imp | iff IFF imp -> iff
+?imp: xor | imp IMP xor -> imp
+?xor: disj | xor XOR disj -> xor
+?disj: conj | disj OR conj -> disj
+?conj: until | conj AND until -> conj
+?until: unary | until (UNTIL | WEAK_UNTIL) unary -> temporal
+?unary: cmp
+    | NOT unary -> not_
+    | (NEXT_X | NEXT_WORD) unary -> next_
+    | _LPAR _RPAR unary -> next_
+    | (FINALLY | GLOBALLY) unary -> temporal
+    | (DIAMOND | BOX) unary -> temporal
+?cmp: sum | sum (EQ | NE | LT | LE | GT | GE) sum -> cmp
+?sum: product | sum PLUS product -> add | sum MINUS product -> sub
+?product: atom | product STAR atom -> mul | atom LSBO atom -> lsbo
+?atom: NAME -> name
+    | NUMBER -> number
+    | TRUE -> true
+    | FALSE -> false
+    | _LPAR iff _RPAR
+    | _LSQB iff _RSQB
+
+%declare IFF IMP XOR OR AND NOT EQ NE LT LE GT GE PLUS MINUS STAR _LPAR _RPAR _LSQB _RSQB
+%declare NEXT_X NEXT_WORD TRUE FALSE FINALLY GLOBALLY UNTIL WEAK_UNTIL LSBO DIAMOND BOX
+%declare NAME NUMBER
+"""
+
+#: how an expected terminal is named in an error message, in the order they are listed
+_SHOWN = {
+    "NAME": "a variable", "NUMBER": "a number", "TRUE": "TRUE", "FALSE": "FALSE",
+    "NOT": "'!'", "NEXT_X": "'X'", "NEXT_WORD": "'next'", "_LPAR": "'('", "_RPAR": "')'",
+    "_LSQB": "'['", "_RSQB": "']'", "AND": "'&'", "OR": "'|'", "XOR": "'^'", "IMP": "'->'",
+    "IFF": "'<->'", "EQ": "'='", "NE": "'!='", "LT": "'<'", "LE": "'<='", "GT": "'>'",
+    "GE": "'>='", "PLUS": "'+'", "MINUS": "'-'", "$END": "the end of the line",
+}  # fmt: skip
+
+
+#: parsed only to be refused with a clear message, so never suggested
+_UNSUPPORTED = {"FINALLY", "GLOBALLY", "UNTIL", "WEAK_UNTIL", "DIAMOND", "BOX", "STAR", "LSBO"}
+
+#: keywords (everything else of NAME's shape is a variable) and symbols, as in SLUGS's lexer
+KEYWORDS = {"X": "NEXT_X", "next": "NEXT_WORD", "TRUE": "TRUE", "FALSE": "FALSE",
+          "F": "FINALLY", "G": "GLOBALLY", "U": "UNTIL", "W": "WEAK_UNTIL",
+          "LEASTSIGNIFICANTBITOVERWRITES": "LSBO"}  # fmt: skip
+_SYMBOLS = {"<->": "IFF", "<-->": "IFF", "->": "IMP", "-->": "IMP", "^": "XOR", "|": "OR",
+            "||": "OR", "\\/": "OR", "&": "AND", "&&": "AND", "/\\": "AND", "!": "NOT",
+            "~": "NOT", "=": "EQ", "!=": "NE", "<": "LT", "<=": "LE", ">": "GT", ">=": "GE",
+            "+": "PLUS", "-": "MINUS", "*": "STAR", "(": "_LPAR", ")": "_RPAR", "[": "_LSQB",
+            "]": "_RSQB", "<>": "DIAMOND", "[]": "BOX"}  # fmt: skip
+_LEXEME = re.compile(
+    r"[ \t\f\r]*(?:(?P<NAME>[A-Za-z_.@][A-Za-z0-9_.@]*'?)|(?P<NUMBER>[0-9]+)|(?P<SYMBOL>"
+    + "|".join(re.escape(s) for s in sorted(_SYMBOLS, key=len, reverse=True))
+    + "))"
+)
+
+
+class _Lexer(Lexer):
+    """GRAMMAR's terminals by one regular expression, longest symbol first. Faster than
+    Lark's general lexer, which shows on specs of thousands of lines."""
+
+    def __init__(self, lexer_conf: object):
+        pass
+
+    def lex(self, data: str) -> Iterator[Token]:  # type: ignore[override]
+        pos, end = 0, len(data.rstrip())
+        while pos < end:
+            m = _LEXEME.match(data, pos)
+            if m is None or m.lastgroup is None:
+                at = len(data) - len(data[pos:].lstrip())
+                raise UnexpectedCharacters(data, at, 1, at + 1)
+            kind, value = m.lastgroup, m[m.lastgroup]
+            if kind == "NAME":
+                kind = KEYWORDS.get(value, kind)
+            elif kind == "SYMBOL":
+                kind = _SYMBOLS[value]
+            start = m.start(kind if kind in ("NAME", "NUMBER") else m.lastgroup)
+            yield Token(kind, value, start, 1, start + 1)
+            pos = m.end()
+
+
+@cache
+def _parser() -> Lark:
+    return Lark(GRAMMAR, parser="lalr", lexer=_Lexer, maybe_placeholders=False)
+
+
+@dataclass(frozen=True)
+class Context:
+    """What a formula line may refer to, and where it comes from (for error locations)."""
+
+    variables: dict[str, Variable]
+    section: str
+    source: str
+    line: int
+    #: whether the section may mention a variable, unprimed (False) or primed (True)
+    allowed: Callable[[Variable, bool], bool] = field(default=lambda v, primed: True)
+    why_not: str = ""
+
+    def error(self, message: str, col: int | None) -> SpecSyntaxError:
+        return SpecSyntaxError(message, Location(self.source, self.line, col))
+
+
+@dataclass
+class _Linear:
+    """Σ sign·(raw code of variable) + constant: the value of a sum, before encoding."""
+
+    plus: list[integers.Bits] = field(default_factory=list)
+    minus: list[integers.Bits] = field(default_factory=list)
+    constant: int = 0
+
+    def added(self, other: _Linear, sign: int) -> _Linear:
+        plus, minus = (other.plus, other.minus) if sign > 0 else (other.minus, other.plus)
+        return _Linear(self.plus + plus, self.minus + minus, self.constant + sign * other.constant)
+
+
+def _col(node: Tree | Token) -> int | None:
+    """Column of the first token of `node` (positions are not tracked: it is faster)."""
+    while isinstance(node, Tree):
+        if not node.children:
+            return None
+        node = node.children[0]
+    return node.column
+
+
+def _syntax_error(e: UnexpectedInput, text: str, ctx: Context) -> SpecSyntaxError:
+    if isinstance(e, UnexpectedCharacters):
+        return ctx.error(f"unexpected character {text[e.pos_in_stream]!r}", e.column)
+    offered = set(getattr(e, "accepts", None) or getattr(e, "expected", None) or ())
+    offered -= _UNSUPPORTED
+    expected = [shown for t, shown in _SHOWN.items() if t in offered]
+    wanted = f"; expected {', '.join(expected)}" if expected else ""
+    if isinstance(e, UnexpectedEOF) or (isinstance(e, UnexpectedToken) and e.token.type == "$END"):
+        end = len(text.rstrip()) + 1
+        for closer in ("_RPAR", "_RSQB"):
+            if closer in offered:
+                return ctx.error(f"a bracket is not closed; expected {_SHOWN[closer]}", end)
+        return ctx.error(f"the formula ends too early{wanted}", end)
+    assert isinstance(e, UnexpectedToken)
+    return ctx.error(f"unexpected {e.token.value!r}{wanted}", e.column)
+
+
+def translate(text: str, ctx: Context) -> str:
+    """The prefix slugsin formula of one infix line (`text` is the line as written)."""
+    try:
+        tree = _parser().parse(text)
+    except UnexpectedInput as e:
+        raise _syntax_error(e, text, ctx) from None
+    return _Translator(ctx).formula(tree, primed=False)
+
+
+_BINARY = {"conj": "& {} {}", "disj": "| {} {}", "xor": "^ {} {}", "imp": "| ! {} {}",
+           "iff": "! ^ {} {}"}  # fmt: skip
+
+
+class _Translator:
+    def __init__(self, ctx: Context):
+        self.ctx = ctx
+
+    def variable(self, token: Token, primed: bool) -> tuple[Variable, bool]:
+        name = str(token)
+        if name.endswith("'"):
+            if primed:
+                raise self.ctx.error(
+                    f"'{name}' is primed inside next(...); write it unprimed there", token.column
+                )
+            name, primed = name[:-1], True
+        var = self.ctx.variables.get(name) or self._bit(name)
+        if var is None:
+            raise self.ctx.error(
+                f"unknown variable '{name}'; variables are: {_listing(self.ctx.variables)}",
+                token.column,
+            )
+        if not self.ctx.allowed(var, primed):
+            shown = name + ("'" if primed else "")
+            raise self.ctx.error(
+                f"variable '{shown}' is not allowed in {self.ctx.section} ({self.ctx.why_not})",
+                token.column,
+            )
+        return var, primed
+
+    def _bit(self, name: str) -> Variable | None:
+        """A bit of an integer named directly (`x@1`): a boolean, as in SLUGS."""
+        base = name.split("@", 1)[0]
+        owner = self.ctx.variables.get(base)
+        if owner is not None and owner.is_integer and name in owner.bits:
+            return Variable(name, owner.kind, (name,))
+        return None
+
+    def formula(self, node: Tree | Token, primed: bool) -> str:
+        if isinstance(node, Token):  # a bare token cannot be a formula: grammar has aliases
+            raise self.ctx.error(f"unexpected {node.value!r}", node.column)
+        kind = node.data
+        if kind in _BINARY:
+            first, steps = _left_spine(node, _BINARY)
+            text = self.formula(first, primed)
+            for step, right in steps:
+                text = _BINARY[step].format(text, self.formula(right, primed))
+            return text
+        if kind == "not_":
+            return "! " + self.formula(node.children[-1], primed)
+        if kind == "next_":
+            if primed:
+                raise self.ctx.error("next(...) inside next(...) is not allowed", _col(node))
+            return self.formula(node.children[-1], primed=True)
+        if kind in ("true", "false"):
+            return "1" if kind == "true" else "0"
+        if kind == "name":
+            var, is_primed = self.variable(node.children[0], primed)
+            if var.is_integer:
+                raise self.ctx.error(
+                    f"'{var.name}' is an integer ({var.describe()}), not a truth value; "
+                    f"compare it, e.g. '{var.name} = {var.low}'",
+                    _col(node),
+                )
+            return var.bits[0] + ("'" if is_primed else "")
+        if kind == "cmp":
+            return self.comparison(node, primed)
+        if kind == "temporal":
+            op = next(t for t in node.children if isinstance(t, Token))
+            raise self.ctx.error(
+                f"temporal operator '{op}' is not allowed: a section line is a state or "
+                "transition formula (the sections give the temporal structure)",
+                op.column,
+            )
+        raise self.ctx.error(self._not_truth_value(node), _col(node))
+
+    def _not_truth_value(self, node: Tree) -> str:
+        if node.data == "number":
+            value = node.children[0]
+            return (
+                f"the number {value} is not a truth value; write TRUE or FALSE, "
+                f"or compare it, e.g. 'x = {value}'"
+            )
+        return "an integer expression is not a truth value; compare it with '=', '<', ..."
+
+    def comparison(self, node: Tree, primed: bool) -> str:
+        left, op, right = node.children
+        a, b = self.number(left, primed), self.number(right, primed)
+        return integers.compare(
+            str(op), a.plus + b.minus, b.plus + a.minus, a.constant - b.constant
+        )
+
+    def number(self, node: Tree | Token, primed: bool) -> _Linear:
+        if isinstance(node, Token) or node.data in ("true", "false"):
+            raise self.ctx.error("a truth value is not a number", _col(node))
+        kind = node.data
+        if kind == "number":
+            return _Linear(constant=int(node.children[0]))
+        if kind == "name":
+            var, is_primed = self.variable(node.children[0], primed)
+            if not var.is_integer:
+                raise self.ctx.error(
+                    f"'{var.name}' is a boolean, not an integer; use it as a formula",
+                    _col(node),
+                )
+            tick = "'" if is_primed else ""
+            return _Linear(plus=[[b + tick for b in var.bits]], constant=var.low or 0)
+        if kind in ("add", "sub"):
+            first, steps = _left_spine(node, ("add", "sub"))
+            value = self.number(first, primed)
+            for step, right in steps:
+                value = value.added(self.number(right, primed), 1 if step == "add" else -1)
+            return value
+        if kind in ("mul", "lsbo"):
+            what = "multiplication" if kind == "mul" else "LEASTSIGNIFICANTBITOVERWRITES"
+            op = node.children[1]
+            raise self.ctx.error(f"{what} is not supported; use '+' and '-'", op.column)
+        raise self.ctx.error("a formula is not a number; expected an integer expression",
+                             _col(node))  # fmt: skip
+
+
+def _left_spine(node: Tree, kinds) -> tuple[Tree | Token, list[tuple[str, Tree | Token]]]:
+    """`((a op1 b) op2 c) …` as a, [(op1, b), (op2, c), …]: long chains without recursion."""
+    steps = []
+    while isinstance(node, Tree) and node.data in kinds:
+        steps.append((node.data, node.children[2]))
+        node = node.children[0]
+    return node, steps[::-1]
+
+
+def _listing(variables: dict[str, Variable], most: int = 30) -> str:
+    names = list(variables)
+    shown = ", ".join(names[:most])
+    if not names:
+        return "(none declared)"
+    return shown + (f", … ({len(names) - most} more)" if len(names) > most else "")

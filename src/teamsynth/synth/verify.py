@@ -1,0 +1,693 @@
+"""The independent strategy verifier: does an explicit automaton win the GR(1) game of a spec?
+
+It checks the automaton's graph directly and shares nothing with the engine but the spec
+reader: no fixpoint, no winning set, no strategy BDD. A strategy wins iff
+
+1. its variables are the spec's (inputs, then outputs, in declaration order);
+2. every initial node satisfies ENV_INIT ∧ SYS_INIT, and the initial nodes cover what the
+   semantics demands (standard: every input allowed by ENV_INIT has an initial node with those
+   inputs; robotics: every state allowed by ENV_INIT ∧ SYS_INIT is an initial node's state);
+3. every transition u → v satisfies SYS_TRANS and ENV_TRANS on (pre = u, post = v) (a
+   strategy should only take inputs the environment may give);
+4. every reachable node has a successor for every next input ENV_TRANS allows there;
+5. no reachable cycle satisfies every ENV_LIVENESS assumption infinitely often while never
+   satisfying some SYS_LIVENESS guarantee.
+
+Given 3 and 4, the plays consistent with the strategy are exactly the infinite paths from the
+initial nodes (finite ones end where the environment has no legal move, a system win), so 5
+is the whole liveness question.
+
+Which nodes are initial: nodes 0..k-1, with k = `automaton.initial` when the file records it
+(teamsynth's files do). SLUGS's own files do not; SLUGS numbers first, with rank 0, every
+winning state allowed by ENV_INIT ∧ SYS_INIT, and it identifies nodes by (state, rank), so no
+later node can have rank 0 and such a state. For those files k is therefore the length of the
+longest prefix of nodes with rank 0 whose states satisfy ENV_INIT ∧ SYS_INIT.
+
+Transitions (check 3) are checked at every node, reachable or not: the check is local, and a
+transition in the file that breaks the spec is a defect whatever leads to it (a tool may start
+anywhere, e.g. hand over to a node found by its state). Input coverage and liveness (4, 5) are
+properties of the plays, so they look only at the nodes reachable from the initial ones.
+
+Liveness (5), why one SCC decomposition per guarantee suffices: a play violates guarantee j
+while meeting every assumption iff from some point on it uses only edges that fail J_j and
+uses an edge of each A_i infinitely often. The edges it uses infinitely often lie inside one
+strongly connected component of the graph without J_j-edges. Conversely, if such an SCC has,
+for every i, an internal edge satisfying A_i, one cycle inside it runs through all of those
+edges (the component is strongly connected), and a path to the component followed by that
+cycle forever is a losing play. The assumptions form a conjunction of Büchi conditions, which
+a single SCC satisfies or not as a whole, so (unlike Streett or Rabin emptiness) no component
+ever needs to be split further and refined.
+
+Problems name their part as "variables", "structure", "ENV_INIT", "SYS_INIT", "initial
+coverage", "SYS_TRANS", "ENV_TRANS", "ENV_TRANS coverage" or "SYS_LIVENESS j" (j counts from 0,
+as SLUGS's ranks do); at most MAX_PER_PART are listed per part, the rest only counted.
+
+Speed: formulas are evaluated on all edges at once, bit-parallel (one bit per edge, numpy
+arrays), clause by clause, so the first violated clause of every edge comes for free. BDDs are
+used only where a check quantifies over valuations (the coverage checks 2 and 4), on a manager
+of the verifier's own holding just ENV_INIT, SYS_INIT and ENV_TRANS (never SYS_TRANS, often
+the largest). Coverage is decided by counting (distinct inputs of the successors against the
+valuations of ENV_TRANS restricted to the node, one restriction per distinct projection of the
+node's state on ENV_TRANS's support); a BDD difference is formed only to show a missing
+valuation. SCCs come from an iterative Tarjan (no recursion limit).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from itertools import chain
+
+import numpy as np
+
+from teamsynth.errors import check
+from teamsynth.slugs.automaton import Automaton
+from teamsynth.slugs.formula import Formula
+from teamsynth.slugs.slugsin import Clause, Spec
+from teamsynth.synth import cudd
+from teamsynth.synth.result import Semantics
+from teamsynth.synth.symbolic import formula_to_bdd
+
+#: how many problems of one part (e.g. "SYS_TRANS") are listed; the rest are only counted
+MAX_PER_PART = 20
+#: clause text longer than this is shortened in messages
+_TEXT_WIDTH = 72
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One reason the automaton is not a winning strategy, located at a node when there is one."""
+
+    node: int | None
+    part: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"node {self.node}: {self.message}" if self.node is not None else self.message
+
+
+@dataclass(frozen=True)
+class VerificationReport:
+    """What the verifier found. `ok` iff no problem; the counts say how much was checked."""
+
+    problems: tuple[Problem, ...]
+    semantics: Semantics
+    nodes: int = 0
+    #: transitions checked against SYS_TRANS and ENV_TRANS (all of the automaton's)
+    transitions: int = 0
+    #: nodes reachable from the initial nodes (checked for input coverage and liveness)
+    reachable: int = 0
+    initial: int = 0
+    #: True when the file did not record its initial nodes (SLUGS's files) and k was inferred
+    initial_inferred: bool = False
+    #: problems found beyond MAX_PER_PART per part: counted, not listed
+    omitted: int = 0
+    seconds: float = field(default=0.0, compare=False)
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+    def summary(self) -> str:
+        head = (
+            f"{self.nodes} nodes ({self.initial} initial"
+            f"{', inferred' if self.initial_inferred else ''}, {self.reachable} reachable), "
+            f"{self.transitions} transitions, {self.semantics.value} semantics"
+        )
+        if self.ok:
+            return f"winning strategy: {head}"
+        more = f" (and {self.omitted} more)" if self.omitted else ""
+        return f"NOT a winning strategy: {len(self.problems)} problems{more}; {head}"
+
+
+def verify(spec: Spec, automaton: Automaton, semantics: Semantics) -> VerificationReport:
+    """Check that `automaton` is a winning strategy for `spec` under `semantics`."""
+    start = time.perf_counter()
+    v = _Verifier(spec, automaton, semantics)
+    v.run()
+    return VerificationReport(
+        problems=tuple(v.problems),
+        semantics=semantics,
+        nodes=len(automaton.nodes),
+        transitions=v.transitions,
+        reachable=v.reachable_count,
+        initial=v.initial,
+        initial_inferred=v.initial_inferred,
+        omitted=v.omitted,
+        seconds=time.perf_counter() - start,
+    )
+
+
+# ----------------------------------------------------------------------------------------
+# Bit-parallel formula evaluation: one bit per edge (or node), packed eight to a byte.
+
+
+@dataclass(frozen=True)
+class _Program:
+    """A formula DAG as straight-line code; `free[k]`: slots no longer needed after step k."""
+
+    steps: tuple[tuple[str, int, int, str | None], ...]
+    free: tuple[tuple[int, ...], ...]
+
+
+def _compile(f: Formula) -> _Program:
+    """Post-order steps over the DAG (shared nodes once), without recursion."""
+    slot: dict[int, int] = {}
+    steps: list[tuple[str, int, int, str | None]] = []
+    stack: list[tuple[Formula, bool]] = [(f, False)]
+    while stack:
+        g, expanded = stack.pop()
+        if id(g) in slot:
+            continue
+        if g.args and not expanded:
+            stack.append((g, True))
+            stack.extend((a, False) for a in reversed(g.args) if id(a) not in slot)
+            continue
+        a = slot[id(g.args[0])] if g.args else -1
+        b = slot[id(g.args[1])] if len(g.args) > 1 else -1
+        slot[id(g)] = len(steps)
+        steps.append((g.op, a, b, g.name))
+    last_use: dict[int, int] = {}
+    for k, (_, a, b, _) in enumerate(steps):
+        for s in (a, b):
+            if s >= 0:
+                last_use[s] = k
+    free: list[list[int]] = [[] for _ in steps]
+    for s, k in last_use.items():
+        free[k].append(s)
+    return _Program(tuple(steps), tuple(tuple(x) for x in free))
+
+
+class _Columns:
+    """Packed truth values of every variable on a batch of edges (src → dst), made lazily."""
+
+    def __init__(
+        self, index: dict[str, int], states_t: np.ndarray, src: np.ndarray, dst: np.ndarray
+    ):
+        self.index = index
+        self.states_t = states_t  # variables × nodes, uint8
+        self.src = src
+        self.dst = dst
+        self.count = len(src)
+        nbytes = (self.count + 7) // 8
+        self.ones = np.full(nbytes, 0xFF, dtype=np.uint8)
+        self.zeros = np.zeros(nbytes, dtype=np.uint8)
+        self.cache: dict[str, np.ndarray] = {}
+
+    def column(self, name: str) -> np.ndarray:
+        col = self.cache.get(name)
+        if col is None:
+            primed = name.endswith("'")
+            row = self.states_t[self.index[name[:-1] if primed else name]]
+            col = np.packbits(row[self.dst if primed else self.src])
+            self.cache[name] = col
+        return col
+
+    def run(self, program: _Program) -> np.ndarray:
+        """The formula's truth value on every edge, as a bool array."""
+        vals: list[np.ndarray | None] = [None] * len(program.steps)
+        for k, (op, a, b, name) in enumerate(program.steps):
+            if op == "var":
+                r = self.column(name)  # type: ignore[arg-type]
+            elif op == "1":
+                r = self.ones
+            elif op == "0":
+                r = self.zeros
+            elif op == "!":
+                r = np.invert(vals[a])
+            elif op == "&":
+                r = np.bitwise_and(vals[a], vals[b])
+            elif op == "|":
+                r = np.bitwise_or(vals[a], vals[b])
+            else:
+                r = np.bitwise_xor(vals[a], vals[b])
+            vals[k] = r
+            for s in program.free[k]:
+                vals[s] = None
+        out = vals[-1]
+        return np.unpackbits(out, count=self.count).astype(bool)
+
+
+# ----------------------------------------------------------------------------------------
+
+
+def _shorten(text: str) -> str:
+    return text if len(text) <= _TEXT_WIDTH else text[: _TEXT_WIDTH - 1] + "…"
+
+
+def _cite(clause: Clause) -> str:
+    return f"line {clause.line}: `{_shorten(clause.text)}`"
+
+
+def _valuation(names: Sequence[str], values: Iterable[int | bool]) -> str:
+    text = ", ".join(f"{n}={int(b)}" for n, b in zip(names, values, strict=True))
+    return text or "(no variables)"
+
+
+class _Verifier:
+    def __init__(self, spec: Spec, automaton: Automaton, semantics: Semantics):
+        self.spec = spec
+        self.aut = automaton
+        self.semantics = semantics
+        self.problems: list[Problem] = []
+        self.per_part: dict[str, int] = {}
+        self.omitted = 0
+        self.transitions = 0
+        self.reachable_count = 0
+        self.initial = 0
+        self.initial_inferred = automaton.initial is None
+        self.names = spec.inputs + spec.outputs
+        self.index = {n: i for i, n in enumerate(self.names)}
+        self._mgr: cudd.BDD | None = None
+        self._bdds: dict[str, cudd.Function] = {}
+
+    # -- bookkeeping ---------------------------------------------------------------------
+
+    def full(self, part: str) -> bool:
+        """True once `part` has listed MAX_PER_PART problems; then the caller's one is counted
+        in `omitted` instead (and the caller skips working out its message)."""
+        if self.per_part.get(part, 0) < MAX_PER_PART:
+            return False
+        self.omitted += 1
+        return True
+
+    def report(self, node: int | None, part: str, message: str) -> None:
+        if not self.full(part):
+            self.per_part[part] = self.per_part.get(part, 0) + 1
+            self.problems.append(Problem(node, part, message))
+
+    def bdd(self, section: str) -> cudd.Function:
+        """Conjunction of a section's clauses, on the verifier's own manager (built lazily)."""
+        if self._mgr is None:
+            self._mgr = cudd.new_manager(reorder=False)
+            for v in self.names:
+                self._mgr.declare(v, v + "'")
+        if section not in self._bdds:
+            u = self._mgr.true
+            for c in self.spec.section(section):
+                u &= formula_to_bdd(self._mgr, c.formula)
+            self._bdds[section] = u
+        return self._bdds[section]
+
+    def cube(self, names: Sequence[str], values: Sequence[int]) -> cudd.Function:
+        mgr = self._mgr
+        assert mgr is not None
+        u = mgr.true
+        for n, b in zip(names, values, strict=True):
+            u &= mgr.var(n) if b else ~mgr.var(n)
+        return u
+
+    # -- the checks ----------------------------------------------------------------------
+
+    def run(self) -> None:
+        if not self.check_variables() or not self.load():
+            return
+        self.check_initial()
+        self.check_transitions()
+        reachable = self.reachable_nodes()
+        self.reachable_count = int(reachable.sum())
+        self.check_input_coverage(reachable)
+        self.check_liveness(reachable)
+
+    def check_variables(self) -> bool:
+        got, want = tuple(self.aut.variables), self.names
+        if got == want:
+            return True
+        missing = [v for v in want if v not in got]
+        extra = [v for v in got if v not in want]
+        detail = []
+        if missing:
+            detail.append("missing " + ", ".join(missing))
+        if extra:
+            detail.append("not in the spec " + ", ".join(extra))
+        if not detail:
+            detail.append(f"same names in another order: {', '.join(got)}")
+        self.report(
+            None,
+            "variables",
+            "the automaton's variables are not the spec's inputs then outputs "
+            f"({', '.join(want) or 'none'}): {'; '.join(detail)}",
+        )
+        return False
+
+    def load(self) -> bool:
+        """The automaton as arrays (states, edges src → dst); False on a malformed one."""
+        aut, n, width = self.aut, len(self.aut.nodes), len(self.names)
+        nodes = aut.nodes
+        ok = True
+        if aut.initial is not None and not 0 <= aut.initial <= n:
+            self.report(None, "structure", f"{aut.initial} initial nodes, but only {n} nodes")
+            ok = False
+        lengths = np.fromiter((len(nd.state) for nd in nodes), dtype=np.int64, count=n)
+        bad_nodes = set(np.flatnonzero(lengths != width).tolist())
+        if not bad_nodes:
+            flat = np.fromiter(
+                chain.from_iterable(nd.state for nd in nodes), dtype=np.int64, count=n * width
+            )
+            self.states = flat.reshape(n, width)
+            bad_nodes = set(np.flatnonzero(((self.states != 0) & (self.states != 1)).any(1)))
+        for i in sorted(bad_nodes):
+            self.report(int(i), "structure", f"state must hold {width} values 0/1")
+        degree = np.fromiter((len(nd.trans) for nd in nodes), dtype=np.int64, count=n)
+        self.transitions = int(degree.sum())
+        self.src = np.repeat(np.arange(n, dtype=np.int64), degree)
+        self.dst = np.fromiter(
+            chain.from_iterable(nd.trans for nd in nodes), dtype=np.int64, count=self.transitions
+        )
+        bad_edges = np.flatnonzero((self.dst < 0) | (self.dst >= n))
+        seen: set[int] = set()
+        for e in bad_edges.tolist():
+            u = int(self.src[e])
+            if u not in seen:
+                seen.add(u)
+                self.report(u, "structure", f"successor {self.dst[e]} is not a node (0..{n - 1})")
+        if not ok or bad_nodes or len(bad_edges):
+            return False
+        self.states = self.states.astype(np.uint8)
+        self.states_t = np.ascontiguousarray(self.states.T)
+        self.edges = _Columns(self.index, self.states_t, self.src, self.dst)
+        return True
+
+    def init_truth(self) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], list[np.ndarray]]:
+        """Per node: ENV_INIT, SYS_INIT, and each clause of both, evaluated on its state."""
+        n = len(self.aut.nodes)
+        ids = np.arange(n, dtype=np.int64)
+        cols = _Columns(self.index, self.states_t, ids, ids)
+        env = [cols.run(_compile(c.formula)) for c in self.spec.env_init]
+        sys = [cols.run(_compile(c.formula)) for c in self.spec.sys_init]
+        all_env = np.logical_and.reduce(env) if env else np.ones(n, dtype=bool)
+        all_sys = np.logical_and.reduce(sys) if sys else np.ones(n, dtype=bool)
+        return all_env, all_sys, env, sys
+
+    def check_initial(self) -> None:
+        aut = self.aut
+        env_ok, sys_ok, env, sys = self.init_truth()
+        legal = env_ok & sys_ok
+        if aut.initial is not None:
+            k = aut.initial
+        else:
+            ranks = np.fromiter((nd.rank for nd in aut.nodes), dtype=np.int64, count=len(legal))
+            prefix = np.flatnonzero(~(legal & (ranks == 0)))
+            k = int(prefix[0]) if len(prefix) else len(legal)
+        self.initial = k
+        for i in np.flatnonzero(~legal[:k]):
+            for section, truth in (("ENV_INIT", env), ("SYS_INIT", sys)):
+                clauses = self.spec.section(section)
+                bad = next((c for c, t in zip(clauses, truth, strict=True) if not t[i]), None)
+                if bad is not None:
+                    self.report(int(i), section, f"initial node violates {section} ({_cite(bad)})")
+                    break
+        good = np.flatnonzero(legal[:k])
+        self.check_initial_coverage(good)
+
+    def check_initial_coverage(self, good: np.ndarray) -> None:
+        env_init = self.bdd("ENV_INIT")
+        mgr = self._mgr
+        assert mgr is not None
+        if self.semantics is Semantics.STANDARD:
+            names, width = self.spec.inputs, len(self.spec.inputs)
+            target = env_init
+            demand = "an input allowed by ENV_INIT"
+            rule = "standard semantics: every such input needs an initial node"
+        else:
+            names, width = self.names, len(self.names)
+            target = env_init & self.bdd("SYS_INIT")
+            demand = "a state allowed by ENV_INIT ∧ SYS_INIT"
+            rule = "robotics semantics: every such state must be an initial node"
+        rows, _ = _rows(self.states[good, :width])
+        if len(rows) == _count(mgr, target, width):
+            return  # the initial nodes' distinct rows, all inside `target`, fill it
+        covered = mgr.false
+        for row in rows.tolist():
+            covered |= self.cube(names, row)
+        missing = target & ~covered
+        check(missing != mgr.false, "a short count means a missing initial valuation")
+        example = mgr.pick(missing, care_vars=set(names))
+        how = " (inferred: the file does not record them)" if self.initial_inferred else ""
+        self.report(
+            None,
+            "initial coverage",
+            f"no initial node for {demand}: {_valuation(names, (example[v] for v in names))}"
+            f" ({rule}; the automaton has {self.initial} initial nodes{how})",
+        )
+
+    def check_transitions(self) -> None:
+        for section in ("SYS_TRANS", "ENV_TRANS"):
+            clauses = self.spec.section(section)
+            first_bad = np.full(self.transitions, -1, dtype=np.int64)
+            for k, c in enumerate(clauses):
+                fails = ~self.edges.run(_compile(c.formula)) & (first_bad < 0)
+                first_bad[fails] = k
+            if section == "ENV_TRANS":
+                self.env_legal = first_bad < 0
+            failing = np.flatnonzero(first_bad >= 0)
+            listed = failing[:MAX_PER_PART]
+            self.omitted += len(failing) - len(listed)
+            for e in listed.tolist():
+                why = " (a strategy should only take inputs the environment may give)"
+                self.report(
+                    int(self.src[e]),
+                    section,
+                    f"transition to node {self.dst[e]} violates {section} "
+                    f"({_cite(clauses[first_bad[e]])})" + (why if section == "ENV_TRANS" else ""),
+                )
+
+    def reachable_nodes(self) -> np.ndarray:
+        n = len(self.aut.nodes)
+        seen = np.zeros(n, dtype=bool)
+        seen_list = [False] * n
+        todo = deque(range(self.initial))
+        for i in todo:
+            seen_list[i] = True
+        nodes = self.aut.nodes
+        while todo:
+            u = todo.popleft()
+            for v in nodes[u].trans:
+                if not seen_list[v]:
+                    seen_list[v] = True
+                    todo.append(v)
+        seen[:] = seen_list
+        return seen
+
+    def check_input_coverage(self, reachable: np.ndarray) -> None:
+        """ENV_TRANS at u, minus the successors' next inputs, must be empty (u reachable).
+
+        Fast path by counting: the env-legal successors' distinct next inputs all lie in
+        ENV_TRANS|u, so they cover it iff there are as many as ENV_TRANS|u has valuations.
+        The BDD difference is formed only where the counts differ, for an example.
+        """
+        env_trans = self.bdd("ENV_TRANS")
+        mgr = self._mgr
+        assert mgr is not None
+        inputs = self.spec.inputs
+        post_inputs = tuple(v + "'" for v in inputs)
+        nodes_r = np.flatnonzero(reachable)
+        if not len(nodes_r):
+            return
+        # ENV_TRANS restricted to u depends only on u's values of its pre variables
+        support = env_trans.support
+        pre_support = [v for v in self.names if v in support]
+        proj, proj_id = _rows(self.states[nodes_r][:, [self.index[v] for v in pre_support]])
+        allowed = [
+            mgr.let(dict(zip(pre_support, map(bool, row), strict=True)), env_trans)
+            if pre_support
+            else env_trans
+            for row in proj.tolist()
+        ]
+        counts: dict[cudd.Function, float] = {}  # restrictions repeat: count each once
+        for u in allowed:
+            if u not in counts:
+                counts[u] = _count(mgr, u, len(inputs))
+        expected = np.array([counts[u] for u in allowed], dtype=float)
+        in_rows, in_id = _rows(self.states[:, : len(inputs)])
+        legal = np.flatnonzero(self.env_legal & reachable[self.src])
+        pairs = np.sort(self.src[legal] * len(in_rows) + in_id[self.dst[legal]])
+        distinct = pairs[np.concatenate(([True], pairs[1:] != pairs[:-1]))] if len(pairs) else pairs
+        have = np.bincount(distinct // len(in_rows), minlength=len(self.aut.nodes))
+        short = np.flatnonzero(have[nodes_r] != expected[proj_id])
+        nodes = self.aut.nodes
+        for k in short.tolist():
+            if self.full("ENV_TRANS coverage"):
+                continue
+            u = int(nodes_r[k])
+            covered = mgr.false
+            for i in {int(in_id[t]) for t in nodes[u].trans}:
+                covered |= self.cube(post_inputs, in_rows[i].tolist())
+            missing = allowed[proj_id[k]] & ~covered
+            check(missing != mgr.false, "a short count means a missing input")
+            example = mgr.pick(missing, care_vars=set(post_inputs))
+            self.report(
+                u,
+                "ENV_TRANS coverage",
+                "no successor for the next input "
+                f"{_valuation(inputs, (example[v] for v in post_inputs))}, "
+                "which ENV_TRANS allows here",
+            )
+
+    def check_liveness(self, reachable: np.ndarray) -> None:
+        n = len(self.aut.nodes)
+        internal_src = reachable[self.src] if self.transitions else np.zeros(0, dtype=bool)
+        assumptions = [self.edges.run(_compile(c.formula)) for c in self.spec.env_liveness]
+        if not assumptions:
+            assumptions = [np.ones(self.transitions, dtype=bool)]
+        guarantees: list[tuple[str, np.ndarray]] = [
+            (f"SYS_LIVENESS {j} ({_cite(c)})", self.edges.run(_compile(c.formula)))
+            for j, c in enumerate(self.spec.sys_liveness)
+        ]
+        # an empty SYS_LIVENESS is one TRUE guarantee: every edge meets it, nothing to check
+        roots = np.flatnonzero(reachable).tolist()
+        for j, (name, meets) in enumerate(guarantees):
+            keep = internal_src & ~meets
+            kept = np.flatnonzero(keep)
+            targets = self.dst[kept]
+            offsets = np.concatenate(([0], np.cumsum(np.bincount(self.src[kept], minlength=n))))
+            comp = np.asarray(_tarjan(n, offsets.tolist(), targets.tolist(), roots), np.int64)
+            inside = np.zeros(self.transitions, dtype=bool)
+            inside[kept] = comp[self.src[kept]] == comp[targets]
+            bad = np.ones(int(comp.max()) + 1 if n else 0, dtype=bool)
+            for a in assumptions:
+                has = np.zeros_like(bad)
+                has[comp[self.src[inside & a]]] = True
+                bad &= has
+            part = f"SYS_LIVENESS {j}"
+            for c in np.flatnonzero(bad).tolist():
+                if self.full(part):
+                    continue
+                cycle = self.witness_cycle(c, comp, inside, assumptions)
+                shown = " → ".join(map(str, cycle[:12])) + (" → …" if len(cycle) > 12 else "")
+                self.report(
+                    cycle[0],
+                    part,
+                    f"reachable cycle {shown} → {cycle[0]} meets every ENV_LIVENESS assumption"
+                    f" but never {name}",
+                )
+
+    def witness_cycle(
+        self, c: int, comp: np.ndarray, inside: np.ndarray, assumptions: list[np.ndarray]
+    ) -> list[int]:
+        """A cycle inside component c through one edge of every assumption (nodes, in order)."""
+        edges = np.flatnonzero(inside & (comp[self.src] == c))
+        adj: dict[int, list[int]] = {}
+        for e in edges.tolist():
+            adj.setdefault(int(self.src[e]), []).append(int(self.dst[e]))
+        picks = [int(edges[np.flatnonzero(a[edges])[0]]) for a in assumptions]
+        start = int(self.src[picks[0]])
+        path = [start]
+        at = start
+        for e in picks:
+            path += _bfs_path(adj, at, int(self.src[e]))[1:]
+            at = int(self.dst[e])
+            path.append(at)
+        path += _bfs_path(adj, at, start)[1:]
+        return path[:-1]
+
+
+def _rows(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of a 0/1 matrix and each row's index among them."""
+    n, width = matrix.shape
+    if width == 0:
+        return np.zeros((1 if n else 0, 0), dtype=matrix.dtype), np.zeros(n, dtype=np.int64)
+    # sorting rows as one integer (or a few bytes) each is far faster than rows of bits
+    keys = (
+        matrix.astype(np.int64) @ (np.int64(1) << np.arange(width, dtype=np.int64))
+        if width < 63
+        else np.packbits(matrix.astype(np.uint8), axis=1)
+    )
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return matrix[first], inverse.reshape(-1)
+
+
+def _count(mgr: cudd.BDD, u: cudd.Function, nvars: int) -> float:
+    """Satisfying valuations of u over `nvars` variables (u's support among them).
+
+    A float, exact below 2**53; above that it still exceeds any count of nodes or edges,
+    so comparing it with one never hides a gap.
+    """
+    if u == mgr.false:
+        return 0.0
+    if u == mgr.true:
+        return 2.0**nvars
+    return float(mgr.count(u, nvars=nvars))
+
+
+def _bfs_path(adj: dict[int, list[int]], a: int, b: int) -> list[int]:
+    """Shortest path a → b along `adj` (b is reachable from a: same SCC)."""
+    if a == b:
+        return [a]
+    parent = {a: a}
+    todo = deque([a])
+    while todo:
+        u = todo.popleft()
+        for v in adj.get(u, ()):
+            if v not in parent:
+                parent[v] = u
+                if v == b:
+                    path = [b]
+                    while path[-1] != a:
+                        path.append(parent[path[-1]])
+                    return path[::-1]
+                todo.append(v)
+    raise AssertionError("unreachable: both ends lie in one strongly connected component")
+
+
+def _tarjan(n: int, offsets: list[int], targets: list[int], roots: Iterable[int]) -> list[int]:
+    """Component id of every node reached from `roots` (-1 elsewhere); iterative Tarjan.
+
+    A visited node is on Tarjan's stack exactly while it has no component yet, so
+    `comp[w] < 0` stands in for the usual on-stack flag.
+    """
+    index = [-1] * n
+    low = [0] * n
+    comp = [-1] * n
+    stack: list[int] = []
+    counter = 0
+    components = 0
+    for root in roots:
+        if index[root] >= 0:
+            continue
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        work_v = [root]
+        work_i = [offsets[root]]
+        while work_v:
+            v = work_v[-1]
+            i = work_i[-1]
+            end = offsets[v + 1]
+            lv = low[v]
+            while i < end:
+                w = targets[i]
+                i += 1
+                iw = index[w]
+                if iw < 0:  # descend into w; v resumes at edge i
+                    low[v] = lv
+                    work_i[-1] = i
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    work_v.append(w)
+                    work_i.append(offsets[w])
+                    break
+                if iw < lv and comp[w] < 0:
+                    lv = iw
+            else:  # v is done
+                low[v] = lv
+                work_v.pop()
+                work_i.pop()
+                if lv == index[v]:
+                    while True:
+                        w = stack.pop()
+                        comp[w] = components
+                        if w == v:
+                            break
+                    components += 1
+                if work_v:
+                    u = work_v[-1]
+                    if lv < low[u]:
+                        low[u] = lv
+    return comp
+
+
+__all__ = ["MAX_PER_PART", "Problem", "VerificationReport", "verify"]

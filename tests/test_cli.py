@@ -1,0 +1,346 @@
+"""The `teamsynth` command line: help, exit codes, one-line errors, JSON, files, colour."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from teamsynth.cli import main
+from teamsynth.slugs.automaton import automaton_from_json
+from teamsynth.slugs.slugsin import parse_slugsin
+
+ROOT = Path(__file__).parents[1]
+CORRIDOR = ROOT / "examples" / "corridor.structuredslugs"
+COMMANDS = sorted(main.commands)
+
+#: the system must keep x once it has it: realizable with a 2-node strategy
+KEEP_X = "[INPUT]\na\n\n[OUTPUT]\nx\n\n[SYS_INIT]\nx\n\n[SYS_TRANS]\nx'\n\n[SYS_LIVENESS]\nx\n"
+#: SYS_TRANS allows no move while the environment (no ENV_TRANS: TRUE) always has one
+NO_MOVE = "[INPUT]\na\n\n[OUTPUT]\nx\n\n[SYS_TRANS]\n0\n"
+#: line 9, column 4: `&` lacks its second operand
+SYNTAX_ERROR = "[INPUT]\na\n\n[OUTPUT]\nx\n\n[SYS_TRANS]\n# the next line is cut short\n& x\n"
+
+ANSI = re.compile(r"\x1b\[")
+SUMMARY_KEYS = {"verdict", "variables", "winning_bdd_nodes", "strategy_nodes", "realizability_s"}
+
+
+def run(*args: str | Path, env: dict[str, str | None] | None = None):
+    return CliRunner().invoke(main, [str(a) for a in args], env=env)
+
+
+def assert_one_error_line(result, pattern: str) -> None:
+    """Exit 2, nothing on stdout, exactly one `error: …` line on stderr, no traceback."""
+    assert result.exit_code == 2, result.output
+    assert isinstance(result.exception, SystemExit), result.exception
+    assert result.stdout == ""
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1, result.stderr
+    assert re.fullmatch(pattern, lines[0]), lines[0]
+    assert "Traceback" not in result.stderr
+
+
+@pytest.fixture
+def spec_file(tmp_path):
+    def write(text: str, name: str = "spec.slugsin") -> Path:
+        path = tmp_path / name
+        path.write_text(text)
+        return path
+
+    return write
+
+
+@pytest.fixture(scope="module")
+def corridor_strategy(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("corridor") / "corridor.json"
+    result = run("synthesize", CORRIDOR, "-o", path, "-q")
+    assert result.exit_code == 0, result.output
+    return path
+
+
+# --- help and README ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_has_help_with_an_example(command):
+    result = run(command, "--help")
+    assert result.exit_code == 0, result.output
+    examples = [line for line in result.stdout.splitlines() if "Example:" in line]
+    assert examples, f"`teamsynth {command} --help` has no 'Example:' line"
+    assert any(f"teamsynth {command}" in line for line in examples), examples
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_appears_in_the_readme(command):
+    readme = (ROOT / "README.md").read_text()
+    assert f"teamsynth {command}" in readme, f"README.md never shows `teamsynth {command}`"
+
+
+def test_the_group_help_lists_every_command_and_version_is_printed():
+    result = run("--help")
+    assert result.exit_code == 0
+    for command in COMMANDS:
+        assert command in result.stdout
+    version = run("--version")
+    assert version.exit_code == 0
+    assert version.stdout.startswith("teamsynth, version ")
+
+
+# --- synthesize: verdicts and exit codes ----------------------------------------------------
+
+
+def test_synthesize_exits_0_for_a_realizable_spec():
+    result = run("synthesize", CORRIDOR)
+    assert result.exit_code == 0, result.output
+    assert re.search(r"verdict\s+realizable", result.stdout)
+
+
+def test_synthesize_exits_1_for_an_unrealizable_spec(spec_file):
+    result = run("synthesize", spec_file(NO_MOVE))
+    assert result.exit_code == 1, result.output
+    assert re.search(r"verdict\s+unrealizable", result.stdout)
+    assert "Traceback" not in result.output
+
+
+def test_synthesize_of_a_missing_file_is_one_error_line_and_exit_2(tmp_path):
+    missing = tmp_path / "absent.slugsin"
+    result = run("synthesize", missing)
+    assert_one_error_line(result, re.escape(f"error: {missing}: cannot read file: ") + ".+")
+
+
+def test_synthesize_of_a_slugsin_syntax_error_reports_file_line_col(spec_file):
+    path = spec_file(SYNTAX_ERROR)
+    result = run("synthesize", path)
+    assert_one_error_line(
+        result, re.escape(f"error: {path}:9:4: premature end of formula: expected a formula")
+    )
+
+
+def test_synthesize_of_a_structured_slugs_syntax_error_reports_file_line_col(spec_file):
+    path = spec_file("[INPUT]\nd\n\n[OUTPUT]\ny\n\n[SYS_TRANS]\ny = = d\n", "bad.structuredslugs")
+    result = run("synthesize", path)
+    assert_one_error_line(result, re.escape(f"error: {path}:8:5: ") + ".+")
+
+
+def test_synthesize_json_prints_exactly_one_object_with_the_summary_keys(spec_file):
+    for text, verdict, code in ((KEEP_X, "realizable", 0), (NO_MOVE, "unrealizable", 1)):
+        result = run("synthesize", spec_file(text), "--json")
+        assert result.exit_code == code, result.output
+        lines = result.stdout.splitlines()
+        assert len(lines) == 1, result.stdout
+        doc = json.loads(lines[0])
+        assert isinstance(doc, dict)
+        assert SUMMARY_KEYS <= doc.keys()
+        assert doc["verdict"] == verdict
+        assert doc["variables"] == 2
+        assert isinstance(doc["realizability_s"], float)
+        assert (doc["strategy_nodes"] is None) is (verdict == "unrealizable")
+
+
+def test_synthesize_json_on_bad_input_prints_no_json(spec_file):
+    result = run("synthesize", spec_file(SYNTAX_ERROR), "--json")
+    assert_one_error_line(result, r"error: .+:9:4: .+")
+
+
+def test_check_only_decides_without_building_a_strategy(spec_file):
+    result = run("synthesize", spec_file(KEEP_X), "--check-only", "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["verdict"] == "realizable"
+    assert doc["strategy_nodes"] is None
+
+
+def test_check_only_with_output_is_a_usage_error(spec_file, tmp_path):
+    out = tmp_path / "x.json"
+    result = run("synthesize", spec_file(KEEP_X), "--check-only", "-o", out)
+    assert result.exit_code == 2
+    assert "--check-only" in result.stderr
+    assert "Usage:" in result.stderr
+    assert not out.exists()
+
+
+# --- synthesize -o, verify ------------------------------------------------------------------
+
+
+def test_synthesize_writes_a_strategy_that_verify_accepts(corridor_strategy):
+    a = automaton_from_json(corridor_strategy.read_text(), str(corridor_strategy))
+    assert a.variables[0] == "door_open"
+    assert a.initial is not None and a.initial >= 1
+    result = run("verify", CORRIDOR, corridor_strategy)
+    assert result.exit_code == 0, result.output
+    assert "accepted" in result.stdout
+    as_json = run("verify", CORRIDOR, corridor_strategy, "--json")
+    assert as_json.exit_code == 0
+    assert json.loads(as_json.stdout) == {"ok": True, "semantics": "standard", "problems": []}
+
+
+def test_synthesize_reports_where_it_wrote_the_strategy(spec_file, tmp_path):
+    out = tmp_path / "sub" / "keep.json"
+    result = run("synthesize", spec_file(KEEP_X), "-o", out, "--json")
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["strategy"] == str(out)
+    assert len(automaton_from_json(out.read_text()).nodes) == 2
+
+
+def _pos(a_doc: dict, state: list[int]) -> int:
+    bits = [i for i, v in enumerate(a_doc["variables"]) if v.startswith("pos@")]
+    return sum(state[i] << k for k, i in enumerate(bits))
+
+
+def _set_pos(a_doc: dict, state: list[int], value: int) -> None:
+    bits = [i for i, v in enumerate(a_doc["variables"]) if v.startswith("pos@")]
+    for k, i in enumerate(bits):
+        state[i] = (value >> k) & 1
+
+
+def test_verify_rejects_a_hand_broken_automaton_and_names_the_node(corridor_strategy, tmp_path):
+    doc = json.loads(corridor_strategy.read_text())
+    nodes = doc["nodes"]
+    initial = doc["teamsynth"]["initial_nodes"]
+    # a non-initial node j and a predecessor u: make the robot jump 5 cells on u -> j
+    u, j = next((int(u), t) for u, n in nodes.items() for t in n["trans"] if t >= initial)
+    target = nodes[str(j)]["state"]
+    _set_pos(doc, target, (_pos(doc, nodes[str(u)]["state"]) + 5) % 10)
+    broken = tmp_path / "broken.json"
+    broken.write_text(json.dumps(doc))
+
+    result = run("verify", CORRIDOR, broken)
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    lines = [line for line in result.stderr.splitlines() if "SYS_TRANS" in line]
+    assert any(f"node {u}:" in line and f"node {j}" in line for line in lines), result.stderr
+    assert all(line.startswith(f"{broken}: ") for line in result.stderr.splitlines())
+    assert "rejected" in result.stderr.splitlines()[-1]
+
+
+def test_verify_of_a_file_that_is_not_json_is_one_error_line(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"variables": [],\n "nodes": {,}}')
+    result = run("verify", CORRIDOR, bad)
+    assert_one_error_line(result, re.escape(f"error: {bad}:2:") + r"\d+: not JSON: .+")
+
+
+# --- compile --------------------------------------------------------------------------------
+
+
+def test_compile_prints_slugsin_and_writes_the_same_text_with_o(tmp_path):
+    printed = run("compile", CORRIDOR)
+    assert printed.exit_code == 0, printed.output
+    spec = parse_slugsin(printed.stdout, "<compiled>")
+    assert spec.inputs == ("door_open",)
+    assert spec.outputs[0].startswith("pos@")
+    assert len(spec.sys_liveness) == 2
+
+    out = tmp_path / "corridor.slugsin"
+    written = run("compile", CORRIDOR, "-o", out)
+    assert written.exit_code == 0, written.output
+    assert written.stdout == ""
+    assert out.read_text() == printed.stdout
+
+
+def test_compile_of_a_missing_file_is_one_error_line(tmp_path):
+    result = run("compile", tmp_path / "absent.structuredslugs")
+    assert_one_error_line(result, r"error: .*absent\.structuredslugs: cannot read file: .+")
+
+
+# --- output files that cannot be written ----------------------------------------------------
+
+
+def test_output_into_a_directory_that_cannot_exist_is_exit_2(spec_file, tmp_path):
+    blocker = tmp_path / "not-a-directory"
+    blocker.write_text("a file\n")
+    out = blocker / "strategy.json"
+    result = run("synthesize", spec_file(KEEP_X), "-o", out)
+    assert_one_error_line(result, re.escape(f"error: {out}: cannot write file: ") + ".+")
+    assert blocker.read_text() == "a file\n"
+
+
+def test_a_failed_write_leaves_no_partial_file(spec_file, tmp_path, monkeypatch):
+    outdir = tmp_path / "out"
+    outdir.mkdir()
+
+    def refuse(src, dst):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(os, "replace", refuse)
+    result = run("synthesize", spec_file(KEEP_X), "-o", outdir / "keep.json")
+    assert_one_error_line(result, r"error: .*keep\.json: cannot write file: Permission denied")
+    assert list(outdir.iterdir()) == []
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
+def test_output_into_a_read_only_directory_is_exit_2(spec_file, tmp_path):
+    outdir = tmp_path / "ro"
+    outdir.mkdir()
+    outdir.chmod(0o500)
+    try:
+        result = run("compile", CORRIDOR, "-o", outdir / "c.slugsin")
+        assert_one_error_line(result, r"error: .*c\.slugsin: cannot write file: .+")
+        assert list(outdir.iterdir()) == []
+    finally:
+        outdir.chmod(0o700)
+
+
+# --- the slugs backend without a binary -----------------------------------------------------
+
+
+def test_slugs_backend_without_a_binary_says_how_to_provide_one(spec_file, monkeypatch):
+    monkeypatch.setenv("PATH", "")
+    monkeypatch.delenv("TEAMSYNTH_SLUGS", raising=False)
+    result = run("synthesize", spec_file(KEEP_X), "--backend", "slugs")
+    assert_one_error_line(result, r"error: .+")
+    for hint in ("--slugs", "TEAMSYNTH_SLUGS", "PATH"):
+        assert hint in result.stderr
+
+
+# --- colour ---------------------------------------------------------------------------------
+
+FORCED = {"FORCE_COLOR": "1", "TERM": "xterm-256color", "NO_COLOR": None}
+
+
+@pytest.mark.parametrize("no_color", [None, ""], ids=["unset", "empty"])
+def test_forced_colour_does_colour_the_verdict(spec_file, no_color):
+    # the control for the two tests below: without NO_COLOR (or with it empty, which
+    # no-color.org says to ignore) there are escapes to remove
+    result = run("synthesize", spec_file(NO_MOVE), env={**FORCED, "NO_COLOR": no_color})
+    assert result.exit_code == 1
+    assert ANSI.search(result.stdout)
+
+
+def test_no_color_environment_variable_removes_every_escape(spec_file):
+    result = run("synthesize", spec_file(NO_MOVE), env={**FORCED, "NO_COLOR": "1"})
+    assert result.exit_code == 1
+    assert "unrealizable" in result.stdout
+    assert not ANSI.search(result.stdout + result.stderr)
+
+
+def test_no_color_flag_removes_every_escape(spec_file):
+    result = run("synthesize", spec_file(NO_MOVE), "--no-color", env=FORCED)
+    assert result.exit_code == 1
+    assert "unrealizable" in result.stdout
+    assert not ANSI.search(result.stdout + result.stderr)
+
+
+# --- the installed console script -----------------------------------------------------------
+
+
+def test_the_installed_script_reports_a_syntax_error_in_one_line_without_traceback(spec_file):
+    script = Path(sys.executable).parent / ("teamsynth.exe" if os.name == "nt" else "teamsynth")
+    assert script.exists(), f"no console script beside {sys.executable}"
+    path = spec_file(SYNTAX_ERROR)
+    proc = subprocess.run(
+        [str(script), "synthesize", str(path), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env={**os.environ, "NO_COLOR": "1"},
+    )
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stdout == ""
+    assert proc.stderr == f"error: {path}:9:4: premature end of formula: expected a formula\n"

@@ -1,0 +1,44 @@
+"""The built-in engine against SLUGS's own verdicts on its example corpus (../shared/corpus)."""
+
+from __future__ import annotations
+
+import pytest
+from corpus import CORPUS, corpus_rows
+
+from teamsynth.slugs.load import load_spec
+from teamsynth.synth.builtin import BuiltinBackend
+from teamsynth.synth.result import Semantics, SynthOptions, Verdict
+from teamsynth.synth.verify import verify
+
+ROWS = [r for r in corpus_rows() if r.verdict != "unknown"]
+#: strategies small enough to extract and verify in a unit test (SLUGS's explicit time)
+EXTRACTABLE = [r for r in ROWS if r.slugs_explicit_s is not None and r.slugs_explicit_s < 2]
+
+pytestmark = pytest.mark.skipif(not CORPUS.exists(), reason=f"no corpus at {CORPUS}")
+
+
+def _id(row) -> str:
+    return f"{row.file}-{row.semantics}"
+
+
+def test_corpus_has_rows_for_both_semantics() -> None:
+    assert {r.semantics for r in ROWS} == {"standard", "robotics"}
+    assert len(ROWS) >= 50
+
+
+@pytest.mark.parametrize("row", ROWS, ids=_id)
+def test_verdict_equals_slugs(row) -> None:
+    spec = load_spec(row.path)
+    options = SynthOptions(semantics=Semantics(row.semantics), explicit=False)
+    result = BuiltinBackend().solve(spec, options)
+    assert result.verdict is Verdict(row.verdict), f"{row.path} under {row.semantics} semantics"
+
+
+@pytest.mark.parametrize("row", EXTRACTABLE, ids=_id)
+def test_strategy_passes_the_verifier(row) -> None:
+    spec = load_spec(row.path)
+    semantics = Semantics(row.semantics)
+    result = BuiltinBackend().solve(spec, SynthOptions(semantics=semantics))
+    assert result.strategy is not None
+    report = verify(spec, result.strategy, semantics)
+    assert report.ok, "\n".join(map(str, report.problems[:5]))

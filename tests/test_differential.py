@@ -1,0 +1,133 @@
+"""The built-in BDD engine against the explicit-state oracle on random small specs.
+
+For every seed and both semantics: the same verdict; for realizable specs, the engine's
+winning set equals the oracle's, its explicit strategy passes the oracle's own strategy check
+(every node in the oracle's winning set, legal edges, inputs answered, no losing cycle) and
+the project's verifier; and warm-starting the fixpoints (recycle) never changes a verdict.
+A failure prints the seed, the semantics and the spec text: reproduce with
+`random_spec(random.Random(seed))` from tests/randspec.py.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from functools import cache
+
+import pytest
+
+from explicit_gr1 import Solution, check_strategy, members, solve
+from randspec import random_spec
+from teamsynth.slugs.automaton import Automaton
+from teamsynth.slugs.slugsin import Spec, parse_slugsin
+from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
+
+SEEDS = range(300)
+#: the recycle comparison runs on every RECYCLE_STRIDE-th seed
+RECYCLE_STRIDE = 5
+SEMANTICS = tuple(Semantics)
+
+
+@cache
+def case(seed: int) -> tuple[str, Spec, Solution]:
+    text = random_spec(random.Random(seed))
+    spec = parse_slugsin(text, f"<random spec {seed}>")
+    return text, spec, solve(spec)
+
+
+@dataclass(frozen=True)
+class EngineRun:
+    """What the tests need from a SynthResult, without its BDD manager: caching results
+    themselves would keep hundreds of CUDD managers (and their tables) alive."""
+
+    verdict: Verdict
+    strategy: Automaton | None
+    #: the engine's winning set as a bitset of oracle states, when the result keeps it
+    win: int | None
+
+
+@cache
+def engine(seed: int, semantics: Semantics, recycle: bool = True) -> EngineRun:
+    from teamsynth.synth.builtin import BuiltinBackend
+
+    _, spec, sol = case(seed)
+    options = SynthOptions(semantics=semantics, explicit=recycle, recycle=recycle)
+    result = BuiltinBackend().solve(spec, options)
+    return EngineRun(result.verdict, result.strategy, engine_winning_set(result, sol))
+
+
+def describe(seed: int, semantics: Semantics, why: str) -> str:
+    text, _, sol = case(seed)
+    game = sol.game
+    win = [
+        "".join("1" if game.valuation(s)[v] else "0" for v in game.variables)
+        for s in members(sol.win)
+    ]
+    return (
+        f"{why}\nseed {seed}, {semantics.value} semantics\n"
+        f"oracle winning states over {' '.join(game.variables)}: {win}\n"
+        f"--- spec ---\n{text}"
+    )
+
+
+def expected_verdict(seed: int, semantics: Semantics) -> Verdict:
+    _, _, sol = case(seed)
+    return Verdict.REALIZABLE if sol.realizable(semantics) else Verdict.UNREALIZABLE
+
+
+def engine_winning_set(result: SynthResult, sol: Solution) -> int | None:
+    """The engine's winning BDD as a bitset of states, when the result keeps it."""
+    iterates = getattr(result.symbolic, "iterates", None)
+    sym = getattr(result.symbolic, "spec", None)
+    if iterates is None or sym is None:
+        return None
+    mgr, game = sym.mgr, sol.game
+    win = 0
+    for s in range(game.n_states):
+        if mgr.let(game.valuation(s), iterates.winning) == mgr.true:
+            win |= 1 << s
+    return win
+
+
+@pytest.mark.parametrize("semantics", SEMANTICS, ids=lambda s: s.value)
+@pytest.mark.parametrize("seed", SEEDS)
+def test_builtin_engine_agrees_with_explicit_oracle(seed, semantics):
+    _, spec, sol = case(seed)
+    result = engine(seed, semantics)
+    want = expected_verdict(seed, semantics)
+    assert result.verdict is want, describe(
+        seed, semantics, f"engine says {result.verdict.value}, oracle {want.value}"
+    )
+    if want is not Verdict.REALIZABLE:
+        return
+    if result.win is not None:
+        assert result.win == sol.win, describe(
+            seed, semantics, f"engine's winning states {members(result.win)} != oracle's"
+        )
+    assert result.strategy is not None, describe(seed, semantics, "no explicit strategy")
+    problems = check_strategy(sol.game, sol.win, result.strategy, semantics)
+    assert not problems, describe(seed, semantics, "strategy rejected:\n" + "\n".join(problems))
+
+
+@pytest.mark.parametrize("semantics", SEMANTICS, ids=lambda s: s.value)
+@pytest.mark.parametrize("seed", SEEDS)
+def test_verifier_accepts_builtin_strategies(seed, semantics):
+    verify = pytest.importorskip("teamsynth.synth.verify").verify
+    result = engine(seed, semantics)
+    if result.verdict is not Verdict.REALIZABLE:
+        return
+    _, spec, _ = case(seed)
+    report = verify(spec, result.strategy, semantics)
+    assert report.ok, describe(
+        seed, semantics, "verifier rejects:\n" + "\n".join(map(str, report.problems))
+    )
+
+
+@pytest.mark.parametrize("semantics", SEMANTICS, ids=lambda s: s.value)
+@pytest.mark.parametrize("seed", SEEDS[::RECYCLE_STRIDE])
+def test_recycling_fixpoints_keeps_the_verdict(seed, semantics):
+    warm = engine(seed, semantics).verdict
+    cold = engine(seed, semantics, False).verdict
+    assert warm is cold is expected_verdict(seed, semantics), describe(
+        seed, semantics, f"recycle=True: {warm.value}, recycle=False: {cold.value}"
+    )
