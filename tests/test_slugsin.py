@@ -126,6 +126,19 @@ def test_read_slugsin_of_a_missing_file_is_a_spec_error_naming_it(tmp_path):
     assert str(e.value).startswith(f"{path}: cannot read file")
 
 
+def test_read_slugsin_of_a_binary_file_is_a_spec_error_not_a_decode_crash(tmp_path):
+    path = tmp_path / "spec.slugsin"
+    path.write_bytes(b"[INPUT]\n\xff\xfe\n")
+    with pytest.raises(SpecSyntaxError) as e:
+        read_slugsin(path)
+    assert str(e.value) == f"{path}: not a text file (byte 8 is not UTF-8)"
+
+
+def test_variables_of_imperfect_information_sections_may_be_used_like_inputs():
+    spec = parse_slugsin("[INPUT]\na\n[OUTPUT]\nx\n[OBSERVABLE_INPUT]\nb\n[ENV_INIT]\nb\n")
+    assert [c.text for c in spec.env_init] == ["b"]
+
+
 # --- formulas, memory buffers ---------------------------------------------------------------
 
 

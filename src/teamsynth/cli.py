@@ -159,7 +159,7 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         timeout=timeout,
         slugs_path=slugs_path,
     )
-    with progress(err, f"synthesizing {spec}") as bar:
+    with progress(err, f"synthesizing {Path(spec).name}") as bar:
         result, summary = synthesize_file(
             spec, options, backend, output, counterstrategy, bar.update
         )

@@ -23,3 +23,13 @@ def write_atomically(path: Path, text: str) -> None:
             raise
     except OSError as e:
         raise TeamsynthError(f"cannot write file: {e.strerror}", Location(str(path))) from e
+
+
+def read_text(path: str | Path, error: type[TeamsynthError] = TeamsynthError) -> str:
+    """A user's file as text; unreadable or not UTF-8 becomes `error` located at the file."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except OSError as e:
+        raise error(f"cannot read file: {e.strerror}", Location(str(path))) from e
+    except UnicodeDecodeError as e:
+        raise error(f"not a text file (byte {e.start} is not UTF-8)", Location(str(path))) from e

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from teamsynth.errors import AutomatonFormatError, Location
+from teamsynth.io import read_text
 
 
 @dataclass(frozen=True)
@@ -116,8 +117,4 @@ def automaton_from_json(text: str, source: str = "<automaton>") -> Automaton:
 
 
 def read_automaton(path: str | Path) -> Automaton:
-    try:
-        text = Path(path).read_text()
-    except OSError as e:
-        raise AutomatonFormatError(f"cannot read file: {e.strerror}", Location(str(path))) from e
-    return automaton_from_json(text, str(path))
+    return automaton_from_json(read_text(path, AutomatonFormatError), str(path))

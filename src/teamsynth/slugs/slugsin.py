@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from teamsynth.errors import Location, SpecSyntaxError
+from teamsynth.io import read_text
 from teamsynth.slugs.formula import FALSE, TRUE, Formula
 
 #: the eight GR(1) sections, in the order SLUGS writes them
@@ -233,12 +234,7 @@ def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
 
 
 def read_slugsin(path: str | Path) -> Spec:
-    p = Path(path)
-    try:
-        text = p.read_text()
-    except OSError as e:
-        raise SpecSyntaxError(f"cannot read file: {e.strerror}", Location(str(path))) from e
-    return parse_slugsin(text, str(path))
+    return parse_slugsin(read_text(path, SpecSyntaxError), str(path))
 
 
 def write_slugsin(spec: Spec) -> str:

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from teamsynth.errors import Location, SpecSyntaxError
+from teamsynth.io import read_text
 from teamsynth.slugs import infix, integers
 from teamsynth.slugs.integers import Variable
 from teamsynth.slugs.slugsin import EXTRA_SECTIONS, parse_slugsin
@@ -263,11 +264,7 @@ def compile_structured(text: str, source: str = "<spec>") -> str:
 
 def read_structured(path: str | Path) -> str:
     """Compile a structured-slugs file; errors name the file."""
-    try:
-        text = Path(path).read_text()
-    except OSError as e:
-        raise SpecSyntaxError(f"cannot read file: {e.strerror}", Location(str(path))) from e
-    return compile_structured(text, str(path))
+    return compile_structured(read_text(path, SpecSyntaxError), str(path))
 
 
 def is_structured(text: str) -> bool:

@@ -84,7 +84,9 @@ def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
 
 
 def build(spec: Spec, reorder: bool = True) -> SymbolicSpec:
-    mgr = cudd.new_manager(reorder=False)
+    # Reordering from the first BDD on: building the transition relations in declaration
+    # order alone can be 50x slower than the whole solve (cinderella_stepmother: 3.5 s vs 0.1 s)
+    mgr = cudd.new_manager(reorder=reorder)
     for v in spec.inputs + spec.outputs:
         mgr.declare(v, v + "'")
     sym = SymbolicSpec(
@@ -99,5 +101,4 @@ def build(spec: Spec, reorder: bool = True) -> SymbolicSpec:
         sys_liveness=tuple(formula_to_bdd(mgr, c.formula) for c in spec.sys_liveness)
         or (mgr.true,),
     )
-    cudd.set_reordering(mgr, reorder)
     return sym
