@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
-from corpus import CORPUS, corpus_rows
 
+from corpus import CORPUS, corpus_rows
 from teamsynth.slugs.load import load_spec
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict

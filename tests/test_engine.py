@@ -6,9 +6,9 @@ import subprocess
 import sys
 
 import pytest
+
 from backend_contract import BackendContract
 from corpus import CORPUS
-
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.synth.builtin import BuiltinBackend

@@ -73,7 +73,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
             ),
             click.option(
                 "--recycle/--no-recycle",
-                default=False,
+                default=True,
                 show_default=True,
                 help="Warm-start inner fixpoints from the previous outer iteration (builtin).",
             ),

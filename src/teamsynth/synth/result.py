@@ -38,7 +38,7 @@ class SynthOptions:
     explicit: bool = True
     counterstrategy: bool = False
     #: warm-start the inner fixpoints from the previous outer iteration (same verdict, fewer steps)
-    recycle: bool = False
+    recycle: bool = True
     reorder: bool = True
     timeout: float | None = None
     slugs_path: str | None = None
