@@ -19,7 +19,7 @@ from collections.abc import Callable
 from teamsynth.errors import check
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.synth import cudd
-from teamsynth.synth.choice import State, sorted_valuations
+from teamsynth.synth.choice import decode, sorted_codes
 from teamsynth.synth.fixpoint import WinningIterates
 from teamsynth.synth.symbolic import SymbolicSpec
 
@@ -69,12 +69,14 @@ def extract(
         least_outputs(sym, strategy & sym.env_trans) for strategy in positional_strategies(sym, it)
     ]
     goals = sym.sys_liveness
-    index: dict[tuple[State, int], int] = {}
-    nodes: list[tuple[State, int]] = []
+    # states are codes (see choice.sorted_codes) until the automaton is written
+    width = len(pre)
+    index: dict[tuple[int, int], int] = {}
+    nodes: list[tuple[int, int]] = []
     trans: list[tuple[int, ...]] = []
     todo: deque[int] = deque()
 
-    def node_for(state: State, rank: int) -> int:
+    def node_for(state: int, rank: int) -> int:
         key = (state, rank)
         if key not in index:
             index[key] = len(nodes)
@@ -82,7 +84,7 @@ def extract(
             todo.append(index[key])
         return index[key]
 
-    for state in sorted_valuations(mgr, it.winning & sym.sys_init & sym.env_init, pre):
+    for state in sorted_codes(mgr, it.winning & sym.sys_init & sym.env_init, pre):
         node_for(state, 0)
     initial = len(nodes)
     while todo:
@@ -90,17 +92,17 @@ def extract(
         if timeout_check is not None and n % 256 == 0:
             timeout_check()
         state, rank = nodes[n]
-        here = dict(zip(pre, map(bool, state), strict=True))
+        here = dict(zip(pre, map(bool, decode(state, width)), strict=True))
         moves = mgr.let(here, strategies[rank])
-        meets: dict[int, set[State]] = {}  # goal -> the moves from here that satisfy it
+        meets: dict[int, set[int]] = {}  # goal -> the moves from here that satisfy it
         successors = []
-        for target in sorted_valuations(mgr, moves, post):
+        for target in sorted_codes(mgr, moves, post):
             next_rank = rank
             first = True
             while next_rank != rank or first:
                 if next_rank not in meets:
                     hits = moves & mgr.let(here, goals[next_rank])
-                    meets[next_rank] = set(sorted_valuations(mgr, hits, post))
+                    meets[next_rank] = set(sorted_codes(mgr, hits, post))
                 if target not in meets[next_rank]:
                     break
                 next_rank = (next_rank + 1) % len(goals)
@@ -111,7 +113,8 @@ def extract(
     return Automaton(
         variables=pre,
         nodes=tuple(
-            AutomatonNode(rank, state, t) for (state, rank), t in zip(nodes, trans, strict=True)
+            AutomatonNode(rank, decode(state, width), t)
+            for (state, rank), t in zip(nodes, trans, strict=True)
         ),
         initial=initial,
     )
