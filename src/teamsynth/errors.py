@@ -42,6 +42,10 @@ class TeamsynthError(Exception):
         return f"{self.location}: {self.message}" if self.location else self.message
 
 
+class ScenarioError(TeamsynthError):
+    """A scenario file that is not valid (located at the user's line and column)."""
+
+
 class SpecSyntaxError(TeamsynthError):
     """A structured-slugs or slugsin file that cannot be read."""
 

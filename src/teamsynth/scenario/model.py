@@ -1,0 +1,147 @@
+"""The validated scenario, as immutable data. Loading and validation live in `load`.
+
+Cells are indices, row-major: cell = row * cols + col, row 0 is north (as in the paper).
+Every field keeps the user's source location so later stages can report errors there.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+from teamsynth.errors import Location
+
+
+class Heading(enum.Enum):
+    N = "N"
+    E = "E"
+    S = "S"
+    W = "W"
+
+
+@dataclass(frozen=True)
+class Grid:
+    rows: int
+    cols: int
+    #: walls as a frozenset of cell indices
+    walls: frozenset[int]
+    cell_size: float = 1.0
+
+    def cell(self, row: int, col: int) -> int:
+        return row * self.cols + col
+
+    def row_col(self, cell: int) -> tuple[int, int]:
+        return divmod(cell, self.cols)
+
+    def inside(self, row: int, col: int) -> bool:
+        return 0 <= row < self.rows and 0 <= col < self.cols
+
+    def free(self, cell: int) -> bool:
+        return 0 <= cell < self.rows * self.cols and cell not in self.walls
+
+    @property
+    def free_cells(self) -> tuple[int, ...]:
+        return tuple(c for c in range(self.rows * self.cols) if c not in self.walls)
+
+    def neighbour(self, cell: int, heading: Heading) -> int | None:
+        """The free cell one step from `cell` towards `heading`, or None (edge or wall)."""
+        row, col = self.row_col(cell)
+        dr, dc = {Heading.N: (-1, 0), Heading.E: (0, 1), Heading.S: (1, 0), Heading.W: (0, -1)}[
+            heading
+        ]
+        if not self.inside(row + dr, col + dc):
+            return None
+        n = self.cell(row + dr, col + dc)
+        return n if self.free(n) else None
+
+    def neighbours(self, cell: int) -> tuple[int, ...]:
+        """Free N/E/S/W neighbours, in that order."""
+        return tuple(n for h in Heading if (n := self.neighbour(cell, h)) is not None)
+
+
+class ResolveAt(enum.Enum):
+    SELF = "self"  # S_r = {r}
+    NEIGHBOURS = "neighbours"  # S_r = free N/E/S/W neighbours of r
+    CELLS = "cells"  # an explicit list
+
+
+@dataclass(frozen=True)
+class ObstacleType:
+    name: str
+    #: the capability that resolves it (push opens a door, sense scouts an uncertain region)
+    action: str
+    resolve_at: ResolveAt
+    #: only for ResolveAt.CELLS
+    cells: tuple[int, ...] = ()
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class HiddenObstacle:
+    """Present at run time, unknown at synthesis time."""
+
+    cell: int
+    type: str
+    #: for uncertain regions: whether the region turns out traversable once sensed
+    #: (None where the type has no such truth; `random` in YAML is drawn at load time)
+    traversable: bool | None = None
+    location: Location | None = field(default=None, compare=False)
+
+
+class Motion(enum.Enum):
+    OMNI = "omni"  # stay or move N/E/S/W (the quadcopter)
+    HEADING = "heading"  # forward, turn left/right into the side cell, stop; never reverse
+
+
+@dataclass(frozen=True)
+class Objective:
+    """`patrol` (two cells, forever alternately), `visit` (cells in order), or `stay`."""
+
+    kind: str
+    cells: tuple[int, ...] = ()
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Agent:
+    name: str
+    capabilities: frozenset[str]
+    motion: Motion
+    start: int
+    heading: Heading | None
+    objective: Objective
+    #: "ignore" (default; the paper's quadcopter flies above Digit) or "avoid"
+    others: str = "ignore"
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    grid: Grid
+    obstacle_types: tuple[ObstacleType, ...]
+    hidden: tuple[HiddenObstacle, ...]
+    #: in the scenario's order (the order agents move in a tick)
+    agents: tuple[Agent, ...]
+    source: str = "<scenario>"
+
+    def agent(self, name: str) -> Agent:
+        for a in self.agents:
+            if a.name == name:
+                return a
+        raise KeyError(name)
+
+    def obstacle_type(self, name: str) -> ObstacleType:
+        for t in self.obstacle_types:
+            if t.name == name:
+                return t
+        raise KeyError(name)
+
+    def resolution_states(self, obstacle: HiddenObstacle) -> tuple[int, ...]:
+        """S_r: the cells from which an agent with the action can resolve `obstacle`."""
+        kind = self.obstacle_type(obstacle.type)
+        if kind.resolve_at is ResolveAt.SELF:
+            return (obstacle.cell,)
+        if kind.resolve_at is ResolveAt.NEIGHBOURS:
+            return self.grid.neighbours(obstacle.cell)
+        return kind.cells
