@@ -1,0 +1,76 @@
+"""A GR(1) specification as data, and its structured-slugs text.
+
+Formulas are structured-slugs infix lines (`cell_quad = 14`, `next(...)` written as primes);
+the structured-slugs compiler turns integers into bits. Each section is a tuple of `Line`s so
+that a comment can sit above the formulas it explains, which keeps generated specs reviewable.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+SECTIONS = ("ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS", "SYS_LIVENESS")
+
+
+@dataclass(frozen=True)
+class Var:
+    """A declared variable: boolean when `low` is None, else the integer `low...high`."""
+
+    name: str
+    low: int | None = None
+    high: int | None = None
+
+    def declaration(self) -> str:
+        return self.name if self.low is None else f"{self.name}:{self.low}...{self.high}"
+
+
+@dataclass(frozen=True)
+class Line:
+    """One formula, or a whole-line comment when `comment` is set (then `formula` is empty)."""
+
+    formula: str = ""
+    comment: str = ""
+
+    def render(self) -> str:
+        return f"# {self.comment}" if self.comment else self.formula
+
+
+def comment(text: str) -> Line:
+    return Line(comment=text)
+
+
+def formulas(texts: Iterable[str]) -> tuple[Line, ...]:
+    return tuple(Line(t) for t in texts)
+
+
+@dataclass(frozen=True)
+class GR1Spec:
+    """inputs/outputs in declaration order; one tuple of lines per formula section."""
+
+    inputs: tuple[Var, ...] = ()
+    outputs: tuple[Var, ...] = ()
+    env_init: tuple[Line, ...] = ()
+    sys_init: tuple[Line, ...] = ()
+    env_trans: tuple[Line, ...] = ()
+    sys_trans: tuple[Line, ...] = ()
+    env_liveness: tuple[Line, ...] = ()
+    sys_liveness: tuple[Line, ...] = ()
+    #: comment lines at the top of the file
+    header: tuple[str, ...] = ()
+
+    def section(self, name: str) -> tuple[Line, ...]:
+        return getattr(self, name.lower())
+
+    def to_structured(self) -> str:
+        """Structured-slugs text; empty formula sections are left out, [INPUT] never is."""
+        out = [f"# {h}" if h else "#" for h in self.header]
+        if out:
+            out.append("")
+        out += ["[INPUT]", *(v.declaration() for v in self.inputs), ""]
+        out += ["[OUTPUT]", *(v.declaration() for v in self.outputs), ""]
+        for name in SECTIONS:
+            lines = self.section(name)
+            if any(not line.comment for line in lines):
+                out += [f"[{name}]", *(line.render() for line in lines), ""]
+        return "\n".join(out)
