@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo install test bench lint clean
+.PHONY: demo install test bench lint specs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -24,6 +24,13 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
+
+## Regenerate specs/ (checked in) from scenarios/; a test fails while they are stale.
+specs: $(STAMP)
+	rm -rf specs
+	for f in scenarios/*.yaml; do \
+		$(BIN)/teamsynth compile $$f -o specs/$$(basename $$f .yaml) || exit 2; \
+	done
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench

@@ -14,8 +14,15 @@ import click
 from teamsynth import __version__
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import write_atomically
+from teamsynth.scenario.paths import is_scenario_path
 from teamsynth.synth.result import Semantics, SynthOptions
-from teamsynth.view.terminal import consoles, progress, render_result
+from teamsynth.view.terminal import (
+    consoles,
+    progress,
+    render_result,
+    render_team,
+    result_summary,
+)
 
 
 def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
@@ -94,19 +101,36 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
 def main() -> None:
     """Correct-by-construction task planning for heterogeneous robot teams.
 
-    Specifications are SLUGS's formats: structured slugs (.structuredslugs) or slugsin.
+    Specifications are SLUGS's formats: structured slugs (.structuredslugs) or slugsin;
+    scenarios (.yaml) describe a grid world and a team, compiled to one spec per agent.
     """
 
 
 @main.command()
 @click.argument("spec", type=click.Path(dir_okay=False))
-@click.option("-o", "--output", type=click.Path(dir_okay=False), help="Write slugsin here.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(),
+    help="Write slugsin here (for a scenario: a folder, one structured-slugs file per agent).",
+)
 @reports_errors
 def compile(spec: str, output: str | None) -> None:
-    """Translate structured slugs into slugsin (integers to bits, infix to prefix).
+    """Translate structured slugs into slugsin (integers to bits, infix to prefix), or a
+    scenario into one structured-slugs spec per agent.
 
     Example: teamsynth compile examples/corridor.structuredslugs -o corridor.slugsin
     """
+    if is_scenario_path(spec):
+        from teamsynth.scenario.load import load_scenario
+        from teamsynth.spec.team import compile_team
+
+        specs = compile_team(load_scenario(spec))
+        if output is None:
+            raise click.UsageError("a scenario compiles to one file per agent: give -o FOLDER")
+        for agent, text in specs.items():
+            write_atomically(Path(output) / f"{agent}.structuredslugs", text)
+        return
     from teamsynth.slugs.structured import read_structured
 
     text = read_structured(spec)
@@ -114,6 +138,25 @@ def compile(spec: str, output: str | None) -> None:
         write_atomically(Path(output), text)
     else:
         click.echo(text, nl=False)
+
+
+@main.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@reports_errors
+def check(scenario: str) -> None:
+    """Validate SCENARIO and print its warnings (e.g. an obstacle no agent can resolve).
+
+    Exit status: 0 valid (warnings or not), 2 invalid.
+
+    Example: teamsynth check scenarios/door.yaml
+    """
+    from teamsynth.scenario.load import load_scenario
+    from teamsynth.scenario.validate import check_scenario
+
+    warnings = check_scenario(load_scenario(scenario))
+    for w in warnings:
+        click.echo(f"warning: {w}", err=True)
+    click.echo(f"{scenario}: valid ({len(warnings)} warnings)")
 
 
 @main.command()
@@ -139,15 +182,17 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
                as_json: bool,
                backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
                reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
-    """Decide realizability of SPEC and, with -o, write its strategy.
+    """Decide realizability of SPEC and, with -o, write its strategy. For a scenario
+    (.yaml), synthesize every agent and write its .structuredslugs, .slugsin and .json into
+    the folder -o (default build/<scenario name>).
 
-    Exit status: 0 realizable, 1 unrealizable, 2 bad input or tool failure.
+    Exit status: 0 realizable (every agent), 1 unrealizable, 2 bad input or tool failure.
 
     Example: teamsynth synthesize examples/corridor.structuredslugs -o corridor.json
     """
     from teamsynth.synth.run import synthesize_file
 
-    if check_only and output:
+    if check_only and output and not is_scenario_path(spec):
         raise click.UsageError("--check-only builds no strategy to write with -o")
     out, err = consoles(no_color, quiet or as_json)
     options = SynthOptions(
@@ -159,6 +204,10 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         timeout=timeout,
         slugs_path=slugs_path,
     )
+    if is_scenario_path(spec):
+        if counterstrategy:
+            raise click.UsageError("--counterstrategy takes a single spec, not a scenario")
+        sys.exit(_synthesize_scenario(spec, options, backend, output, as_json, out, err))
     with progress(err, f"synthesizing {Path(spec).name}") as bar:
         result, summary = synthesize_file(
             spec, options, backend, output, counterstrategy, bar.update
@@ -172,6 +221,26 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
     # traceback keeps them alive and a later cyclic collection may free the manager first
     del result
     sys.exit(code)
+
+
+def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> int:
+    from teamsynth.scenario.load import load_scenario
+    from teamsynth.spec.team import synthesize_team
+
+    scenario = load_scenario(spec)
+    out_dir = Path(output) if output else Path("build") / scenario.name
+    with progress(err, f"synthesizing {scenario.name}") as bar:
+        outcomes = synthesize_team(scenario, out_dir, options, backend, bar.update)
+    rows = [
+        {"agent": o.agent, **result_summary(o.result, str(o.files[0])),
+         "files": [str(f) for f in o.files]}
+        for o in outcomes
+    ]
+    if as_json:
+        click.echo(json.dumps({"scenario": scenario.name, "agents": rows}))
+    else:
+        render_team(out, scenario.name, rows, out_dir)
+    return max(o.result.verdict.exit_code for o in outcomes)
 
 
 @main.command()

@@ -111,3 +111,21 @@ def render_result(console: Console, summary: dict) -> None:
     if summary["message"]:
         table.add_row("note", summary["message"])
     console.print(table)
+
+
+def render_team(console: Console, scenario: str, rows: list[dict], out_dir) -> None:
+    """One line per agent: verdict, sizes and time; then where the files went."""
+    table = Table(title=f"scenario {scenario}", title_justify="left")
+    for name in ("agent", "verdict", "variables", "strategy nodes", "time (s)"):
+        table.add_column(name, justify="left" if name in ("agent", "verdict") else "right")
+    for row in rows:
+        verdict = Verdict(row["verdict"])
+        table.add_row(
+            row["agent"],
+            f"[{_STYLE.get(verdict, 'bold yellow')}]{verdict.value}[/]",
+            str(row["variables"]),
+            "" if row["strategy_nodes"] is None else str(row["strategy_nodes"]),
+            f"{row['realizability_s'] + row['extraction_s']:.3f}",
+        )
+    console.print(table)
+    console.print(f"files in {out_dir}/")

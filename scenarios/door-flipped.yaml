@@ -1,0 +1,29 @@
+# The authors' variant of case study 1 with the map flipped.
+name: door-flipped
+grid:
+  map: |
+    #############
+    #...#.......#
+    #...#.......#
+    #.......#...#
+    #...#.......#
+    #...#.......#
+    #############
+  cell_size: 1.0
+obstacle_types:
+  door:      {action: push,  resolve_at: self}        # opened from the door cell itself
+  uncertain: {action: sense, resolve_at: neighbours}  # sensed from a free N/E/S/W neighbour
+hidden:
+  - {cell: 43, type: door}
+agents:
+  quad:
+    capabilities: [fly, sense]
+    motion: omni
+    start: 66
+    patrol: [40, 49]
+  digit:
+    capabilities: [push, grab]
+    motion: heading
+    start: 71
+    heading: E
+    patrol: [32, 62]
