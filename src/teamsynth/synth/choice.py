@@ -40,25 +40,29 @@ def decode(code: int, width: int) -> State:
 def sorted_codes(mgr: cudd.BDD, u: cudd.Function, names: tuple[str, ...]) -> list[int]:
     """`sorted_valuations` as integers, the first name most significant (same order).
 
-    Walks the BDD's paths directly (dd's `pick_iter` builds a dict per minterm, which made
-    it most of the extraction time) and expands the variables a path leaves free.
+    Collects the BDD's paths to TRUE as cubes, once per shared node (dd's `pick_iter`
+    builds a dict per minterm, which made it most of the extraction time), then expands the
+    variables a cube leaves free.
     """
     if u == mgr.false:
         return []
     width = len(names)
     bit = {name: 1 << (width - 1 - i) for i, name in enumerate(names)}
-    codes: list[int] = []
-    # stack of (pointer, parity of complemented edges so far, fixed bits mask, their values)
-    stack = [(u, u.negated, 0, 0)]
-    while stack:
-        f, parity, mask, value = stack.pop()
-        if f.var is None:  # CUDD's only constant is TRUE; a complemented path makes it FALSE
-            if not parity:
-                codes.extend(_expand(value, ~mask & ((1 << width) - 1)))
-            continue
+    memo: dict[cudd.Function, list[tuple[int, int]]] = {mgr.true: [(0, 0)], mgr.false: []}
+
+    def cubes(f: cudd.Function) -> list[tuple[int, int]]:
+        """(mask of fixed bits, their values) for every path of f to TRUE."""
+        if f in memo:
+            return memo[f]
+        low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
         b = bit[f.var]
-        for child, child_value in ((f.low, value), (f.high, value | b)):
-            stack.append((child, parity ^ child.negated, mask | b, child_value))
+        out = [(mask | b, value) for mask, value in cubes(low)]
+        out += [(mask | b, value | b) for mask, value in cubes(high)]
+        memo[f] = out
+        return out
+
+    full = (1 << width) - 1
+    codes = [c for mask, value in cubes(u) for c in _expand(value, ~mask & full)]
     codes.sort()
     return codes
 

@@ -69,6 +69,15 @@ def extract(
         least_outputs(sym, strategy & sym.env_trans) for strategy in positional_strategies(sym, it)
     ]
     goals = sym.sys_liveness
+    # many states share the same moves (the cofactor depends on few of their variables):
+    # enumerate each distinct BDD once
+    enumerated: dict[cudd.Function, list[int]] = {}
+
+    def codes(u: cudd.Function) -> list[int]:
+        if u not in enumerated:
+            enumerated[u] = sorted_codes(mgr, u, post)
+        return enumerated[u]
+
     # states are codes (see choice.sorted_codes) until the automaton is written
     width = len(pre)
     index: dict[tuple[int, int], int] = {}
@@ -96,13 +105,13 @@ def extract(
         moves = mgr.let(here, strategies[rank])
         meets: dict[int, set[int]] = {}  # goal -> the moves from here that satisfy it
         successors = []
-        for target in sorted_codes(mgr, moves, post):
+        for target in codes(moves):
             next_rank = rank
             first = True
             while next_rank != rank or first:
                 if next_rank not in meets:
                     hits = moves & mgr.let(here, goals[next_rank])
-                    meets[next_rank] = set(sorted_codes(mgr, hits, post))
+                    meets[next_rank] = set(codes(hits))
                 if target not in meets[next_rank]:
                     break
                 next_rank = (next_rank + 1) % len(goals)
