@@ -49,22 +49,29 @@ def sorted_codes(mgr: cudd.BDD, u: cudd.Function, names: tuple[str, ...]) -> lis
     width = len(names)
     bit = {name: 1 << (width - 1 - i) for i, name in enumerate(names)}
     memo: dict[cudd.Function, list[tuple[int, int]]] = {mgr.true: [(0, 0)], mgr.false: []}
-
-    def cubes(f: cudd.Function) -> list[tuple[int, int]]:
-        """(mask of fixed bits, their values) for every path of f to TRUE."""
-        if f in memo:
-            return memo[f]
-        low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
-        b = bit[f.var]
-        out = [(mask | b, value) for mask, value in cubes(low)]
-        out += [(mask | b, value | b) for mask, value in cubes(high)]
-        memo[f] = out
-        return out
-
     full = (1 << width) - 1
-    codes = [c for mask, value in cubes(u) for c in _expand(value, ~mask & full)]
+    codes = [c for mask, value in _cubes(u, bit, memo) for c in _expand(value, ~mask & full)]
     codes.sort()
     return codes
+
+
+def _cubes(
+    f: cudd.Function, bit: dict[str, int], memo: dict[cudd.Function, list[tuple[int, int]]]
+) -> list[tuple[int, int]]:
+    """(mask of fixed bits, their values) for every path of f to TRUE, memoised per node.
+
+    A module function, not a closure: a recursive closure is a reference cycle, and the
+    BDDs in its memo would then be freed by the cyclic collector, possibly after their
+    manager (which dd.cudd reports as an error).
+    """
+    if f in memo:
+        return memo[f]
+    low, high = (~f.low, ~f.high) if f.negated else (f.low, f.high)
+    b = bit[f.var]
+    out = [(mask | b, value) for mask, value in _cubes(low, bit, memo)]
+    out += [(mask | b, value | b) for mask, value in _cubes(high, bit, memo)]
+    memo[f] = out
+    return out
 
 
 def _expand(value: int, free: int) -> list[int]:
