@@ -28,10 +28,9 @@ from teamsynth.spec.compile import (
     compile_agent,
 )
 from teamsynth.spec.encoding import automaton_values
-from teamsynth.synth.builtin import BuiltinBackend
-from teamsynth.synth.result import SynthOptions, Verdict
+from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
-from teamsynth.synth.verify import verify
+from verified import solve_verified
 
 E, N = Heading.E, Heading.N
 TYPES = (
@@ -72,12 +71,7 @@ ROOMS = grid_of(".....", "..#..", ".....", "..#..")
 
 
 def synthesize(compiled: CompiledAgent):
-    spec = compiled.spec()
-    result = BuiltinBackend().solve(spec, SynthOptions())
-    if result.verdict is Verdict.REALIZABLE:
-        report = verify(spec, result.strategy, result.semantics)
-        assert report.ok, report.summary() + "\n" + "\n".join(map(str, report.problems))
-    return result
+    return solve_verified(compiled.spec())
 
 
 def cells_of(compiled: CompiledAgent, automaton) -> list[int]:

@@ -9,10 +9,9 @@ from teamsynth.scenario.model import Agent, Grid, Heading, Motion, Objective, Sc
 from teamsynth.spec import motion as mm
 from teamsynth.spec.compile import CompiledAgent, compile_agent
 from teamsynth.spec.encoding import automaton_values, decode, encode
-from teamsynth.synth.builtin import BuiltinBackend
-from teamsynth.synth.result import SynthOptions, Verdict
+from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
-from teamsynth.synth.verify import verify
+from verified import solve_verified
 
 N, E, S, W = Heading.N, Heading.E, Heading.S, Heading.W
 
@@ -132,12 +131,7 @@ def test_spec_allows_the_rules_minus_known_obstacles():
 
 
 def synthesize(compiled: CompiledAgent):
-    spec = compiled.spec()
-    result = BuiltinBackend().solve(spec, SynthOptions())
-    if result.verdict is Verdict.REALIZABLE:
-        report = verify(spec, result.strategy, result.semantics)
-        assert report.ok, report.summary() + "\n" + "\n".join(map(str, report.problems))
-    return result
+    return solve_verified(compiled.spec())
 
 
 def automaton_moves(compiled: CompiledAgent, automaton) -> set:
