@@ -12,6 +12,7 @@ from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd
+from teamsynth.synth.deadline import Deadline
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.strategy import extract
@@ -24,16 +25,6 @@ class SymbolicStrategy:
 
     spec: SymbolicSpec
     iterates: WinningIterates
-
-
-class _Deadline:
-    def __init__(self, start: float, timeout: float | None):
-        self.timeout = timeout
-        self.at = None if timeout is None else start + timeout
-
-    def __call__(self) -> None:
-        if self.at is not None and time.monotonic() > self.at:
-            raise SynthesisTimeout(f"extraction did not finish within {self.timeout:g} s")
 
 
 class BuiltinBackend:
@@ -54,7 +45,7 @@ class BuiltinBackend:
             )
         start = time.monotonic()
         try:
-            return self._solve(spec, options, sizes, start)
+            return self._solve(spec, options, sizes, start, Deadline(options.timeout))
         except SynthesisTimeout as e:
             return SynthResult(
                 Verdict.TIMEOUT,
@@ -65,9 +56,11 @@ class BuiltinBackend:
                 message=e.message,
             )
 
-    def _solve(self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float) -> SynthResult:
+    def _solve(
+        self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float, deadline: Deadline
+    ) -> SynthResult:
         sym = build(spec, reorder=options.reorder)
-        it = winning_set(sym, options.recycle, options.timeout, options.progress)
+        it = winning_set(sym, options.recycle, deadline, options.progress)
         robotics = options.semantics is Semantics.ROBOTICS
         ok = realizable(sym, it.winning, robotics)
         solved = time.monotonic()
@@ -76,7 +69,6 @@ class BuiltinBackend:
         # Reordering pays during the fixpoints; extraction only cofactors, where a reorder
         # between steps costs more than it saves (SLUGS turns it off there too).
         cudd.set_reordering(sym.mgr, False)
-        deadline = _Deadline(start, options.timeout)
         if not ok:
             counter = None
             if options.counterstrategy:

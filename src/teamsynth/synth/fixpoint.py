@@ -15,12 +15,12 @@ what strategy extraction needs; they come back in `WinningIterates`.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from teamsynth.errors import SynthesisTimeout, check
+from teamsynth.errors import check
 from teamsynth.synth import cudd
+from teamsynth.synth.deadline import Deadline
 from teamsynth.synth.symbolic import SymbolicSpec
 
 
@@ -40,18 +40,15 @@ class WinningIterates:
 
 
 class _Budget:
-    """Deadline and progress reporting shared by the loops of one solve."""
+    """The solve's deadline and progress reporting, checked by every loop step."""
 
-    def __init__(self, timeout: float | None, progress: Callable[[str], None] | None):
-        self.start = time.monotonic()
-        self.deadline = None if timeout is None else self.start + timeout
+    def __init__(self, deadline: Deadline | None, progress: Callable[[str], None] | None):
+        self.deadline = deadline
         self.progress = progress
 
     def tick(self, what: str) -> None:
-        if self.deadline is not None and time.monotonic() > self.deadline:
-            raise SynthesisTimeout(
-                f"synthesis did not finish within {self.deadline - self.start:g} s"
-            )
+        if self.deadline is not None:
+            self.deadline.check()
         if self.progress is not None:
             self.progress(what)
 
@@ -121,7 +118,7 @@ def _middle(
 def winning_set(
     sym: SymbolicSpec,
     recycle: bool = True,
-    timeout: float | None = None,
+    deadline: Deadline | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> WinningIterates:
     """νZ. ⋀_j μY. ⋁_i νX. CPre((J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')), with its strategy layers.
@@ -130,7 +127,7 @@ def winning_set(
     of TRUE: Z only shrinks, so by monotonicity that value contains the new greatest fixpoint
     and the iteration reaches the same set in fewer steps.
     """
-    budget = _Budget(timeout, progress)
+    budget = _Budget(deadline, progress)
     mgr = sym.mgr
     warm: list[dict[tuple[int, int], cudd.Function]] = [{} for _ in sym.sys_liveness]
     z_old = None
