@@ -32,9 +32,5 @@ def set_reordering(mgr: cudd.BDD, on: bool) -> None:
     mgr.configure(reordering=on)
 
 
-def reorder_now(mgr: cudd.BDD) -> None:
-    cudd.reorder(mgr)
-
-
 def node_count(u: cudd.Function) -> int:
     return u.dag_size
