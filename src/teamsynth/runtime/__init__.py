@@ -1,0 +1,1 @@
+"""The runtime: a world, one controller per agent, and the paper's coordination layer."""

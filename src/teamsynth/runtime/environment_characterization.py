@@ -1,0 +1,33 @@
+"""Environment characterization: notice, before a move happens, that it would violate what
+the team now knows (the augmented specification, the paper's eq. 3).
+
+An agent discovers a hidden obstacle when it is about to enter the obstacle's cell, or,
+with a sensing range N > 0, when the obstacle is within N steps (Manhattan distance) of the
+cell it stands in. A planned move violates when its cell holds a discovered obstacle the agent
+cannot occupy: one whose action it lacks, or a wall.
+"""
+
+from __future__ import annotations
+
+from teamsynth.runtime.world import Obstacle, Status, World
+from teamsynth.scenario.model import Agent
+
+
+def discoveries(world: World, here: int, planned: int, sensing_range: int = 0) -> list[Obstacle]:
+    """Hidden obstacles the agent at `here`, about to enter `planned`, discovers (by cell)."""
+    grid = world.scenario.grid
+    r0, c0 = grid.row_col(here)
+    out = []
+    for cell, o in sorted(world.obstacles.items()):
+        if o.status is not Status.HIDDEN:
+            continue
+        r, c = grid.row_col(cell)
+        if cell == planned or abs(r - r0) + abs(c - c0) <= sensing_range:
+            out.append(o)
+    return out
+
+
+def violation(world: World, agent: Agent, planned: int) -> Obstacle | None:
+    """The known obstacle that makes moving into `planned` a violation for `agent`, if any."""
+    o = world.blocks(agent, planned)
+    return o if o is not None and o.status is not Status.HIDDEN else None

@@ -1,0 +1,391 @@
+"""The executor: ticks of a run, with the coordination layer between an agent's plan and
+its move (the paper's Fig. 2 and Algorithm 1).
+
+In a tick the agents move one after another in the scenario's order, each seeing the others'
+current cells. An agent's turn: its controller proposes the next state; environment
+characterization discovers hidden obstacles and checks the move; an agent standing where it
+can resolve a known obstacle does so; a violating move is replaced by safe action replanning,
+then violation resolution and task replanning decide who does what; agents whose
+specification changed are resynthesized from the states they are in.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from teamsynth import __version__
+from teamsynth.runtime import environment_characterization as ec
+from teamsynth.runtime.controller import Controller, ControllerError
+from teamsynth.runtime.resynthesis import Synthesis, observed_inputs, synthesize
+from teamsynth.runtime.safe_action_replanning import safe_actions
+from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
+from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event
+from teamsynth.runtime.violation_resolution import RULES, assign
+from teamsynth.runtime.world import Obstacle, Status, World, cell_of
+from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
+from teamsynth.spec.compile import State
+from teamsynth.spec.motion import Pose
+from teamsynth.synth.backend import get_backend
+from teamsynth.synth.result import SynthOptions
+
+#: a run without --steps still ends: after this many ticks, as a step limit
+MAX_TICKS = 10_000
+
+
+class Outcome(enum.Enum):
+    COMPLETED = "completed"
+    STEP_LIMIT = "step limit"
+    OPERATOR_NEEDED = "operator needed"
+    DEADLOCK = "deadlock"
+
+    @property
+    def exit_code(self) -> int:
+        return 0 if self in (Outcome.COMPLETED, Outcome.STEP_LIMIT) else 1
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    #: patrol cycles (A then B) every patrolling agent completes before the run ends
+    cycles: int = 2
+    steps: int | None = None
+    sensing_range: int = 0
+    assign: str = "nearest"
+    #: ticks without any agent moving or any obstacle resolved before a deadlock is declared
+    deadlock_ticks: int = 20
+    backend: str = "builtin"
+    synth: SynthOptions = field(default_factory=SynthOptions)
+
+    def header(self) -> dict:
+        return {
+            "cycles": self.cycles,
+            "steps": self.steps,
+            "sensing_range": self.sensing_range,
+            "assign": self.assign,
+            "deadlock_ticks": self.deadlock_ticks,
+            "semantics": self.synth.semantics.value,
+        }
+
+
+@dataclass(frozen=True)
+class RunResult:
+    outcome: Outcome
+    message: str
+    trace: Trace
+    syntheses: tuple[Synthesis, ...]
+
+
+@dataclass
+class Progress:
+    """An agent's progress on its own objective (kept across pushes and pops)."""
+
+    scout: bool = False
+    cycles: int = 0
+    visited: int = 0
+
+
+class _OperatorNeeded(Exception):
+    def __init__(self, message: str, **fields: object):
+        super().__init__(message)
+        self.message = message
+        self.fields = fields
+
+
+def simulate(
+    scenario: Scenario, options: RunOptions = RunOptions(), on_tick: Callable[[Tick, World], None] | None = None
+) -> RunResult:
+    """Run `scenario` until it completes, needs an operator, deadlocks or hits the step limit."""
+    if options.assign not in RULES:
+        raise ValueError(f"unknown assignment rule '{options.assign}'")
+    return _Run(scenario, options, on_tick).run()
+
+
+def _start_state(agent: Agent) -> State:
+    if agent.motion is Motion.HEADING and agent.heading is not None:
+        return Pose(agent.start, agent.heading, False)
+    return agent.start
+
+
+class _Run:
+    def __init__(self, scenario: Scenario, options: RunOptions, on_tick):
+        self.scenario = scenario
+        self.options = options
+        self.on_tick = on_tick
+        self.backend = get_backend(options.backend)
+        self.world = World.initial(scenario)
+        self.states: dict[str, State] = {a.name: _start_state(a) for a in scenario.agents}
+        self.objectives: dict[str, Objective] = {a.name: a.objective for a in scenario.agents}
+        self.controllers: dict[str, Controller] = {}
+        self.progress = {a.name: Progress() for a in scenario.agents}
+        self.stack = ObjectiveStack()
+        self.stale: set[str] = set()
+        self.events: list[dict] = []
+        self.ticks: list[Tick] = []
+        self.syntheses: list[Synthesis] = []
+
+    # ---- the run ---------------------------------------------------------------------
+    def run(self) -> RunResult:
+        limit = self.options.steps if self.options.steps is not None else MAX_TICKS
+        outcome, message, quiet = Outcome.STEP_LIMIT, f"stopped after {limit} ticks", 0
+        try:
+            self.refresh()
+            self.record(0)
+            for t in range(1, limit + 1):
+                before = dict(self.states), dict(self.world.obstacles)
+                for agent in self.scenario.agents:
+                    self.turn(agent)
+                quiet = 0 if (dict(self.states), dict(self.world.obstacles)) != before else quiet + 1
+                if self.completed():
+                    self.record(t)
+                    outcome, message = Outcome.COMPLETED, self.completion_message()
+                    break
+                if quiet >= self.options.deadlock_ticks:
+                    self.events.append(event("deadlock", ticks=quiet))
+                    self.record(t)
+                    outcome = Outcome.DEADLOCK
+                    message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
+                    break
+                self.record(t)
+        except _OperatorNeeded as e:
+            self.events.append(event("operator_needed", **e.fields, reason=e.message))
+            self.record(len(self.ticks))
+            outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {e.message}"
+        header = {
+            "type": "header",
+            "scenario": self.scenario.name,
+            "teamsynth": __version__,
+            "backend": self.backend.name,
+            "agents": [a.name for a in self.scenario.agents],
+            "options": self.options.header(),
+        }
+        end = {
+            "type": "end",
+            "outcome": outcome.value,
+            "message": message,
+            "ticks": self.ticks[-1].tick,
+            "syntheses": len(self.syntheses),
+            "synthesis_s": round(sum(s.seconds for s in self.syntheses), 6),
+        }
+        trace = Trace(header, tuple(self.ticks), end)
+        return RunResult(outcome, message, trace, tuple(self.syntheses))
+
+    def record(self, t: int) -> None:
+        agents = {}
+        for a in self.scenario.agents:
+            state = self.states[a.name]
+            heading = state.heading.value if isinstance(state, Pose) else None
+            goal = self.goal_label(a.name)
+            agents[a.name] = AgentSnapshot(cell_of(state), heading, goal, self.stack.depth)
+        tick = Tick(t, agents, tuple(self.events))
+        self.events = []
+        self.ticks.append(tick)
+        if self.on_tick is not None:
+            self.on_tick(tick, self.world)
+
+    def completed(self) -> bool:
+        return self.stack.depth == 0 and all(self.done(a) for a in self.scenario.agents)
+
+    def done(self, agent: Agent) -> bool:
+        p, objective = self.progress[agent.name], agent.objective
+        if objective.kind == "patrol":
+            return p.cycles >= self.options.cycles
+        if objective.kind == "visit":
+            return p.visited >= len(objective.cells)
+        return True
+
+    def completion_message(self) -> str:
+        return f"every agent completed its objective ({self.options.cycles} patrol cycles)"
+
+    def goal_label(self, name: str) -> str:
+        objective = self.objectives[name]
+        cells = list(objective.cells)
+        if objective.kind == "patrol":
+            target = cells[1] if self.progress[name].scout else cells[0]
+            return f"patrol {cells} -> {target}"
+        if objective.kind == "stay":
+            return f"wait at {cell_of(self.states[name])}"
+        if objective.kind == "reach":
+            return f"resolve from {cells}"
+        return f"{objective.kind} {cells}"
+
+    # ---- one agent's turn ------------------------------------------------------------
+    def turn(self, agent: Agent) -> None:
+        name = agent.name
+        planned, node = self.plan(agent)
+        here = cell_of(self.states[name])
+        # discoveries and resolutions can change this agent's controller: plan again then
+        for _ in range(len(self.world.obstacles) + 1):
+            self.discover(agent, here, cell_of(planned))
+            if not self.resolve_from(agent, here):
+                break
+            planned, node = self.plan(agent)
+        obstacle = ec.violation(self.world, agent, cell_of(planned))
+        if obstacle is None:
+            self.states[name] = planned
+            self.controllers[name] = self.controllers[name].moved_to(node)
+        else:
+            self.violated(agent, obstacle, planned)
+        self.resolve_from(agent, cell_of(self.states[name]))
+        self.account(agent)
+
+    def plan(self, agent: Agent) -> tuple[State, int]:
+        """The state the agent's controller moves to next, and its node."""
+        cells = {n: cell_of(s) for n, s in self.states.items()}
+        for attempt in range(2):
+            controller = self.controllers[agent.name]
+            try:
+                node = controller.successor(observed_inputs(controller, cells))
+            except ControllerError:
+                if attempt:
+                    raise
+                self.stale.add(agent.name)  # the observation left the automaton: start afresh
+                self.refresh()
+                continue
+            return controller.encoding.state(controller.values(node)), node
+        raise AssertionError("unreachable")
+
+    def discover(self, agent: Agent, here: int, planned: int) -> None:
+        for o in ec.discoveries(self.world, here, planned, self.options.sensing_range):
+            self.world = self.world.discover(o.cell)
+            self.events.append(
+                event("discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here})
+            )
+
+    def resolve_from(self, agent: Agent, here: int) -> bool:
+        """Resolve every known obstacle `agent` can resolve from `here`; True if any."""
+        resolved = self.world.resolvable_from(agent, here)
+        for o in resolved:
+            self.world, outcome = self.world.resolve(o.cell)
+            self.events.append(
+                event("resolved", agent=agent.name, cell=o.cell, obstacle=o.type, outcome=outcome,
+                      **{"from": here})
+            )
+            self.stack = self.stack.mark_resolved(o.cell)
+        if resolved:
+            self.stack, popped = self.stack.pop_resolved()
+            for frame in popped:
+                self.objectives.update(frame.saved)
+                self.events.append(
+                    event("objectives_popped", depth=self.stack.depth, objectives=self.labels())
+                )
+            self.refresh()
+        return bool(resolved)
+
+    def violated(self, agent: Agent, obstacle: Obstacle, planned: State) -> None:
+        name = agent.name
+        state = self.states[name]
+        for candidate in safe_actions(self.world, agent, state):
+            self.discover(agent, cell_of(state), cell_of(candidate))
+            if not self.world.known_blocks(agent, cell_of(candidate)):
+                break
+        self.events.append(
+            event("move_replaced", agent=name, planned=cell_of(planned), safe=cell_of(candidate),
+                  obstacle=obstacle.type, cell=obstacle.cell)
+        )
+        self.states[name] = candidate
+        self.stale.add(name)
+        if obstacle.status is Status.WALL or self.stack.frame_for(obstacle.cell) is not None:
+            if obstacle.status is not Status.WALL:
+                self.objectives[name] = WAIT  # someone is already resolving it: wait too
+            self.refresh()
+            return
+        action = self.world.action(obstacle)
+        self.events.append(
+            event("help_requested", agent=name, cell=obstacle.cell, obstacle=obstacle.type,
+                  action=action)
+        )
+        chosen = assign(self.world, obstacle, self.states, name, self.options.assign)
+        if chosen is None:
+            raise _OperatorNeeded(
+                f"no agent can {action} the {obstacle.type} at cell {obstacle.cell}, which blocks "
+                f"{name}'s objective {self.objective_text(self.objectives[name])}",
+                agent=name, cell=obstacle.cell, obstacle=obstacle.type,
+                objective=self.objective_text(self.objectives[name]),
+            )
+        self.events.append(
+            event("helper_assigned", agent=chosen.helper, cell=obstacle.cell,
+                  obstacle=obstacle.type, resolution_states=list(chosen.resolution_states),
+                  distance=chosen.distance)
+        )
+        self.stack = self.stack.push(Frame(obstacle.cell, name, chosen.helper, dict(self.objectives)))
+        self.objectives[name] = WAIT
+        self.objectives[chosen.helper] = helping(chosen.resolution_states)
+        self.events.append(
+            event("objectives_pushed", depth=self.stack.depth, objectives=self.labels())
+        )
+        self.refresh()
+
+    def account(self, agent: Agent) -> None:
+        """Progress on the agent's own objective: eq. 6's scout flag, cycles, visits."""
+        name, objective = agent.name, agent.objective
+        cell, p = cell_of(self.states[name]), self.progress[name]
+        if objective.kind == "patrol":
+            a, b = objective.cells
+            if cell == a and not p.scout:
+                p.scout = True
+                self.events.append(event("goal_reached", agent=name, cell=cell, cycles=p.cycles))
+            elif cell == b and p.scout:
+                p.scout, p.cycles = False, p.cycles + 1
+                self.events.append(event("goal_reached", agent=name, cell=cell, cycles=p.cycles))
+        elif objective.kind == "visit" and p.visited < len(objective.cells):
+            if cell == objective.cells[p.visited]:
+                p.visited += 1
+                self.events.append(event("goal_reached", agent=name, cell=cell, cycles=p.visited))
+
+    # ---- task replanning: resynthesize what changed ------------------------------------
+    def avoided(self, agent: Agent) -> tuple[int, ...]:
+        return tuple(c for c in sorted(self.world.obstacles) if self.world.known_blocks(agent, c))
+
+    def refresh(self) -> None:
+        """Resynthesize every agent whose objective or known obstacles changed, or whose
+        automaton no longer matches its state, from the state it is in."""
+        for agent in self.scenario.agents:
+            name = agent.name
+            current = self.controllers.get(name)
+            objective = self.objectives[name]
+            if (
+                current is not None
+                and name not in self.stale
+                and current.objective == objective
+                and tuple(sorted(current.avoided)) == self.avoided(agent)
+            ):
+                continue
+            scout = self.progress[name].scout if objective.kind == "patrol" else False
+            s = synthesize(self.world, name, objective, self.states[name], scout, self.backend,
+                           self.options.synth)
+            self.syntheses.append(s)
+            self.events.append(
+                event("synthesis", agent=name, objective=self.objective_text(objective),
+                      verdict=s.result.verdict.value, variables=s.result.sizes.variables,
+                      nodes=s.result.sizes.strategy_nodes, time_s=round(s.seconds, 6))
+            )
+            if s.controller is not None:
+                self.controllers[name] = s.controller
+                self.stale.discard(name)
+            elif current is not None and current.objective == objective and name not in self.stale:
+                # new knowledge made the objective impossible, but the old plan may never meet
+                # it; environment characterization stops the agent if it does
+                continue
+            else:
+                raise _OperatorNeeded(
+                    f"{name}'s objective {self.objective_text(objective)} is "
+                    f"{s.result.verdict.value} from cell {cell_of(self.states[name])} with what "
+                    f"is known now",
+                    agent=name, cell=cell_of(self.states[name]), obstacle=None,
+                    objective=self.objective_text(objective),
+                )
+
+    def labels(self) -> dict[str, str]:
+        return {a.name: self.objective_text(self.objectives[a.name]) for a in self.scenario.agents}
+
+    @staticmethod
+    def objective_text(objective: Objective) -> str:
+        if objective.kind == "stay":
+            return "wait"
+        if objective.kind == "reach":
+            return f"reach one of {list(objective.cells)}"
+        return f"{objective.kind} {list(objective.cells)}"
+
+
+

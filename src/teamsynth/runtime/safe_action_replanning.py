@@ -1,0 +1,58 @@
+"""Safe action replanning: replace a violating move with a safe one, from the agent's
+current state (never a teleport).
+
+The candidates are the moves the agent's motion model allows from its current state that
+enter no cell the agent now knows it cannot occupy. A safe action must also not trap the
+agent: Digit, once stopped facing the obstacle or a wall, could never move again. So each
+candidate is scored by the number of cells the agent can still reach once standing where the
+move leaves it, and the best wins; ties go to staying put (stay, or stop), then to the motion
+model's order (omni: N, E, S, W; heading: forward, left, right).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+from teamsynth.runtime.world import World, cell_of
+from teamsynth.scenario.model import Agent
+from teamsynth.spec.compile import State
+from teamsynth.spec.motion import HEADINGS, Pose, left_of, moves, right_of
+
+
+def resting(state: State) -> State:
+    """The state once the agent stands still there."""
+    return state._replace(moving=False) if isinstance(state, Pose) else state
+
+
+def reachable_cells(world: World, agent: Agent, start: State) -> frozenset[int]:
+    """Cells reachable from `start` under the agent's motion model and what is known now."""
+    grid = world.scenario.grid
+    seen = {start}
+    todo = deque(seen)
+    while todo:
+        for nxt in moves(agent.motion, grid, todo.popleft()):
+            if nxt not in seen and not world.known_blocks(agent, cell_of(nxt)):
+                seen.add(nxt)
+                todo.append(nxt)
+    return frozenset(cell_of(s) for s in seen)
+
+
+def _preference(world: World, state: State, candidate: State) -> int:
+    """0 for staying put, then the motion model's order of moves."""
+    if cell_of(candidate) == cell_of(state):
+        return 0
+    if isinstance(state, Pose) and isinstance(candidate, Pose):
+        order = (state.heading, left_of(state.heading), right_of(state.heading))
+        return 1 + order.index(candidate.heading)
+    grid = world.scenario.grid
+    return 1 + [grid.neighbour(cell_of(state), h) for h in HEADINGS].index(cell_of(candidate))
+
+
+def safe_actions(world: World, agent: Agent, state: State) -> list[State]:
+    """Every candidate replacement move, best first (see the module docstring)."""
+    grid = world.scenario.grid
+    options = [s for s in moves(agent.motion, grid, state) if not world.known_blocks(agent, cell_of(s))]
+    return sorted(
+        options,
+        key=lambda s: (-len(reachable_cells(world, agent, resting(s))), _preference(world, state, s)),
+    )

@@ -1,0 +1,63 @@
+"""Task replanning: the objective stack, and the objectives it hands out.
+
+When an agent is blocked, every agent's objectives are pushed (one frame per conflict); the
+blocked agent waits where it stands and the helper heads for the obstacle's resolution states
+(the paper's eq. 8/10). When a frame's obstacle is resolved the frame is marked; resolved
+frames are popped from the top, each restoring the objectives it saved, so a chain of
+conflicts (the helper itself blocked) unwinds in order.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from teamsynth.scenario.model import Objective
+
+#: wait where the agent stands when the objective is synthesized
+WAIT = Objective("stay")
+
+
+def helping(resolution_states: tuple[int, ...]) -> Objective:
+    """Reach one of the obstacle's resolution states (eq. 8/10)."""
+    return Objective("reach", tuple(resolution_states))
+
+
+@dataclass(frozen=True)
+class Frame:
+    obstacle: int
+    blocked: str
+    helper: str
+    #: every agent's objective before this frame was pushed
+    saved: Mapping[str, Objective]
+    resolved: bool = False
+
+
+@dataclass(frozen=True)
+class ObjectiveStack:
+    frames: tuple[Frame, ...] = ()
+
+    @property
+    def depth(self) -> int:
+        return len(self.frames)
+
+    def frame_for(self, obstacle: int) -> Frame | None:
+        return next((f for f in self.frames if f.obstacle == obstacle and not f.resolved), None)
+
+    def push(self, frame: Frame) -> ObjectiveStack:
+        return ObjectiveStack((*self.frames, frame))
+
+    def mark_resolved(self, obstacle: int) -> ObjectiveStack:
+        return ObjectiveStack(
+            tuple(dataclasses.replace(f, resolved=True) if f.obstacle == obstacle else f
+                  for f in self.frames)
+        )
+
+    def pop_resolved(self) -> tuple[ObjectiveStack, list[Frame]]:
+        """The stack without its resolved top frames, and those frames, top first."""
+        frames = list(self.frames)
+        popped = []
+        while frames and frames[-1].resolved:
+            popped.append(frames.pop())
+        return ObjectiveStack(tuple(frames)), popped

@@ -1,0 +1,188 @@
+"""The trace of a run as JSON Lines (DESIGN §3), its reader, and the golden-trace diff.
+
+Line 1 is the header: `{"type": "header", "scenario", "teamsynth", "backend", "options"}`.
+Then one line per tick, tick 0 being the initial configuration:
+`{"type": "tick", "tick", "agents": {name: {"cell", "heading", "goal", "stack"}}, "events"}`.
+The last line is `{"type": "end", "outcome", "ticks", "message", ...}`.
+
+Every event is `{"event": KIND, ...}`, KIND one of `EVENT_KINDS`. Fields whose name ends in
+`_s` are timings (seconds); they and the header's version are the only fields allowed to
+differ between two runs of the same scenario with the same options, and `diff` ignores them.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from teamsynth.errors import Location, TeamsynthError
+from teamsynth.io import read_text, write_atomically
+
+EVENT_KINDS = (
+    "synthesis",  # agent, objective, verdict, variables, nodes, time_s
+    "discovered",  # agent, cell, obstacle (type), from
+    "move_replaced",  # agent, planned, safe (cells), reason
+    "help_requested",  # agent, cell, obstacle, action
+    "helper_assigned",  # agent (the helper), cell, obstacle, resolution_states, distance
+    "objectives_pushed",  # depth, objectives {agent: goal}
+    "objectives_popped",  # depth, objectives {agent: goal}
+    "resolved",  # agent, cell, obstacle, outcome (opened | traversable | not traversable)
+    "goal_reached",  # agent, cell, cycles
+    "operator_needed",  # agent, cell, obstacle, objective, reason
+    "deadlock",  # ticks
+)
+
+
+class TraceError(TeamsynthError):
+    """A trace file that is not a teamsynth trace."""
+
+
+@dataclass(frozen=True)
+class AgentSnapshot:
+    cell: int
+    #: N/E/S/W for heading motion, None for omni
+    heading: str | None
+    #: the objective the agent pursues now, e.g. "patrol [54, 49]" or "stay 46"
+    goal: str
+    #: depth of the objective stack when this snapshot was taken
+    stack: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {"cell": self.cell, "heading": self.heading, "goal": self.goal, "stack": self.stack}
+
+
+@dataclass(frozen=True)
+class Tick:
+    tick: int
+    agents: Mapping[str, AgentSnapshot]
+    events: tuple[Mapping[str, Any], ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "type": "tick",
+            "tick": self.tick,
+            "agents": {n: a.to_json() for n, a in self.agents.items()},
+            "events": [dict(e) for e in self.events],
+        }
+
+
+@dataclass(frozen=True)
+class Trace:
+    header: Mapping[str, Any]
+    ticks: tuple[Tick, ...]
+    end: Mapping[str, Any] = field(default_factory=dict)
+
+    def lines(self) -> list[dict[str, Any]]:
+        return [dict(self.header), *(t.to_json() for t in self.ticks), dict(self.end)]
+
+    def to_jsonl(self) -> str:
+        return "".join(json.dumps(line, sort_keys=False) + "\n" for line in self.lines())
+
+    def events(self, kind: str | None = None) -> list[tuple[int, Mapping[str, Any]]]:
+        """(tick, event) pairs in order, of one kind or all."""
+        return [(t.tick, e) for t in self.ticks for e in t.events if kind in (None, e["event"])]
+
+
+def event(kind: str, **fields: Any) -> dict[str, Any]:
+    if kind not in EVENT_KINDS:
+        raise ValueError(f"unknown trace event '{kind}'")
+    return {"event": kind, **fields}
+
+
+def write_trace(path: Path, trace: Trace) -> None:
+    """All of the trace or nothing: written beside `path`, then renamed over it."""
+    write_atomically(path, trace.to_jsonl())
+
+
+def read_trace(path: str | Path) -> Trace:
+    text = read_text(path, TraceError)
+    return parse_trace(text, str(path))
+
+
+def parse_trace(text: str, source: str = "<trace>") -> Trace:
+    lines = []
+    for number, raw in enumerate(text.splitlines(), 1):
+        if not raw.strip():
+            continue
+        try:
+            line = json.loads(raw)
+        except json.JSONDecodeError as e:
+            raise TraceError(f"not JSON: {e.msg}", Location(source, number, e.colno)) from None
+        if not isinstance(line, dict) or "type" not in line:
+            raise TraceError("a trace line is an object with a \"type\"", Location(source, number))
+        lines.append((number, line))
+    if not lines or lines[0][1]["type"] != "header":
+        raise TraceError("a trace starts with a header line", Location(source, 1))
+    ticks = []
+    end: dict[str, Any] = {}
+    for number, line in lines[1:]:
+        kind = line["type"]
+        if kind == "tick":
+            try:
+                agents = {n: AgentSnapshot(**a) for n, a in line["agents"].items()}
+                ticks.append(Tick(int(line["tick"]), agents, tuple(line.get("events", ()))))
+            except (KeyError, TypeError, ValueError, AttributeError) as e:
+                raise TraceError(f"malformed tick line ({e})", Location(source, number)) from None
+        elif kind == "end":
+            end = line
+        else:
+            raise TraceError(
+                f"unknown line type '{kind}'; types are: header, tick, end", Location(source, number)
+            )
+    return Trace(lines[0][1], tuple(ticks), end)
+
+
+def _untimed(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _untimed(v) for k, v in value.items() if not k.endswith("_s")}
+    if isinstance(value, list):
+        return [_untimed(v) for v in value]
+    return value
+
+
+def _flat(line: Mapping[str, Any]) -> list[str]:
+    """One record as readable `where: field = value` lines, so a diff names what changed."""
+    kind = line.get("type")
+    if kind == "tick":
+        where = f"tick {line.get('tick')}"
+        out = [
+            f"{where}: {name}.{key} = {json.dumps(value)}"
+            for name, agent in line.get("agents", {}).items()
+            for key, value in agent.items()
+        ]
+        out += [f"{where}: event {json.dumps(e, sort_keys=True)}" for e in line.get("events", [])]
+        return out
+    return [f"{kind}: {key} = {json.dumps(value, sort_keys=True)}" for key, value in line.items()
+            if key != "type"]
+
+
+def comparable_lines(trace: Trace) -> list[str]:
+    """The trace as lines with timing fields and the version left out."""
+    out = []
+    for line in trace.lines():
+        line = _untimed(line)
+        if line.get("type") == "header":
+            line.pop("teamsynth", None)
+        out += _flat(line)
+    return out
+
+
+def diff(a: Trace, b: Trace, names: Sequence[str] = ("a", "b")) -> list[str]:
+    """A unified diff of two traces ignoring timings; empty when they are the same run."""
+    return list(
+        difflib.unified_diff(
+            comparable_lines(a), comparable_lines(b), names[0], names[1], lineterm="", n=2
+        )
+    )
+
+
+def summary_counts(events: Iterable[Mapping[str, Any]]) -> dict[str, int]:
+    """How many events of each kind, in EVENT_KINDS order, kinds that occur only."""
+    counts = {k: 0 for k in EVENT_KINDS}
+    for e in events:
+        counts[e["event"]] += 1
+    return {k: n for k, n in counts.items() if n}

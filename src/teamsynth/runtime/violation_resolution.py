@@ -1,0 +1,67 @@
+"""Violation resolution: find the teammate that can resolve an obstacle.
+
+The candidates are the agents, other than the blocked one, whose capabilities contain the
+obstacle's action. Rule `nearest` (default): the candidate with the fewest moves, under its
+motion model and what is known now, to one of the obstacle's resolution states; ties go to
+the name that sorts first; candidates that cannot reach one are skipped. Rule `first`: the
+paper's Algorithm 1 literally, the first candidate in the scenario's order.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from teamsynth.runtime.world import Obstacle, World, cell_of
+from teamsynth.scenario.model import Agent
+from teamsynth.spec.compile import State
+from teamsynth.spec.motion import moves
+
+RULES = ("nearest", "first")
+
+
+@dataclass(frozen=True)
+class Assignment:
+    helper: str
+    obstacle: Obstacle
+    resolution_states: tuple[int, ...]
+    #: moves from the helper's state to the nearest resolution state (None: none reachable)
+    distance: int | None
+
+
+def distance(world: World, agent: Agent, start: State, targets: frozenset[int]) -> int | None:
+    """Fewest moves from `start` into one of `targets`, avoiding known blocked cells."""
+    grid = world.scenario.grid
+    seen = {start}
+    todo = deque([(start, 0)])
+    while todo:
+        state, d = todo.popleft()
+        if cell_of(state) in targets:
+            return d
+        for nxt in moves(agent.motion, grid, state):
+            if nxt not in seen and not world.known_blocks(agent, cell_of(nxt)):
+                seen.add(nxt)
+                todo.append((nxt, d + 1))
+    return None
+
+
+def assign(
+    world: World,
+    obstacle: Obstacle,
+    states: Mapping[str, State],
+    blocked: str,
+    rule: str = "nearest",
+) -> Assignment | None:
+    """The helper for `obstacle` under `rule`, or None when no agent can resolve it."""
+    scenario = world.scenario
+    targets = scenario.resolution_states(obstacle.hidden)
+    able = [a for a in scenario.agents if a.name != blocked and world.can_resolve(a, obstacle)]
+    found = [
+        Assignment(a.name, obstacle, targets, distance(world, a, states[a.name], frozenset(targets)))
+        for a in able
+    ]
+    if rule == "first":
+        return found[0] if found else None
+    reachable = [f for f in found if f.distance is not None]
+    return min(reachable, key=lambda f: (f.distance, f.helper), default=None)
