@@ -59,7 +59,8 @@ class Controller:
             if all(values.get(k) == v for k, v in observed.items()):
                 return nxt
         raise ControllerError(
-            f"{self.agent}'s automaton node {self.node} has no successor for inputs {dict(observed)}"
+            f"{self.agent}'s automaton node {self.node} has no successor "
+            f"for inputs {dict(observed)}"
         )
 
     def moved_to(self, node: int) -> Controller:

@@ -93,7 +93,9 @@ class _OperatorNeeded(Exception):
 
 
 def simulate(
-    scenario: Scenario, options: RunOptions = RunOptions(), on_tick: Callable[[Tick, World], None] | None = None
+    scenario: Scenario,
+    options: RunOptions = RunOptions(),
+    on_tick: Callable[[Tick, World], None] | None = None,
 ) -> RunResult:
     """Run `scenario` until it completes, needs an operator, deadlocks or hits the step limit."""
     if options.assign not in RULES:
@@ -135,7 +137,9 @@ class _Run:
                 before = dict(self.states), dict(self.world.obstacles)
                 for agent in self.scenario.agents:
                     self.turn(agent)
-                quiet = 0 if (dict(self.states), dict(self.world.obstacles)) != before else quiet + 1
+                quiet = (
+                    0 if (dict(self.states), dict(self.world.obstacles)) != before else quiet + 1
+                )
                 if self.completed():
                     self.record(t)
                     outcome, message = Outcome.COMPLETED, self.completion_message()
@@ -249,7 +253,9 @@ class _Run:
         for o in ec.discoveries(self.world, here, planned, self.options.sensing_range):
             self.world = self.world.discover(o.cell)
             self.events.append(
-                event("discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here})
+                event(
+                    "discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here}
+                )
             )
 
     def resolve_from(self, agent: Agent, here: int) -> bool:
@@ -258,8 +264,14 @@ class _Run:
         for o in resolved:
             self.world, outcome = self.world.resolve(o.cell)
             self.events.append(
-                event("resolved", agent=agent.name, cell=o.cell, obstacle=o.type, outcome=outcome,
-                      **{"from": here})
+                event(
+                    "resolved",
+                    agent=agent.name,
+                    cell=o.cell,
+                    obstacle=o.type,
+                    outcome=outcome,
+                    **{"from": here},
+                )
             )
             self.stack = self.stack.mark_resolved(o.cell)
         if resolved:
@@ -280,8 +292,14 @@ class _Run:
             if not self.world.known_blocks(agent, cell_of(candidate)):
                 break
         self.events.append(
-            event("move_replaced", agent=name, planned=cell_of(planned), safe=cell_of(candidate),
-                  obstacle=obstacle.type, cell=obstacle.cell)
+            event(
+                "move_replaced",
+                agent=name,
+                planned=cell_of(planned),
+                safe=cell_of(candidate),
+                obstacle=obstacle.type,
+                cell=obstacle.cell,
+            )
         )
         self.states[name] = candidate
         self.stale.add(name)
@@ -292,23 +310,37 @@ class _Run:
             return
         action = self.world.action(obstacle)
         self.events.append(
-            event("help_requested", agent=name, cell=obstacle.cell, obstacle=obstacle.type,
-                  action=action)
+            event(
+                "help_requested",
+                agent=name,
+                cell=obstacle.cell,
+                obstacle=obstacle.type,
+                action=action,
+            )
         )
         chosen = assign(self.world, obstacle, self.states, name, self.options.assign)
         if chosen is None:
             raise _OperatorNeeded(
                 f"no agent can {action} the {obstacle.type} at cell {obstacle.cell}, which blocks "
                 f"{name}'s objective {self.objective_text(self.objectives[name])}",
-                agent=name, cell=obstacle.cell, obstacle=obstacle.type,
+                agent=name,
+                cell=obstacle.cell,
+                obstacle=obstacle.type,
                 objective=self.objective_text(self.objectives[name]),
             )
         self.events.append(
-            event("helper_assigned", agent=chosen.helper, cell=obstacle.cell,
-                  obstacle=obstacle.type, resolution_states=list(chosen.resolution_states),
-                  distance=chosen.distance)
+            event(
+                "helper_assigned",
+                agent=chosen.helper,
+                cell=obstacle.cell,
+                obstacle=obstacle.type,
+                resolution_states=list(chosen.resolution_states),
+                distance=chosen.distance,
+            )
         )
-        self.stack = self.stack.push(Frame(obstacle.cell, name, chosen.helper, dict(self.objectives)))
+        self.stack = self.stack.push(
+            Frame(obstacle.cell, name, chosen.helper, dict(self.objectives))
+        )
         self.objectives[name] = WAIT
         self.objectives[chosen.helper] = helping(chosen.resolution_states)
         self.events.append(
@@ -352,13 +384,26 @@ class _Run:
             ):
                 continue
             scout = self.progress[name].scout if objective.kind == "patrol" else False
-            s = synthesize(self.world, name, objective, self.states[name], scout, self.backend,
-                           self.options.synth)
+            s = synthesize(
+                self.world,
+                name,
+                objective,
+                self.states[name],
+                scout,
+                self.backend,
+                self.options.synth,
+            )
             self.syntheses.append(s)
             self.events.append(
-                event("synthesis", agent=name, objective=self.objective_text(objective),
-                      verdict=s.result.verdict.value, variables=s.result.sizes.variables,
-                      nodes=s.result.sizes.strategy_nodes, time_s=round(s.seconds, 6))
+                event(
+                    "synthesis",
+                    agent=name,
+                    objective=self.objective_text(objective),
+                    verdict=s.result.verdict.value,
+                    variables=s.result.sizes.variables,
+                    nodes=s.result.sizes.strategy_nodes,
+                    time_s=round(s.seconds, 6),
+                )
             )
             if s.controller is not None:
                 self.controllers[name] = s.controller
@@ -372,7 +417,9 @@ class _Run:
                     f"{name}'s objective {self.objective_text(objective)} is "
                     f"{s.result.verdict.value} from cell {cell_of(self.states[name])} with what "
                     f"is known now",
-                    agent=name, cell=cell_of(self.states[name]), obstacle=None,
+                    agent=name,
+                    cell=cell_of(self.states[name]),
+                    obstacle=None,
                     objective=self.objective_text(objective),
                 )
 
@@ -386,6 +433,3 @@ class _Run:
         if objective.kind == "reach":
             return f"reach one of {list(objective.cells)}"
         return f"{objective.kind} {list(objective.cells)}"
-
-
-

@@ -51,8 +51,13 @@ def _preference(world: World, state: State, candidate: State) -> int:
 def safe_actions(world: World, agent: Agent, state: State) -> list[State]:
     """Every candidate replacement move, best first (see the module docstring)."""
     grid = world.scenario.grid
-    options = [s for s in moves(agent.motion, grid, state) if not world.known_blocks(agent, cell_of(s))]
+    options = [
+        s for s in moves(agent.motion, grid, state) if not world.known_blocks(agent, cell_of(s))
+    ]
     return sorted(
         options,
-        key=lambda s: (-len(reachable_cells(world, agent, resting(s))), _preference(world, state, s)),
+        key=lambda s: (
+            -len(reachable_cells(world, agent, resting(s))),
+            _preference(world, state, s),
+        ),
     )

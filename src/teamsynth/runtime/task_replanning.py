@@ -50,8 +50,10 @@ class ObjectiveStack:
 
     def mark_resolved(self, obstacle: int) -> ObjectiveStack:
         return ObjectiveStack(
-            tuple(dataclasses.replace(f, resolved=True) if f.obstacle == obstacle else f
-                  for f in self.frames)
+            tuple(
+                dataclasses.replace(f, resolved=True) if f.obstacle == obstacle else f
+                for f in self.frames
+            )
         )
 
     def pop_resolved(self) -> tuple[ObjectiveStack, list[Frame]]:

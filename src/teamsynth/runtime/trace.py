@@ -113,7 +113,7 @@ def parse_trace(text: str, source: str = "<trace>") -> Trace:
         except json.JSONDecodeError as e:
             raise TraceError(f"not JSON: {e.msg}", Location(source, number, e.colno)) from None
         if not isinstance(line, dict) or "type" not in line:
-            raise TraceError("a trace line is an object with a \"type\"", Location(source, number))
+            raise TraceError('a trace line is an object with a "type"', Location(source, number))
         lines.append((number, line))
     if not lines or lines[0][1]["type"] != "header":
         raise TraceError("a trace starts with a header line", Location(source, 1))
@@ -131,7 +131,8 @@ def parse_trace(text: str, source: str = "<trace>") -> Trace:
             end = line
         else:
             raise TraceError(
-                f"unknown line type '{kind}'; types are: header, tick, end", Location(source, number)
+                f"unknown line type '{kind}'; types are: header, tick, end",
+                Location(source, number),
             )
     return Trace(lines[0][1], tuple(ticks), end)
 
@@ -156,8 +157,11 @@ def _flat(line: Mapping[str, Any]) -> list[str]:
         ]
         out += [f"{where}: event {json.dumps(e, sort_keys=True)}" for e in line.get("events", [])]
         return out
-    return [f"{kind}: {key} = {json.dumps(value, sort_keys=True)}" for key, value in line.items()
-            if key != "type"]
+    return [
+        f"{kind}: {key} = {json.dumps(value, sort_keys=True)}"
+        for key, value in line.items()
+        if key != "type"
+    ]
 
 
 def comparable_lines(trace: Trace) -> list[str]:

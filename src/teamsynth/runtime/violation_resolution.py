@@ -58,7 +58,9 @@ def assign(
     targets = scenario.resolution_states(obstacle.hidden)
     able = [a for a in scenario.agents if a.name != blocked and world.can_resolve(a, obstacle)]
     found = [
-        Assignment(a.name, obstacle, targets, distance(world, a, states[a.name], frozenset(targets)))
+        Assignment(
+            a.name, obstacle, targets, distance(world, a, states[a.name], frozenset(targets))
+        )
         for a in able
     ]
     if rule == "first":
