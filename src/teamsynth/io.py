@@ -17,12 +17,20 @@ def write_atomically(path: Path, text: str) -> None:
         try:
             with os.fdopen(fd, "w") as f:
                 f.write(text)
+            # mkstemp makes the file private (0600); give it the mode open() would have
+            os.chmod(tmp, 0o666 & ~_umask())
             os.replace(tmp, path)
         except BaseException:
             os.unlink(tmp)
             raise
     except OSError as e:
         raise TeamsynthError(f"cannot write file: {e.strerror}", Location(str(path))) from e
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def read_text(path: str | Path, error: type[TeamsynthError] = TeamsynthError) -> str:
