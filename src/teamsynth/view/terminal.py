@@ -10,6 +10,7 @@ from contextlib import contextmanager
 
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
 from teamsynth.synth.result import SynthResult, Verdict
 
@@ -129,3 +130,146 @@ def render_team(console: Console, scenario: str, rows: list[dict], out_dir) -> N
         )
     console.print(table)
     console.print(f"files in {out_dir}/")
+
+
+# --- simulation: the plain event log and the summary ------------------------------------------
+
+#: the plain log's column for events that belong to the team rather than to one agent
+TEAM = "team"
+
+
+def _objectives(objectives: object) -> str:
+    if isinstance(objectives, dict):
+        return "; ".join(f"{agent}: {goal}" for agent, goal in objectives.items())
+    return str(objectives)
+
+
+def describe_event(e: dict) -> tuple[str, str]:
+    """(who, what) for one trace event, e.g. ("quad", "discovered door at 47 from 46")."""
+    kind = e.get("event", "?")
+    who = str(e.get("agent") or TEAM)
+    g = e.get
+    if kind == "discovered":
+        return who, f"discovered {g('obstacle')} at {g('cell')} from {g('from')}"
+    if kind == "move_replaced":
+        why = f" ({g('obstacle')} at {g('cell')})" if "cell" in e else ""
+        return who, f"move to {g('planned')} replaced by {g('safe')}{why}"
+    if kind == "help_requested":
+        return who, f"requests help: {g('action')} the {g('obstacle')} at {g('cell')}"
+    if kind == "helper_assigned":
+        return who, (
+            f"assigned to the {g('obstacle')} at {g('cell')}: resolve from "
+            f"{list(g('resolution_states') or [])} (distance {g('distance')})"
+        )
+    if kind in ("objectives_pushed", "objectives_popped"):
+        verb = "pushed" if kind == "objectives_pushed" else "popped"
+        return who, f"objectives {verb}, stack depth {g('depth')}: {_objectives(g('objectives'))}"
+    if kind == "resolved":
+        return who, f"resolved the {g('obstacle')} at {g('cell')} from {g('from')}: {g('outcome')}"
+    if kind == "goal_reached":
+        return who, f"reached {g('cell')} (cycles {g('cycles')})"
+    if kind == "operator_needed":
+        return who, f"operator needed: {g('reason')}"
+    if kind == "deadlock":
+        return who, f"deadlock: nothing moved or was resolved for {g('ticks')} ticks"
+    if kind == "synthesis":
+        n = g("nodes")
+        nodes = "" if n is None else f", {n} node{'' if n == 1 else 's'}"
+        seconds = f", {g('time_s'):.2f} s" if isinstance(g("time_s"), int | float) else ""
+        return who, f"synthesized {g('objective')}: {g('verdict')}{nodes}{seconds}"
+    rest = ", ".join(f"{k} {v}" for k, v in e.items() if k not in ("event", "agent"))
+    return who, f"{kind.replace('_', ' ')}{': ' + rest if rest else ''}"
+
+
+_EVENT_STYLE = {
+    "discovered": "bold yellow",
+    "move_replaced": "yellow",
+    "help_requested": "yellow",
+    "helper_assigned": "cyan",
+    "resolved": "bold green",
+    "goal_reached": "green",
+    "operator_needed": "bold red",
+    "deadlock": "bold red",
+    "synthesis": "dim",
+}
+
+
+def event_text(e: dict, width: int = 0) -> Text:
+    """One event as `who  what`, `who` padded to `width`, styled by kind."""
+    who, what = describe_event(e)
+    text = Text(f"{who:<{width}}  ")
+    text.append(what, style=_EVENT_STYLE.get(e.get("event", ""), ""))
+    return text
+
+
+def log_line(tick: int, e: dict, width: int = 0) -> Text:
+    """A line of the plain event log: `tick 12  quad   discovered door at 47 from 46`."""
+    return Text(f"tick {tick}  ").append_text(event_text(e, width))
+
+
+#: event kinds the plain log leaves out (the summary still counts them)
+LOG_QUIET = frozenset({"synthesis"})
+
+_OUTCOME_STYLE = {"completed": "bold green", "step limit": "bold", "operator needed": "bold red",
+                  "deadlock": "bold red"}
+
+
+def run_summary(result) -> dict:
+    """What `simulate` reports at the end, as plain data (also its --json object): the
+    trace's end record, the number of events of each kind and the longest synthesis."""
+    from teamsynth.runtime.trace import summary_counts
+
+    longest = max((s.seconds for s in result.syntheses), default=0.0)
+    return {
+        **result.trace.end,
+        "events": summary_counts(e for _, e in result.trace.events()),
+        "synthesis_max_s": round(longest, 6),
+    }
+
+
+def render_run_summary(console: Console, scenario: str, summary: dict) -> None:
+    table = Table(title=f"simulation {scenario}", title_justify="left", show_header=False)
+    table.add_column(style="dim")
+    table.add_column()
+    outcome = str(summary.get("outcome"))
+    table.add_row("outcome", Text(outcome, style=_OUTCOME_STYLE.get(outcome, "bold yellow")))
+    table.add_row("message", Text(str(summary.get("message", ""))))
+    table.add_row("ticks", str(summary.get("ticks")))
+    total, longest = summary.get("synthesis_s", 0.0), summary.get("synthesis_max_s", 0.0)
+    table.add_row("syntheses", f"{summary.get('syntheses')} ({total:.3f} s in all, "
+                  f"longest {longest:.3f} s)")
+    counts = summary.get("events", {})
+    table.add_row("events", str(sum(counts.values())))
+    for kind, n in counts.items():
+        table.add_row(f"  {kind.replace('_', ' ')}", str(n))
+    console.print(table)
+
+
+def render_diff(console: Console, lines: list[str]) -> None:
+    """A unified diff, additions green and removals red where the console has colour."""
+    for line in lines:
+        if line.startswith(("---", "+++")):
+            style = "bold"
+        elif line.startswith("@@"):
+            style = "cyan"
+        elif line.startswith("+"):
+            style = "green"
+        elif line.startswith("-"):
+            style = "red"
+        else:
+            style = ""
+        console.print(Text(line, style=style))
+
+
+class EventLog:
+    """The on_tick callback of a run without the live view: one plain line per event."""
+
+    def __init__(self, console: Console, agents: list[str], quiet_kinds=LOG_QUIET):
+        self.console = console
+        self.width = max([len(TEAM), *(len(a) for a in agents)])
+        self.quiet_kinds = quiet_kinds
+
+    def __call__(self, tick, world) -> None:
+        for e in tick.events:
+            if e.get("event") not in self.quiet_kinds:
+                self.console.print(log_line(tick.tick, dict(e), self.width))
