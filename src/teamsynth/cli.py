@@ -6,6 +6,7 @@ import functools
 import json
 import sys
 from collections.abc import Callable
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -42,11 +43,16 @@ def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
-def output_options(command: Callable[..., Any]) -> Callable[..., Any]:
+def output_options(
+    command: Callable[..., Any] | None = None, *, quiet: str = "No progress on stderr."
+) -> Callable[..., Any]:
+    """--no-color and -q/--quiet; `@output_options(quiet=...)` says what quiet means."""
+    if command is None:
+        return functools.partial(output_options, quiet=quiet)
     command = click.option(
         "--no-color", is_flag=True, help="No colour (NO_COLOR is honoured too)."
     )(command)
-    command = click.option("-q", "--quiet", is_flag=True, help="No progress on stderr.")(command)
+    command = click.option("-q", "--quiet", is_flag=True, help=quiet)(command)
     return command
 
 
@@ -281,3 +287,110 @@ def verify(spec: str, automaton: str, robotics_semantics: bool, as_json: bool) -
             click.echo(f"{Location(automaton)}: {p}", err=True)
         click.echo(f"{automaton}: rejected ({len(report.problems)} problems)", err=True)
     sys.exit(0 if report.ok else 1)
+
+
+def _at_least(option: str, value: int | None, minimum: int) -> None:
+    """Range checks in the command, not in click, so a bad value is one `error:` line."""
+    if value is not None and value < minimum:
+        raise TeamsynthError(f"{option} must be at least {minimum}, got {value}")
+
+
+def _stdout_is_terminal() -> bool:
+    return sys.stdout.isatty()
+
+
+def _run_options(cycles, steps, sensing_range, assign, deadlock_ticks, backend, slugs_path,
+                 timeout, recycle, reorder, robotics_semantics):
+    from teamsynth.runtime.executor import RunOptions
+
+    for option, value, minimum in (("--cycles", cycles, 1), ("--steps", steps, 0),
+                                   ("--sensing-range", sensing_range, 0),
+                                   ("--deadlock-ticks", deadlock_ticks, 1)):
+        _at_least(option, value, minimum)
+    synth = SynthOptions(
+        semantics=Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD,
+        recycle=recycle, reorder=reorder, timeout=timeout, slugs_path=slugs_path,
+    )
+    return RunOptions(cycles=cycles, steps=steps, sensing_range=sensing_range, assign=assign,
+                      deadlock_ticks=deadlock_ticks, backend=backend, synth=synth)
+
+
+@contextmanager
+def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
+    """The on_tick callback: the live grid on a terminal, else the plain event log; none
+    with --json."""
+    from teamsynth.view.live import LiveView
+    from teamsynth.view.terminal import EventLog
+
+    if as_json:
+        yield None
+    elif not quiet and _stdout_is_terminal() and not out.is_dumb_terminal:
+        with LiveView(out, delay) as view:
+            yield view
+    else:
+        yield EventLog(out, [a.name for a in scenario.agents])
+
+
+@main.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--cycles", type=int, default=2, show_default=True,
+              help="Patrol cycles (A then B) every patrolling agent completes; then the run ends.")
+@click.option("--steps", type=int, help="End after N ticks (a step limit, exit 0).")
+@click.option("--sensing-range", type=int, default=0, show_default=True,
+              help="Discover a hidden obstacle up to N cells away (0: when about to enter it).")
+@click.option("--assign", type=click.Choice(["nearest", "first"]), default="nearest",
+              show_default=True,
+              help="Helper choice: shortest path to a resolution state (ties by name), or the "
+              "first capable agent in scenario order (Algorithm 1).")
+@click.option("--deadlock-ticks", type=int, default=20, show_default=True,
+              help="Declare a deadlock after N ticks in which nothing moves or is resolved.")
+@click.option("--trace", "trace_path", type=click.Path(dir_okay=False),
+              help="Write the run's trace (JSON Lines) here, completely or not at all.")
+@click.option("--waypoints", "waypoints_path", type=click.Path(dir_okay=False),
+              help="Write each agent's cell centre in metres per tick (CSV) here.")
+@click.option("--delay", type=click.FloatRange(min=0), default=0.2, show_default=True,
+              help="Seconds each frame of the live view stays up.")
+@click.option("--json", "as_json", is_flag=True,
+              help="Only the end record (outcome, ticks, syntheses, event counts) as JSON.")
+@backend_options
+@output_options(quiet="The plain event log even on a terminal, not the live view.")
+@reports_errors
+def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, assign: str,
+             deadlock_ticks: int, trace_path: str | None, waypoints_path: str | None,
+             delay: float, as_json: bool,
+             backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
+             reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
+    """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
+    can resolve them and returns to its tasks, resynthesizing controllers as it goes.
+
+    On a terminal a live grid view; otherwise, or with -q, one line per event. Then a
+    summary. Exit status: 0 completed or step limit, 1 operator needed or deadlock, 2 bad
+    input.
+
+    Example: teamsynth simulate scenarios/door.yaml --trace build/door.jsonl
+    """
+    from teamsynth.runtime.executor import simulate as run_scenario
+    from teamsynth.runtime.trace import write_trace
+    from teamsynth.runtime.waypoints import write_waypoints
+    from teamsynth.scenario.load import load_scenario
+    from teamsynth.view.terminal import render_run_summary, run_summary
+
+    options = _run_options(cycles, steps, sensing_range, assign, deadlock_ticks, backend,
+                           slugs_path, timeout, recycle, reorder, robotics_semantics)
+    model = load_scenario(scenario)
+    out, _ = consoles(no_color, as_json)
+    with _run_view(out, model, quiet, as_json, delay) as on_tick:
+        result = run_scenario(model, options, on_tick)
+    if trace_path:
+        write_trace(Path(trace_path), result.trace)
+    if waypoints_path:
+        write_waypoints(Path(waypoints_path), result.trace, model.grid)
+    summary = run_summary(result)
+    if as_json:
+        click.echo(json.dumps(summary))
+    else:
+        render_run_summary(out, model.name, summary)
+    code = result.outcome.exit_code
+    del result  # the controllers' BDDs, freed before their managers (see synthesize)
+    sys.exit(code)
+
