@@ -173,6 +173,89 @@ def test_an_unknown_assignment_rule_is_a_usage_error(tmp_path):
     assert "'closest' is not one of 'nearest', 'first'" in result.stderr
 
 
+# --- trace diff -------------------------------------------------------------------------------
+
+
+def _edit(source: Path, target: Path, change) -> Path:
+    lines = [json.loads(line) for line in source.read_text().splitlines()]
+    change(lines)
+    target.write_text("".join(json.dumps(line) + "\n" for line in lines))
+    return target
+
+
+def test_a_trace_is_the_same_run_as_itself(door):
+    _, trace, _ = door
+    result = run("trace", "diff", trace, trace)
+    assert result.exit_code == 0, result.output
+    assert "same run" in result.stdout
+
+
+def test_traces_that_differ_only_in_timings_are_the_same_run(door, tmp_path):
+    _, trace, _ = door
+
+    def slower(lines):
+        synthesis = next(e for line in lines for e in line.get("events", ())
+                         if e["event"] == "synthesis")
+        synthesis["time_s"] += 12.5
+        lines[-1]["synthesis_s"] += 12.5
+        lines[0]["teamsynth"] = "99.0"
+
+    result = run("trace", "diff", trace, _edit(trace, tmp_path / "slow.jsonl", slower))
+    assert result.exit_code == 0, result.output
+
+
+def test_a_changed_agent_cell_is_a_difference_naming_the_tick_and_field(door, tmp_path):
+    _, trace, _ = door
+
+    def moved(lines):
+        tick = next(line for line in lines if line.get("tick") == 5)
+        tick["agents"]["quad"]["cell"] += 1
+
+    other = _edit(trace, tmp_path / "moved.jsonl", moved)
+    result = run("trace", "diff", trace, other)
+    assert result.exit_code == 1, result.output
+    removed = [line for line in result.stdout.splitlines() if line.startswith("-tick")]
+    added = [line for line in result.stdout.splitlines() if line.startswith("+tick")]
+    assert len(removed) == len(added) == 1, result.stdout
+    assert re.fullmatch(r"-tick 5: quad\.cell = \d+", removed[0])
+    assert re.fullmatch(r"\+tick 5: quad\.cell = \d+", added[0])
+    assert f"--- {trace}" in result.stdout
+    assert not ANSI.search(result.stdout)  # not a terminal: no colour
+
+
+def test_the_diff_is_coloured_when_colour_is_forced_and_plain_with_no_color(door, tmp_path):
+    _, trace, _ = door
+    other = _edit(trace, tmp_path / "moved.jsonl",
+                  lambda lines: lines[1]["agents"]["digit"].update(cell=72))
+    assert ANSI.search(run("trace", "diff", trace, other, env=FORCED).stdout)
+    plain = run("trace", "diff", trace, other, "--no-color", env=FORCED)
+    assert plain.exit_code == 1
+    assert "+tick 0: digit.cell = 72" in plain.stdout
+    assert not ANSI.search(plain.stdout)
+
+
+def test_quiet_diff_prints_nothing_but_keeps_the_exit_status(door, tmp_path):
+    _, trace, _ = door
+    other = _edit(trace, tmp_path / "x.jsonl", lambda lines: lines[-1].update(ticks=0))
+    result = run("trace", "diff", trace, other, "-q")
+    assert result.exit_code == 1
+    assert result.stdout == ""
+
+
+def test_a_file_that_is_not_a_trace_is_one_error_line_exit_2(door, tmp_path):
+    _, trace, _ = door
+    bad = tmp_path / "waypoints.csv"
+    bad.write_text("tick,agent,cell,x,y\n")
+    assert_one_error_line(run("trace", "diff", trace, bad),
+                          rf"error: {re.escape(str(bad))}:1:\d+: not JSON: .+")
+    headless = tmp_path / "headless.jsonl"
+    headless.write_text('{"type": "tick", "tick": 0, "agents": {}}\n')
+    assert_one_error_line(run("trace", "diff", headless, trace),
+                          r"error: .*headless\.jsonl:1: a trace starts with a header line")
+    assert_one_error_line(run("trace", "diff", trace, tmp_path / "absent.jsonl"),
+                          r"error: .*absent\.jsonl: cannot read file: .+")
+
+
 # --- the live view's frame --------------------------------------------------------------------
 
 

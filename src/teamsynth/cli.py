@@ -394,3 +394,37 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     del result  # the controllers' BDDs, freed before their managers (see synthesize)
     sys.exit(code)
 
+
+@main.group()
+def trace() -> None:
+    """Work with run traces, the JSON Lines files `teamsynth simulate --trace` writes.
+
+    Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
+    """
+
+
+@trace.command("diff")
+@click.argument("a", type=click.Path(dir_okay=False))
+@click.argument("b", type=click.Path(dir_okay=False))
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
+    """Compare traces A and B, ignoring timing fields (names ending in _s) and the
+    teamsynth version, and print a unified diff of `tick N: agent.field = value` lines.
+
+    Exit status: 0 the same run, 1 they differ, 2 a file is unreadable or not a trace.
+
+    Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
+    """
+    from teamsynth.runtime.trace import diff, read_trace
+    from teamsynth.view.terminal import render_diff
+
+    lines = diff(read_trace(a), read_trace(b), (a, b))
+    out, _ = consoles(no_color, quiet)
+    if not quiet:
+        if lines:
+            render_diff(out, lines)
+        else:
+            out.print(f"{a} and {b} are the same run (timings and version ignored)",
+                      markup=False)
+    sys.exit(1 if lines else 0)
