@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -337,6 +338,11 @@ ERRORS = {
         "s.yaml:7:76: agent 'digit' cannot reach visit target 6 from its start 7 "
         "(heading motion never reverses)",
     ),
+    "heading agent standing against a wall": (
+        edit("motion: omni\n    start: 6", "motion: heading\n    heading: E\n    start: 18"),
+        "s.yaml:19:14: agent 'bot' cannot reach patrol target 16 from its start 18 (it starts "
+        "standing, facing E into a wall or the edge, and restarts only straight ahead)",
+    ),
     "YAML syntax error": (
         edit("motion: omni", "motion: omni: x"),
         "s.yaml:16:17: invalid YAML: mapping values are not allowed here",
@@ -377,6 +383,34 @@ def test_bad_scenario_gives_one_located_line(case):
     text, expected = ERRORS[case]
     assert error(text) == expected
     assert "\n" not in expected
+
+
+def test_heading_agent_starting_against_a_wall_fails_check_as_its_spec_is_unrealizable(tmp_path):
+    """The spec starts a heading agent standing: its first move is straight ahead or none. So
+    one facing a wall can never move; `check` says so (exit 2), where it used to pass a
+    scenario whose spec is unrealizable. Facing into the room, the same agent is fine."""
+    from click.testing import CliRunner
+
+    from teamsynth.cli import main
+    from teamsynth.spec.compile import compile_agent
+    from teamsynth.synth.builtin import BuiltinBackend
+    from teamsynth.synth.result import SynthOptions, Verdict
+
+    facing, message = ERRORS["heading agent standing against a wall"]
+    path = tmp_path / "s.yaml"
+    path.write_text(facing)
+    result = CliRunner().invoke(main, ["check", str(path)])
+    assert result.exit_code == 2
+    assert result.stderr.splitlines() == ["error: " + message.replace("s.yaml", str(path), 1)]
+    # the spec agrees: a scenario that passes check with the agent turned round is realizable
+    turned = parse_scenario(facing.replace("heading: E", "heading: N"))
+    spec = compile_agent(turned, "bot").spec()
+    assert BuiltinBackend().solve(spec, SynthOptions()).verdict is Verdict.REALIZABLE
+    # and the one check refused is not: forced past the loader, it is unrealizable
+    trapped = dataclasses.replace(turned.agent("bot"), heading=Heading.E)
+    forced = dataclasses.replace(turned, agents=(trapped,))
+    spec = compile_agent(forced, "bot").spec()
+    assert BuiltinBackend().solve(spec, SynthOptions()).verdict is Verdict.UNREALIZABLE
 
 
 def test_missing_file_is_a_scenario_error(tmp_path):

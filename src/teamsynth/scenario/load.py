@@ -44,8 +44,9 @@ Errors: YAML syntax, unreadable or non-UTF-8 files, unknown or duplicate keys (d
 names too), missing keys, wrong types, ragged map rows, unknown map characters, cells outside the
 grid or in a wall, two hidden obstacles on one cell, an unknown obstacle type, an agent starting
 on a hidden obstacle, and an objective target that no path of the agent's motion model reaches
-(`validate.first_unreachable`: each target from where the previous one was reached; a patrol is
-checked A, B, A). Warnings (`validate.check_scenario`) are for things a run survives.
+(`validate.first_unreachable`: each target from where the previous one was reached, starting
+from the state the spec starts in, so a heading agent standing; a patrol is checked A, B, A).
+Warnings (`validate.check_scenario`) are for things a run survives.
 """
 
 from __future__ import annotations
@@ -73,7 +74,14 @@ from teamsynth.scenario.model import (
     ResolveAt,
     Scenario,
 )
-from teamsynth.scenario.validate import first_unreachable, reachable
+from teamsynth.scenario.validate import (
+    State,
+    cell_of,
+    first_unreachable,
+    reachable,
+    start_state,
+)
+from teamsynth.spec.motion import Pose
 
 TOP_KEYS = ("name", "grid", "obstacle_types", "hidden", "agents")
 GRID_KEYS = ("map", "cell_size")
@@ -439,7 +447,8 @@ class _Reader:
             raise self.fail(fields["heading"][0], f"{what} has omni motion, which has no heading")
         objective = self.objective(what, key, fields, grid, start)
         target_node = fields[objective.kind][1]
-        self.check_reachable(what, target_node, objective, grid, motion, (start, heading))
+        begin = start_state(motion, start, heading)
+        self.check_reachable(what, target_node, objective, grid, motion, begin)
         others = "ignore"
         if "others" in fields:
             others = self.choice(fields["others"][1], "others setting", what, OTHERS, "settings")
@@ -474,7 +483,7 @@ class _Reader:
         return Objective(kind, cells, here)
 
     def check_reachable(
-        self, what: str, node: Node, objective: Objective, grid: Grid, motion: Motion, start: tuple
+        self, what: str, node: Node, objective: Objective, grid: Grid, motion: Motion, start: State
     ) -> None:
         targets = list(objective.cells)
         if objective.kind == "patrol":
@@ -483,12 +492,18 @@ class _Reader:
         if i is None:
             return
         where = node.value[i % len(node.value)] if isinstance(node, SequenceNode) else node
-        origin = f"its start {start[0]}" if i == 0 else f"{objective.kind} target {targets[i - 1]}"
+        here = cell_of(start)
+        origin = f"its start {here}" if i == 0 else f"{objective.kind} target {targets[i - 1]}"
         hint = ""
-        if (
+        if isinstance(start, Pose) and grid.neighbour(here, start.heading) is None:
+            hint = (
+                f" (it starts standing, facing {start.heading.value} into a wall or the edge, "
+                "and restarts only straight ahead)"
+            )
+        elif (
             motion is Motion.HEADING
             and i == 0
-            and any(s[0] == targets[0] for s in reachable(grid, Motion.OMNI, [(start[0], None)]))
+            and any(s == targets[0] for s in reachable(grid, Motion.OMNI, [here]))
         ):
             hint = " (heading motion never reverses)"
         raise self.fail(

@@ -1,10 +1,10 @@
 """Reachability under the motion models, and the warnings of `teamsynth check`.
 
 Reachability is on the synthesis-time map: walls block, hidden obstacles do not (they are
-unknown until run time). `omni` moves to any free N/E/S/W neighbour. `heading` searches
-(cell, heading) states with the heading model's moves: forward, or turn 90° left/right while
-stepping into that side cell; stopping adds no cell (a stopped agent restarts straight ahead,
-which is the forward move), and the model never reverses.
+unknown until run time). It searches the motion states the compiled spec has, with the moves
+of `teamsynth.spec.motion` (the one definition of them), from the state the spec starts an
+agent in: omni, its cell; heading, standing at its start heading, so that its first move is
+forward or nothing, and an agent that starts facing a wall never moves.
 """
 
 from __future__ import annotations
@@ -18,18 +18,19 @@ from teamsynth.scenario.model import Grid, Heading, Motion, Scenario
 from teamsynth.spec.motion import Pose
 from teamsynth.spec.motion import moves as motion_moves
 
-#: a motion state: a cell and, for heading motion, the heading (None for omni)
-State = tuple[int, Heading | None]
+#: a motion state: a cell (omni) or a Pose (heading)
+State = int | Pose
 
-def moves(grid: Grid, motion: Motion, state: State) -> tuple[State, ...]:
-    """The states one step from `state` that change cell, by the motion models of
-    `teamsynth.spec.motion` (the one definition of them). A heading agent is taken as moving:
-    standing adds nothing, since it can only restart straight ahead, which is a move too."""
-    cell, heading = state
+
+def start_state(motion: Motion, cell: int, heading: Heading | None) -> State:
+    """The state a compiled spec starts an agent in: its cell, or standing at its heading."""
     if motion is Motion.OMNI or heading is None:
-        return tuple((n, None) for n in sorted(motion_moves(Motion.OMNI, grid, cell)) if n != cell)
-    poses = motion_moves(Motion.HEADING, grid, Pose(cell, heading, True))
-    return tuple(sorted(((p.cell, p.heading) for p in poses if p.cell != cell), key=str))
+        return cell
+    return Pose(cell, heading, False)
+
+
+def cell_of(state: State) -> int:
+    return state.cell if isinstance(state, Pose) else state
 
 
 def reachable(grid: Grid, motion: Motion, starts: Iterable[State]) -> frozenset[State]:
@@ -37,7 +38,7 @@ def reachable(grid: Grid, motion: Motion, starts: Iterable[State]) -> frozenset[
     seen = set(starts)
     todo = deque(seen)
     while todo:
-        for nxt in moves(grid, motion, todo.popleft()):
+        for nxt in motion_moves(motion, grid, todo.popleft()):
             if nxt not in seen:
                 seen.add(nxt)
                 todo.append(nxt)
@@ -52,7 +53,7 @@ def first_unreachable(
     reachable."""
     states: frozenset[State] = frozenset({start})
     for i, target in enumerate(targets):
-        at = frozenset(s for s in reachable(grid, motion, states) if s[0] == target)
+        at = frozenset(s for s in reachable(grid, motion, states) if cell_of(s) == target)
         if not at:
             return i
         states = at
@@ -96,9 +97,9 @@ def check_scenario(scenario: Scenario) -> list[ScenarioWarning]:
         states = set(scenario.resolution_states(obstacle))
         able = [a for a in scenario.agents if kind.action in a.capabilities]
         if any(
-            s[0] in states
+            cell_of(s) in states
             for a in able
-            for s in reachable(scenario.grid, a.motion, [(a.start, a.heading)])
+            for s in reachable(scenario.grid, a.motion, [start_state(a.motion, a.start, a.heading)])
         ):
             continue
         why = (
