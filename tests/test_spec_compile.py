@@ -243,13 +243,29 @@ def test_visit_in_order_then_stay_at_the_last(agent):
     assert counter == sorted(counter) and counter[-1] == len(targets)
 
 
-@pytest.mark.parametrize("agent", [quad(6, Objective("stay")), digit(6, N, Objective("stay"))])
+@pytest.mark.parametrize(
+    "agent",
+    [quad(6, Objective("stay")), digit(6, N, Objective("stay")), quad(6, Objective("stay", (6,)))],
+)
 def test_stay_remains_at_the_start_cell(agent):
     compiled = compile_agent(scenario(ROOMS, agent), agent.name)
     assert not compiled.spec().sys_liveness
     result = synthesize(compiled)
     assert result.verdict is Verdict.REALIZABLE
     assert set(cells_of(compiled, result.strategy)) == {6}
+
+
+@pytest.mark.parametrize(
+    "agent", [quad(6, Objective("stay", (19,))), digit(6, N, Objective("stay", (19,)))]
+)
+def test_stay_at_another_cell_goes_there_and_stays(agent):
+    compiled = compile_agent(scenario(ROOMS, agent), agent.name)
+    result = synthesize(compiled)
+    assert result.verdict is Verdict.REALIZABLE
+    cells = cells_of(compiled, result.strategy)
+    route = [cells[n] for n in play(result.strategy, 3 * len(result.strategy.nodes))]
+    assert set(route[route.index(19) :]) == {19}
+    assert compile_agent(scenario(ROOMS, agent), agent.name, start=19).spec().sys_liveness == ()
 
 
 # --- the encoding: minimal, start exact ---------------------------------------------------------

@@ -16,7 +16,8 @@ The formulation is the paper's, with the smallest encoding that carries it:
   liveness `[]<> scout` and `[]<> !scout`, so every play visits A and B alternately forever.
   `visit: [c0, …, ck-1]` adds the counter `visit_<agent>: 0...k` (targets reached so far, in
   order; liveness `[]<> visit = k`); once all are reached the agent stays at the last one.
-  `stay` adds nothing: the agent remains at its start cell.
+  `stay` adds nothing: the agent remains at its start cell; `stay: CELL` elsewhere is liveness
+  `[]<> cell = CELL` and, once there, staying.
 - **Obstacles**: eq. 1, `[]!s` for every known obstacle s; eq. 3, a typed (resolvable)
   obstacle whose action the agent lacks is avoided the same way; one the agent can resolve is
   not avoided (it goes there to resolve it).
@@ -224,7 +225,14 @@ def _objective_lines(
     cell = enc.cell
     if objective.kind == "stay":
         here = start.cell if isinstance(start, Pose) else start
-        return [], [comment(f"stay at {here}"), Line(_is(cell, here, True))], []
+        there = objective.cells[0] if objective.cells else here
+        if there == here:
+            return [], [comment(f"stay at {here}"), Line(_is(cell, here, True))], []
+        trans = [
+            comment(f"go to {there} and stay"),
+            Line(f"{_is(cell, there)} -> {_is(cell, there, True)}"),
+        ]
+        return [], trans, [Line(_is(cell, there))]
     if objective.kind == "patrol":
         a, b = objective.cells
         s = enc.scout
