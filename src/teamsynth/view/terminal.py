@@ -166,6 +166,9 @@ def describe_event(e: dict) -> tuple[str, str]:
         return who, f"objectives {verb}, stack depth {g('depth')}: {_objectives(g('objectives'))}"
     if kind == "resolved":
         return who, f"resolved the {g('obstacle')} at {g('cell')} from {g('from')}: {g('outcome')}"
+    if kind == "inputs_set":
+        goal = "its own objective" if g("goal") is None else f"goal {g('goal')}"
+        return who, f"inputs set: {'wait' if g('wait') else 'go'}, {goal}"
     if kind == "goal_reached":
         return who, f"reached {g('cell')} (cycles {g('cycles')})"
     if kind == "operator_needed":
@@ -186,6 +189,7 @@ _EVENT_STYLE = {
     "move_replaced": "yellow",
     "help_requested": "yellow",
     "helper_assigned": "cyan",
+    "inputs_set": "cyan",
     "resolved": "bold green",
     "goal_reached": "green",
     "operator_needed": "bold red",
