@@ -144,8 +144,9 @@ def frame(
     if earlier or tick.events:
         parts.append(Text(""))
     for t, e in earlier:
-        parts.append(log_line(t, dict(e), width).copy())
-        parts[-1].stylize("dim")
+        line = log_line(t, dict(e), width)
+        line.stylize("dim")
+        parts.append(line)
     parts.extend(log_line(tick.tick, dict(e), width) for e in tick.events)
     return Group(*parts)
 
