@@ -6,7 +6,6 @@ import time
 
 import pytest
 
-from teamsynth.errors import TeamsynthError
 from teamsynth.scenario.model import (
     Agent,
     Grid,
@@ -18,16 +17,17 @@ from teamsynth.scenario.model import (
     ResolveAt,
     Scenario,
 )
+from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.slugs.structured import compile_structured
 from teamsynth.spec import motion as mm
 from teamsynth.spec.compile import (
     CompiledAgent,
-    NotSupportedYet,
     SpecCompileError,
     agent_spec,
     compile_agent,
 )
 from teamsynth.spec.encoding import automaton_values
+from teamsynth.spec.gr1 import Var
 from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
 from verified import solve_verified
@@ -51,8 +51,14 @@ def quad(start: int, objective: Objective, **kw) -> Agent:
     return Agent("quad", frozenset({"fly", "sense"}), Motion.OMNI, start, None, objective, **kw)
 
 
-def digit(start: int, heading: Heading, objective: Objective) -> Agent:
-    return Agent("digit", frozenset({"push", "grab"}), Motion.HEADING, start, heading, objective)
+def digit(start: int, heading: Heading, objective: Objective, **kw) -> Agent:
+    caps = frozenset({"push", "grab"})
+    return Agent("digit", caps, Motion.HEADING, start, heading, objective, **kw)
+
+
+def bot(start: int, objective: Objective, name: str = "bot") -> Agent:
+    """A capability-less omni agent that avoids the others."""
+    return Agent(name, frozenset(), Motion.OMNI, start, None, objective, others="avoid")
 
 
 def scenario(grid: Grid, *agents: Agent, hidden=()) -> Scenario:
@@ -322,14 +328,219 @@ def test_structured_text_is_deterministic_and_compiles():
     compile_structured(text)
 
 
+# --- others: avoid ------------------------------------------------------------------------------
+
+#:   6  7  8
+#:  11 12 13
+#:  16 17 18
+OPEN = grid_of("#####", "#...#", "#...#", "#...#", "#####")
+
+
+def section(text: str, name: str) -> list[str]:
+    """The lines of one section of structured-slugs text."""
+    lines = text.split(f"\n[{name}]\n", 1)[1].split("\n\n", 1)[0]
+    return lines.splitlines()
+
+
+def formulas_of(text: str, name: str) -> list[str]:
+    return [line for line in section(text, name) if not line.startswith("#")]
+
+
+def step(automaton, values, node: int, inputs: dict) -> int:
+    """The successor of `node` for these next inputs; there must be exactly one."""
+    (succ,) = [
+        j for j in automaton.nodes[node].trans if all(values[j][k] == v for k, v in inputs.items())
+    ]
+    return succ
+
+
+@pytest.mark.parametrize(
+    "me",
+    [quad(6, patrol(6, 18), others="avoid"), digit(6, E, patrol(16, 18), others="avoid")],
+    ids=["omni", "heading"],
+)
+def test_avoiding_agent_answers_every_move_of_the_other_and_never_enters_its_cell(me):
+    compiled = compile_agent(scenario(OPEN, me, bot(8, patrol(8, 16))), me.name)
+    result = synthesize(compiled)
+    assert result.verdict is Verdict.REALIZABLE
+    automaton, enc = result.strategy, compiled.encoding
+    values = automaton_values(automaton)
+    mine, theirs = enc.cell.name, "cell_bot"
+    assert automaton.initial == 1 and values[0][theirs] == 8
+    for n in reachable(automaton):
+        now = values[n]
+        assert now[mine] != now[theirs]
+        nexts = [values[j] for j in automaton.nodes[n].trans]
+        # one answer to each cell the other may enter: the omni rule, never this agent's cell
+        assert sorted(v[theirs] for v in nexts) == sorted(mm.omni(OPEN, now[theirs]) - {now[mine]})
+        for v in nexts:
+            assert v[mine] != v[theirs], (now, v)
+            assert enc.state(v) in mm.moves(me.motion, OPEN, enc.state(now))
+
+
+def test_two_avoiding_agents_run_together_without_meeting_or_surprising_each_other():
+    """Agents move one after another, each seeing the others' current cells: every move one
+    makes is a move the other's spec assumed, so each always has an answer, and none meet."""
+    sc = scenario(OPEN, bot(6, patrol(6, 18), "a"), bot(8, patrol(8, 16), "b"))
+    runs = {}
+    for agent in sc.agents:
+        compiled = compile_agent(sc, agent.name)
+        result = synthesize(compiled)
+        assert result.verdict is Verdict.REALIZABLE
+        runs[agent.name] = (compiled.encoding, result.strategy, automaton_values(result.strategy))
+    cells = {a.name: a.start for a in sc.agents}
+    nodes = dict.fromkeys(runs, 0)  # a single initial node each: ENV_INIT is one input
+    moves = 0
+    for _ in range(60):
+        for name, (enc, automaton, values) in runs.items():
+            nodes[name] = step(automaton, values, nodes[name], enc.input_values(cells))
+            cell = values[nodes[name]][enc.cell.name]
+            moves += cell != cells[name]
+            cells[name] = cell
+            assert len(set(cells.values())) == len(cells), cells
+    assert moves
+
+
+def test_avoid_spec_has_the_other_agents_cell_as_input_and_its_motion_as_assumptions():
+    sc = scenario(ROOMS, quad(0, patrol(4, 15), others="avoid"), digit(19, N, patrol(19, 3)))
+    door = HiddenObstacle(12, "door")
+    compiled = compile_agent(sc, "quad", known_obstacles=(door, 8))
+    text = compiled.structured
+    assert compiled.encoding.inputs == (Var("cell_digit", 0, 19),)
+    assert {b.split("@")[0] for b in compiled.spec().inputs} == {"cell_digit"}
+    assert "# inputs cell_digit: the other agents' cells (others: avoid), never shared" in text
+    assert section(text, "INPUT") == ["cell_digit:0...19"]
+    assert section(text, "ENV_INIT") == ["cell_digit = 19"]
+    env = formulas_of(text, "ENV_TRANS")
+    # the omni rule, whatever Digit's own model: it may stay, and turn on the spot
+    assert (
+        "cell_digit = 13 -> (cell_digit' = 8 | cell_digit' = 12 | cell_digit' = 13 | "
+        "cell_digit' = 14 | cell_digit' = 18)"
+    ) in env
+    assert "!(cell_digit' = 8)" in env  # eq. 1 holds for Digit too
+    assert "!(cell_digit' = 12)" not in env  # but Digit can push the door (eq. 3)
+    assert "!(cell_quad' = 12)" in formulas_of(text, "SYS_TRANS")  # which the quadcopter can't
+    assert "cell_digit' != cell_quad" in env
+    assert "cell_quad' != cell_digit'" in formulas_of(text, "SYS_TRANS")
+    live = formulas_of(text, "ENV_LIVENESS")
+    assert [f.split(" | ")[0] for f in live] == ["cell_digit = 19", "cell_digit = 3"]
+    assert "cell_quad = 19" in live[0].split(" | ")  # unless the quadcopter stands on it
+
+
+def test_others_avoid_without_other_agents_has_no_inputs():
+    compiled = compile_agent(scenario(OPEN, bot(6, patrol(6, 18))), "bot")
+    assert compiled.spec().inputs == ()
+    assert "no inputs: there is no other agent to avoid" in compiled.structured
+
+
+@pytest.mark.parametrize(
+    "others,want", [(None, 8), ({"bot": 12}, 12), ({"bot": mm.Pose(13, N)}, 13)]
+)
+def test_resynthesis_starts_the_other_agents_where_they_stand(others, want):
+    sc = scenario(OPEN, quad(6, patrol(6, 18), others="avoid"), bot(8, patrol(8, 16)))
+    compiled = compile_agent(sc, "quad", start=7, others=others)
+    assert section(compiled.structured, "ENV_INIT") == [f"cell_bot = {want}"]
+    sym = build(compiled.spec(), reorder=False)
+    models = list(sym.mgr.pick_iter(sym.env_init, care_vars=set(sym.inputs)))
+    assert len(models) == 1
+    values = compiled.encoding.decode(sym.inputs, [models[0][b] for b in sym.inputs])
+    assert values == compiled.encoding.input_values({"bot": want}) == {"cell_bot": want}
+    result = synthesize(compiled)
+    assert result.verdict is Verdict.REALIZABLE
+    assert automaton_values(result.strategy)[0]["cell_bot"] == want
+
+
+#:   8  9  # 11 12
+#:  15 16 17 18 19     17: the only way between the rooms
+#:  22 23  # 25 26
+PASSAGE = grid_of("#######", "#..#..#", "#.....#", "#..#..#", "#######")
+
+
+@pytest.mark.parametrize("others", ["ignore", "avoid"])
+def test_another_agent_that_may_hold_the_only_passage_makes_crossing_unrealizable(others):
+    """The environment may park the other agent in the passage for ever: it is told to stay
+    there. Reported as a verdict, not an error; ignoring it, the patrol is realizable."""
+    sc = scenario(PASSAGE, quad(8, patrol(8, 12), others=others), bot(17, Objective("stay")))
+    result = synthesize(compile_agent(sc, "quad"))
+    want = Verdict.REALIZABLE if others == "ignore" else Verdict.UNREALIZABLE
+    assert result.verdict is want
+    assert (result.strategy is None) is (others == "avoid")
+
+
+def test_a_staying_agent_elsewhere_may_wander_but_must_come_back():
+    """A `stay` agent is assumed to return to its cell infinitely often, so it cannot be
+    parked in the passage for ever, and the patrol through it is realizable."""
+    sc = scenario(PASSAGE, quad(8, patrol(8, 12), others="avoid"), bot(26, Objective("stay")))
+    compiled = compile_agent(sc, "quad")
+    assert formulas_of(compiled.structured, "ENV_LIVENESS")[0].startswith("cell_bot = 26 | ")
+    assert synthesize(compiled).verdict is Verdict.REALIZABLE
+
+
+#:  8  9 10 11 12      one row: nobody passes anybody
+CORRIDOR = grid_of("#######", "#.....#", "#######")
+
+
+def test_agent_cannot_win_by_shutting_the_other_out_of_its_targets():
+    """me must pass the other agent to patrol 8 and 12, which it cannot. Parking in front of
+    the other for ever would falsify a bare `[]<> cell_o = 12` and win; the assumption's
+    exception (this agent in the only way there) takes that win away."""
+    sc = scenario(CORRIDOR, bot(8, patrol(8, 12), "me"), bot(10, patrol(10, 12), "o"))
+    compiled = compile_agent(sc, "me")
+    live = formulas_of(compiled.structured, "ENV_LIVENESS")
+    assert live[1].split(" | ") == [
+        "cell_o = 12",
+        "(cell_me = 9 & cell_o = 8)",
+        "(cell_me = 10 & 8 <= cell_o & cell_o <= 9)",
+        "(cell_me = 11 & 8 <= cell_o & cell_o <= 10)",
+        "cell_me = 12",
+    ]
+    assert synthesize(compiled).verdict is Verdict.UNREALIZABLE
+    bare = compiled.structured.replace(live[1], "cell_o = 12").replace(live[0], "cell_o = 10")
+    assert solve_verified(parse_slugsin(compile_structured(bare))).verdict is Verdict.REALIZABLE
+
+
+def test_three_agents_assume_the_other_two_never_meet_and_their_objectives_live():
+    sc = scenario(
+        OPEN,
+        quad(6, patrol(6, 18), others="avoid"),
+        bot(12, Objective("visit", (18, 8)), "v"),
+        bot(16, Objective("stay"), "s"),
+    )
+    compiled = compile_agent(sc, "quad")
+    text = compiled.structured
+    assert compiled.encoding.inputs == (Var("cell_v", 6, 18), Var("cell_s", 6, 18))
+    assert "cell_v' != cell_s'" in formulas_of(text, "ENV_TRANS")
+    # a visit ends at its last target, a stay at its cell; no cut cells in an open room
+    assert formulas_of(text, "ENV_LIVENESS") == [
+        "cell_v = 8 | cell_quad = 8",
+        "cell_s = 16 | cell_quad = 16",
+    ]
+    # resynthesis: the objectives the others pursue now
+    now = compile_agent(sc, "quad", other_objectives={"v": Objective("reach", (7, 11))})
+    assert formulas_of(now.structured, "ENV_LIVENESS")[0] == "cell_v = 7 | cell_v = 11"
+    # Two others can hold a cell for ever by taking turns (one leaves it as the other steps
+    # in), running their errands in between: the patrol is unrealizable.
+    assert synthesize(compiled).verdict is Verdict.UNREALIZABLE
+
+
+@pytest.mark.parametrize("end,verdict", [(8, Verdict.REALIZABLE), (18, Verdict.UNREALIZABLE)])
+def test_an_other_agent_whose_visit_ends_on_a_target_may_keep_it_for_ever(end, verdict):
+    sc = scenario(
+        OPEN, quad(6, patrol(6, 18), others="avoid"), bot(12, Objective("visit", (18, end)))
+    )
+    assert synthesize(compile_agent(sc, "quad")).verdict is verdict
+
+
+def test_an_unreachable_target_of_the_other_gives_no_assumption():
+    # the quadcopter cannot push the known door, the only way to its patrol target 4
+    sc = scenario(CHOKE, digit(0, E, patrol(0, 4), others="avoid"), quad(10, patrol(10, 4)))
+    compiled = compile_agent(sc, "digit", known_obstacles=(HiddenObstacle(12, "door"),))
+    text = compiled.structured
+    assert "# quad cannot reach 4: no assumption" in section(text, "ENV_LIVENESS")
+    assert formulas_of(text, "ENV_LIVENESS")[0].startswith("cell_quad = 10 | ")
+
+
 # --- errors ---------------------------------------------------------------------------------
-
-
-def test_others_avoid_is_not_supported_yet():
-    sc = scenario(ROOMS, quad(0, patrol(4, 15), others="avoid"))
-    with pytest.raises(NotSupportedYet, match="others: avoid is not supported yet") as e:
-        compile_agent(sc, "quad")
-    assert isinstance(e.value, TeamsynthError) and isinstance(e.value, NotImplementedError)
 
 
 @pytest.mark.parametrize(
@@ -349,6 +560,23 @@ def test_bad_requests_are_clear_errors(kw, message):
     kw = {"agent_name": "quad", **kw}
     with pytest.raises(SpecCompileError, match=message):
         compile_agent(sc, **kw)
+
+
+@pytest.mark.parametrize(
+    "kw,message",
+    [
+        ({"others": {"bott": 8}}, "others: 'bott' is no agent; other agents are: bot"),
+        ({"others": {"quad": 8}}, "others: 'quad' is the agent itself; other agents are: bot"),
+        ({"other_objectives": {"x": Objective("stay")}}, "other_objectives: 'x' is no agent"),
+        ({"others": {"bot": 0}}, "others: agent 'bot' at 0, not a free cell"),
+        ({"others": {"bot": 6}}, "agents 'quad' and 'bot' are both at 6; under others: avoid"),
+        ({"known_obstacles": (8,)}, "agent 'bot' is at 8, on an obstacle it avoids"),
+    ],
+)
+def test_bad_avoid_requests_are_clear_errors(kw, message):
+    sc = scenario(OPEN, quad(6, patrol(6, 18), others="avoid"), bot(8, patrol(8, 16)))
+    with pytest.raises(SpecCompileError, match=message):
+        compile_agent(sc, "quad", **kw)
 
 
 # --- the paper's door scenario -------------------------------------------------------------------

@@ -21,9 +21,30 @@ The formulation is the paper's, with the smallest encoding that carries it:
 - **Obstacles**: eq. 1, `[]!s` for every known obstacle s; eq. 3, a typed (resolvable)
   obstacle whose action the agent lacks is avoided the same way; one the agent can resolve is
   not avoided (it goes there to resolve it).
-- **No inputs**: other agents are ignored (the paper's assumption that the quadcopter flies
-  above Digit), so the environment has no variables and a single trivial move; the strategy
-  is the agent's plan. `others: avoid` is not supported yet.
+- **Other agents**, `others: ignore` (the default): ignored (the paper's assumption that the
+  quadcopter flies above Digit), so there are no inputs, the environment has a single trivial
+  move, and the strategy is the agent's plan.
+- **Other agents**, `others: avoid`: fully observed moving obstacles, their motion an
+  environment assumption. Each other agent o is an integer INPUT `cell_<o>` over the range of
+  `cell_<agent>`; ENV_INIT is where o stands. ENV_TRANS: o stays or moves N/E/S/W into a free
+  cell, the omni rule whatever o's model: exact for omni, a sound over-approximation of the
+  heading model (a heading agent's next cell is always one of these); o never enters a known
+  obstacle it avoids (eq. 1/3 with o's capabilities) nor this agent's current cell, and no two
+  other agents enter one cell. SYS_TRANS: collision avoidance, `cell_<agent>' != cell_<o>'`
+  (the environment moves first, then the agent: Mealy). ENV_LIVENESS: o enters each of its
+  own targets infinitely often (a patrol's A and B; a visit's last target and a stay's cell,
+  where it ends up; one of a `reach`'s cells), unless this agent stands on it or in the only
+  way there: without that exception the agent could win by shutting o out instead of doing
+  its job. A target o cannot reach gets no assumption. The assumptions hold of the real o
+  while o avoids too (an `ignore` agent may break them). Resynthesis passes the others'
+  current cells and objectives (`others`, `other_objectives`; by default their scenario starts
+  and objectives).
+  Consequences: the environment may hold o in a one-cell-wide passage for ever (when o is to
+  stay there) or whenever this agent needs it, and two other agents can hold any cell for ever
+  by taking turns; such specs are unrealizable, a verdict, not an error. A strategy may wait
+  for as long as o keeps away from its targets, so two `avoid` agents may wait for each other.
+  Both sides can always stay (the compiler refuses two agents on one cell, or an agent on an
+  obstacle it avoids), so no play is decided by a player left without a move.
 
 SYS_INIT is the start state exactly (for resynthesis: where the agent stands, and the `scout`
 value carried over).
@@ -48,10 +69,6 @@ class SpecCompileError(TeamsynthError):
     """A scenario/agent combination the compiler cannot turn into a spec."""
 
 
-class NotSupportedYet(TeamsynthError, NotImplementedError):
-    """A scenario feature teamsynth will support but does not yet."""
-
-
 State = int | Pose
 
 
@@ -66,11 +83,21 @@ class AgentEncoding:
     moving: Var | None = None
     scout: Var | None = None
     visit: Var | None = None
+    #: `others: avoid`: each other agent's name and the input holding its cell, scenario order
+    other_cells: tuple[tuple[str, Var], ...] = ()
 
     @property
     def outputs(self) -> tuple[Var, ...]:
         extra = (self.heading, self.moving, self.scout, self.visit)
         return (self.cell, *(v for v in extra if v is not None))
+
+    @property
+    def inputs(self) -> tuple[Var, ...]:
+        return tuple(v for _, v in self.other_cells)
+
+    def input_values(self, cells: Mapping[str, int]) -> dict[str, int]:
+        """Input values from the other agents' observed cells (by agent name)."""
+        return {v.name: int(cells[name]) for name, v in self.other_cells}
 
     def state(self, values: Mapping[str, int | bool]) -> State:
         """The motion state (a cell, or a Pose) in decoded `values`."""
@@ -281,7 +308,14 @@ def _encoding(scenario: Scenario, agent: Agent, objective: Objective) -> AgentEn
         if not objective.cells:
             raise SpecCompileError("visit needs at least one cell", objective.location)
         visit = Var(f"visit_{n}", 0, len(objective.cells))
-    return AgentEncoding(n, agent.motion, cell, heading, moving, scout, visit)
+    others: tuple[tuple[str, Var], ...] = ()
+    if agent.others == "avoid":
+        others = tuple(
+            (o.name, Var(f"cell_{o.name}", cell.low, cell.high))
+            for o in scenario.agents
+            if o.name != n
+        )
+    return AgentEncoding(n, agent.motion, cell, heading, moving, scout, visit, others)
 
 
 def compile_agent(
@@ -291,22 +325,28 @@ def compile_agent(
     known_obstacles: Iterable[int | HiddenObstacle] = (),
     start: State | None = None,
     scout: bool = False,
+    *,
+    others: Mapping[str, State] | None = None,
+    other_objectives: Mapping[str, Objective] | None = None,
 ) -> CompiledAgent:
     """The GR(1) spec of one agent. `objective` defaults to the agent's own; `known_obstacles`
     are plain cells (eq. 1) or typed obstacles (eq. 3: avoided unless the agent can resolve
     them); `start` is a cell (omni) or a Pose (heading; a bare cell means the agent's start
-    heading, standing); `scout` is the patrol flag's initial value (true: heading for B)."""
+    heading, standing); `scout` is the patrol flag's initial value (true: heading for B);
+    under `others: avoid`, `others` are other agents' current cells by name (a Pose stands for
+    its cell) and `other_objectives` their current objectives; agents left out stand at their
+    scenario starts and pursue their scenario objectives."""
     try:
         agent = scenario.agent(agent_name)
     except KeyError:
         names = ", ".join(a.name for a in scenario.agents) or "none"
         raise SpecCompileError(f"unknown agent '{agent_name}'; agents are: {names}") from None
-    if agent.others == "avoid":
-        raise NotSupportedYet("others: avoid is not supported yet", agent.location)
     objective = agent.objective if objective is None else objective
+    known = tuple(known_obstacles)
+    crowd = _other_agents(scenario, agent, others or {}, other_objectives or {})
     enc = _encoding(scenario, agent, objective)
     begin = _start(scenario, agent, start)
-    notes, avoided = _avoided(scenario, agent, known_obstacles)
+    notes, avoided = _avoided(scenario, agent, known)
     here = begin.cell if isinstance(begin, Pose) else begin
     if here in avoided:
         raise SpecCompileError(f"agent '{agent.name}' starts at {here}, on an obstacle it avoids")
@@ -317,15 +357,190 @@ def compile_agent(
     o_init, o_trans, o_live = _objective_lines(enc, objective, begin)
     trans = _motion_lines(enc, scenario)
     trans += notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
+    env = _avoid_lines(scenario, enc, here, crowd, known) if enc.other_cells else _Env()
     header = _header(scenario, agent, enc, objective)
     gr1 = GR1Spec(
+        inputs=enc.inputs,
         outputs=enc.outputs,
+        env_init=env.init,
         sys_init=tuple(init + o_init),
-        sys_trans=tuple(trans + o_trans),
+        env_trans=env.trans,
+        sys_trans=tuple(trans + list(env.sys_trans) + o_trans),
+        env_liveness=env.liveness,
         sys_liveness=tuple(o_live),
         header=header,
     )
     return CompiledAgent(scenario.name, agent.name, scenario.grid, gr1, enc, begin, avoided)
+
+
+@dataclass(frozen=True)
+class _Other:
+    agent: Agent
+    cell: int
+    objective: Objective
+
+
+def _other_agents(
+    scenario: Scenario,
+    agent: Agent,
+    cells: Mapping[str, State],
+    objectives: Mapping[str, Objective],
+) -> tuple[_Other, ...]:
+    """The other agents, in scenario order, with their current cells and objectives."""
+    names = [a.name for a in scenario.agents if a.name != agent.name]
+    for key, given in (("others", cells), ("other_objectives", objectives)):
+        for name in given:
+            if name not in names:
+                valid = ", ".join(names) or "none"
+                what = "is the agent itself" if name == agent.name else "is no agent"
+                raise SpecCompileError(f"{key}: '{name}' {what}; other agents are: {valid}")
+    out = []
+    for o in scenario.agents:
+        if o.name == agent.name:
+            continue
+        at = cells.get(o.name, o.start)
+        cell = at.cell if isinstance(at, Pose) else int(at)
+        if not scenario.grid.free(cell):
+            raise SpecCompileError(f"others: agent '{o.name}' at {cell}, not a free cell")
+        out.append(_Other(o, cell, objectives.get(o.name, o.objective)))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class _Env:
+    """The sections `others: avoid` adds: the other agents as environment, and collisions."""
+
+    init: tuple[Line, ...] = ()
+    trans: tuple[Line, ...] = ()
+    liveness: tuple[Line, ...] = ()
+    sys_trans: tuple[Line, ...] = ()
+
+
+def _avoid_lines(
+    scenario: Scenario,
+    enc: AgentEncoding,
+    here: int,
+    crowd: tuple[_Other, ...],
+    known: tuple[int | HiddenObstacle, ...],
+) -> _Env:
+    """Other agents as fully observed moving obstacles (see the module docstring)."""
+    grid, me = scenario.grid, enc.agent
+    taken = {here: me}
+    init, trans, live = [], [], []
+    sys_trans = [comment("collision avoidance: never where another agent moves to")]
+    for other, (_, var) in zip(crowd, enc.other_cells, strict=True):
+        o, cell = other.agent, other.cell
+        if cell in taken:
+            raise SpecCompileError(
+                f"agents '{taken[cell]}' and '{o.name}' are both at {cell}; "
+                f"under others: avoid no two agents share a cell"
+            )
+        taken[cell] = o.name
+        _, avoided = _avoided(scenario, o, known)
+        if cell in avoided:
+            raise SpecCompileError(f"agent '{o.name}' is at {cell}, on an obstacle it avoids")
+        init.append(Line(_is(var, cell)))
+        how = "exact" if o.motion is Motion.OMNI else "over-approximating its heading model"
+        trans.append(comment(f"{o.name} stays or moves N/E/S/W (the omni rule, {how})"))
+        for c in grid.free_cells:
+            nexts = " | ".join(_is(var, n, True) for n in sorted(mm.omni(grid, c)))
+            trans.append(Line(f"{_is(var, c)} -> ({nexts})"))
+        if avoided:
+            trans.append(comment(f"{o.name} never enters the known obstacles it avoids"))
+            trans += [Line(f"!({_is(var, c, True)})") for c in avoided]
+        trans.append(comment(f"{o.name} never moves onto {me}"))
+        trans.append(Line(f"{var.name}' != {enc.cell.name}"))
+        live += _liveness_lines(grid, enc, o, other.objective, cell, var, avoided)
+        sys_trans.append(Line(f"{enc.cell.name}' != {var.name}'"))
+    inputs = enc.inputs
+    if len(inputs) > 1:
+        trans.append(comment("no two other agents move onto one cell"))
+        for i, a in enumerate(inputs):
+            trans += [Line(f"{a.name}' != {b.name}'") for b in inputs[i + 1 :]]
+    return _Env(tuple(init), tuple(trans), tuple(live), tuple(sys_trans))
+
+
+def _live_targets(objective: Objective, cell: int) -> list[tuple[int, ...]]:
+    """The cell sets an agent with `objective`, now at `cell`, enters infinitely often."""
+    if objective.kind == "patrol":
+        return [(c,) for c in objective.cells]
+    if objective.kind == "visit" and objective.cells:
+        return [objective.cells[-1:]]  # where a visit ends: it stays there
+    if objective.kind == "stay":
+        return [objective.cells[:1] or (cell,)]
+    if objective.kind == "reach" and objective.cells:
+        return [tuple(objective.cells)]
+    return []
+
+
+def _liveness_lines(
+    grid: Grid,
+    enc: AgentEncoding,
+    other: Agent,
+    objective: Objective,
+    cell: int,
+    var: Var,
+    avoided: tuple[int, ...],
+) -> list[Line]:
+    """`other` keeps entering its targets, unless this agent stands on one or in the only way
+    there (a cell whose removal cuts `other` off from them)."""
+    lines: list[Line] = []
+    me = enc.cell
+    for targets in _live_targets(objective, cell):
+        goal = set(targets) - set(avoided)
+        reach = _reach(grid, goal, set(avoided))
+        name = " or ".join(map(str, targets))
+        if cell not in reach:
+            lines.append(comment(f"{other.name} cannot reach {name}: no assumption"))
+            continue
+        options = [_is(var, t) for t in sorted(goal)]
+        for m in sorted(reach):
+            cut = reach - _reach(grid, goal - {m}, {*avoided, m}) - {m}
+            if cut == reach - {m}:
+                options.append(_is(me, m))  # wherever o is
+            elif cut:
+                # o is never outside `reach`, nor on m (this agent's cell): don't cares
+                options.append(f"({_is(me, m)} & {_within(var, cut, reach - cut - {m})})")
+        lines.append(
+            comment(
+                f"{other.name} enters {name} infinitely often, unless {enc.agent} is there "
+                "or in the only way there"
+            )
+        )
+        lines.append(Line(" | ".join(options)))
+    return lines
+
+
+def _within(var: Var, cells: set[int], outside: set[int]) -> str:
+    """`var` is one of `cells`, as few ranges as possible: a range covers no cell of
+    `outside`, and may cover any cell in neither set (one `var` never takes)."""
+    runs: list[list[int]] = []
+    for c in range(min(cells), max(cells) + 1):
+        if c in outside:
+            runs.append([])
+        elif c in cells:
+            if not runs or not runs[-1]:
+                runs.append([c, c])
+            runs[-1][1] = c
+    terms = []
+    for lo, hi in (r for r in runs if r):
+        if lo == hi:
+            terms.append(_is(var, lo))
+        else:
+            terms.append(f"{lo} <= {var.name} & {var.name} <= {hi}")
+    return terms[0] if len(terms) == 1 else "(" + " | ".join(terms) + ")"
+
+
+def _reach(grid: Grid, sources: set[int], blocked: set[int]) -> set[int]:
+    """Free cells connected to `sources` by N/E/S/W steps through cells not `blocked`."""
+    seen = set(sources)
+    todo = list(seen)
+    while todo:
+        for n in grid.neighbours(todo.pop()):
+            if n not in seen and n not in blocked:
+                seen.add(n)
+                todo.append(n)
+    return seen
 
 
 def _header(scenario: Scenario, agent: Agent, enc: AgentEncoding, objective: Objective):
@@ -338,7 +553,13 @@ def _header(scenario: Scenario, agent: Agent, enc: AgentEncoding, objective: Obj
     ]
     if enc.heading is not None and enc.moving is not None:
         lines.append(f"{enc.heading.name}: 0=N 1=E 2=S 3=W; {enc.moving.name}: false after a stop")
-    lines.append("no inputs: other agents are ignored")
+    if enc.other_cells:
+        names = ", ".join(v.name for v in enc.inputs)
+        lines.append(f"inputs {names}: the other agents' cells (others: avoid), never shared")
+    elif agent.others == "avoid":
+        lines.append("no inputs: there is no other agent to avoid (others: avoid)")
+    else:
+        lines.append("no inputs: other agents are ignored (others: ignore)")
     return tuple(lines)
 
 
@@ -349,6 +570,18 @@ def agent_spec(
     known_obstacles: Iterable[int | HiddenObstacle] = (),
     start: State | None = None,
     scout: bool = False,
+    *,
+    others: Mapping[str, State] | None = None,
+    other_objectives: Mapping[str, Objective] | None = None,
 ) -> str:
     """Structured-slugs text of one agent's spec (see `compile_agent`)."""
-    return compile_agent(scenario, agent_name, objective, known_obstacles, start, scout).structured
+    return compile_agent(
+        scenario,
+        agent_name,
+        objective,
+        known_obstacles,
+        start,
+        scout,
+        others=others,
+        other_objectives=other_objectives,
+    ).structured
