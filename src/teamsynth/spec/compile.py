@@ -88,8 +88,12 @@ class AgentEncoding:
 
     @property
     def outputs(self) -> tuple[Var, ...]:
-        extra = (self.heading, self.moving, self.scout, self.visit)
-        return (self.cell, *(v for v in extra if v is not None))
+        # Declaration order is the strategy's tie-break (SLUGS determinizes variable by
+        # variable, FALSE first): heading first makes Digit prefer, between equally short
+        # routes, the turn towards the lower heading code (N, then E, S, W), the routes
+        # the paper's Digit took on its case-study maps.
+        ordered = (self.heading, self.moving, self.cell, self.scout, self.visit)
+        return tuple(v for v in ordered if v is not None)
 
     @property
     def inputs(self) -> tuple[Var, ...]:
@@ -271,6 +275,10 @@ def _objective_lines(
             Line(f"!({_is(cell, a, True)}) & !({_is(cell, b, True)}) -> ({s.name}' <-> {s.name})"),
         ]
         return [], trans, [Line(s.name), Line(f"!{s.name}")]
+    if objective.kind == "reach":
+        # eq. 8/10: a helper heads for one of an obstacle's resolution states
+        targets = " | ".join(_is(cell, c) for c in objective.cells)
+        return [], [comment(f"reach one of {list(objective.cells)}")], [Line(targets)]
     if objective.kind == "visit":
         v = enc.visit
         check(v is not None, "visit has its counter")
@@ -283,7 +291,7 @@ def _objective_lines(
         trans.append(Line(f"{_is(v, k)} -> {_is(v, k, True)} & {cell.name}' = {cell.name}"))
         return [Line(_is(v, 0))], trans, [Line(_is(v, k))]
     raise SpecCompileError(
-        f"unknown objective '{objective.kind}'; objectives are: patrol, visit, stay",
+        f"unknown objective '{objective.kind}'; objectives are: patrol, visit, stay, reach",
         objective.location,
     )
 
