@@ -52,7 +52,7 @@ class Controller:
                 return dataclasses.replace(self, node=i)
         raise ControllerError(f"{self.agent}'s automaton has no node for state {state}")
 
-    def successor(self, observed: Mapping[str, int] = {}) -> int:
+    def successor(self, observed: Mapping[str, int | bool] = {}) -> int:
         """The node the automaton moves to next given the observed inputs."""
         for nxt in self.automaton.nodes[self.node].trans:
             values = self.values(nxt)
@@ -62,6 +62,11 @@ class Controller:
             f"{self.agent}'s automaton node {self.node} has no successor "
             f"for inputs {dict(observed)}"
         )
+
+    def propose(self, observed: Mapping[str, int | bool] = {}) -> tuple[dict[str, int | bool], int]:
+        """The values of the state the automaton moves to next, and its node."""
+        node = self.successor(observed)
+        return self.values(node), node
 
     def moved_to(self, node: int) -> Controller:
         return dataclasses.replace(self, node=node)

@@ -11,24 +11,31 @@ specification changed are resynthesized from the states they are in.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
+from teamsynth.errors import TeamsynthError
 from teamsynth.runtime import environment_characterization as ec
 from teamsynth.runtime.controller import Controller, ControllerError
-from teamsynth.runtime.resynthesis import Synthesis, observed_inputs, synthesize
+from teamsynth.runtime.resynthesis import Synthesis, synthesize
 from teamsynth.runtime.safe_action_replanning import safe_actions
+from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event
-from teamsynth.runtime.violation_resolution import RULES, assign
+from teamsynth.runtime.violation_resolution import RULES, assign, nearest
 from teamsynth.runtime.world import Obstacle, Status, World, cell_of
 from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
+from teamsynth.spec.assignable import AssignableAgent, compile_assignable
 from teamsynth.spec.compile import State
 from teamsynth.spec.motion import Pose
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions
+
+COORDINATION = ("resynthesis", "assignable")
 
 #: a run without --steps still ends: after this many ticks, as a step limit
 MAX_TICKS = 10_000
@@ -52,6 +59,8 @@ class RunOptions:
     steps: int | None = None
     sensing_range: int = 0
     assign: str = "nearest"
+    #: "resynthesis" (the paper's Algorithm 1) or "assignable" (inputs set at run time)
+    coordination: str = "resynthesis"
     #: ticks without any agent moving or any obstacle resolved before a deadlock is declared
     deadlock_ticks: int = 20
     backend: str = "builtin"
@@ -63,6 +72,7 @@ class RunOptions:
             "steps": self.steps,
             "sensing_range": self.sensing_range,
             "assign": self.assign,
+            "coordination": self.coordination,
             "deadlock_ticks": self.deadlock_ticks,
             "semantics": self.synth.semantics.value,
         }
@@ -100,6 +110,8 @@ def simulate(
     """Run `scenario` until it completes, needs an operator, deadlocks or hits the step limit."""
     if options.assign not in RULES:
         raise ValueError(f"unknown assignment rule '{options.assign}'")
+    if options.coordination not in COORDINATION:
+        raise ValueError(f"unknown coordination '{options.coordination}'")
     return _Run(scenario, options, on_tick).run()
 
 
@@ -125,12 +137,23 @@ class _Run:
         self.events: list[dict] = []
         self.ticks: list[Tick] = []
         self.syntheses: list[Synthesis] = []
+        #: assignable mode: each agent's spec with its inputs, and what was last asked of it
+        self.assignable = options.coordination == "assignable"
+        self.specs: dict[str, AssignableAgent] = {}
+        self.requests: dict[str, tuple[bool, int | None]] = {}
+        if self.assignable and self.backend.name != "builtin":
+            raise TeamsynthError(
+                "--coordination assignable needs the builtin backend: its strategies are "
+                "stepped in memory, where an explicit automaton would have a successor per input"
+            )
 
     # ---- the run ---------------------------------------------------------------------
     def run(self) -> RunResult:
         limit = self.options.steps if self.options.steps is not None else MAX_TICKS
         outcome, message, quiet = Outcome.STEP_LIMIT, f"stopped after {limit} ticks", 0
         try:
+            if self.assignable:
+                self.synthesize_assignable()
             self.refresh()
             self.record(0)
             for t in range(1, limit + 1):
@@ -233,21 +256,49 @@ class _Run:
         self.resolve_from(agent, cell_of(self.states[name]))
         self.account(agent)
 
-    def plan(self, agent: Agent) -> tuple[State, int]:
-        """The state the agent's controller moves to next, and its node."""
-        cells = {n: cell_of(s) for n, s in self.states.items()}
+    def plan(self, agent: Agent) -> tuple[State, object]:
+        """The state the agent's controller moves to next, and the token that moves it."""
         for attempt in range(2):
             controller = self.controllers[agent.name]
             try:
-                node = controller.successor(observed_inputs(controller, cells))
-            except ControllerError:
-                if attempt:
-                    raise
+                values, token = controller.propose(self.inputs(agent))
+            except ControllerError as e:
+                if attempt or self.assignable:
+                    raise _OperatorNeeded(
+                        e.message,
+                        agent=agent.name,
+                        cell=cell_of(self.states[agent.name]),
+                        obstacle=None,
+                        objective=self.objective_text(self.objectives[agent.name]),
+                    ) from None
                 self.stale.add(agent.name)  # the observation left the automaton: start afresh
                 self.refresh()
                 continue
-            return controller.encoding.state(controller.values(node)), node
+            return controller.encoding.state(values), token
         raise AssertionError("unreachable")
+
+    def inputs(self, agent: Agent) -> dict[str, int | bool]:
+        """What the agent's controller is told: the other agents' cells it observes, and in
+        assignable mode the wait and goal inputs the coordination layer sets."""
+        controller = self.controllers[agent.name]
+        cells = {n: cell_of(s) for n, s in self.states.items()}
+        observed: dict[str, int | bool] = dict(controller.encoding.input_values(cells))
+        if self.assignable:
+            wait, goal = self.requests[agent.name]
+            spec = self.specs[agent.name]
+            observed.update(spec.next_inputs(controller.values(), wait, goal))
+        return observed
+
+    def accepts(self, agent: Agent, candidate: State) -> bool:
+        """Assignable mode: a safe action must leave the agent inside its strategy's
+        winning set (with resynthesis, the next spec starts from wherever it lands)."""
+        if not self.assignable:
+            return True
+        jumped = self.controllers[agent.name].jumped_to(candidate, self.inputs(agent))
+        if jumped is None:
+            return False
+        self.controllers[agent.name] = jumped
+        return True
 
     def discover(self, agent: Agent, here: int, planned: int) -> None:
         for o in ec.discoveries(self.world, here, planned, self.options.sensing_range):
@@ -289,8 +340,18 @@ class _Run:
         state = self.states[name]
         for candidate in safe_actions(self.world, agent, state):
             self.discover(agent, cell_of(state), cell_of(candidate))
-            if not self.world.known_blocks(agent, cell_of(candidate)):
+            if not self.world.known_blocks(agent, cell_of(candidate)) and self.accepts(
+                agent, candidate
+            ):
                 break
+        else:
+            raise _OperatorNeeded(
+                f"{name} has no safe move at cell {cell_of(state)}",
+                agent=name,
+                cell=obstacle.cell,
+                obstacle=obstacle.type,
+                objective=self.objective_text(self.objectives[name]),
+            )
         self.events.append(
             event(
                 "move_replaced",
@@ -303,6 +364,10 @@ class _Run:
         )
         self.states[name] = candidate
         self.stale.add(name)
+        if obstacle.status is Status.WALL and self.assignable:
+            # the spec never learns the wall: each time its strategy heads into it, safe
+            # action replanning turns the agent away again, inside the winning set
+            return
         if obstacle.status is Status.WALL or self.stack.frame_for(obstacle.cell) is not None:
             if obstacle.status is not Status.WALL:
                 self.objectives[name] = WAIT  # someone is already resolving it: wait too
@@ -369,9 +434,70 @@ class _Run:
     def avoided(self, agent: Agent) -> tuple[int, ...]:
         return tuple(c for c in sorted(self.world.obstacles) if self.world.known_blocks(agent, c))
 
+    def synthesize_assignable(self) -> None:
+        """Assignable mode: each agent's spec, synthesized once, stepped in memory."""
+        options = dataclasses.replace(self.options.synth, explicit=False)
+        for agent in self.scenario.agents:
+            spec = compile_assignable(self.scenario, agent.name)
+            began = time.monotonic()
+            result = self.backend.solve(spec.compiled.spec(), options)
+            s = Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
+            self.syntheses.append(s)
+            self.synthesis_event(s)
+            if result.symbolic is None:
+                raise _OperatorNeeded(
+                    f"{agent.name}'s assignable spec is {result.verdict.value}",
+                    agent=agent.name,
+                    cell=agent.start,
+                    obstacle=None,
+                    objective=self.objective_text(agent.objective),
+                )
+            compiled = spec.compiled
+            bits = initial_bits(result.symbolic)
+            self.specs[agent.name] = spec
+            self.controllers[agent.name] = SymbolicController(
+                agent.name,
+                agent.objective,
+                compiled.encoding,
+                Stepper(result.symbolic),
+                compiled.avoided,
+                bits,
+            )
+            self.requests[agent.name] = (False, None)
+
+    def set_inputs(self) -> None:
+        """Assignable mode's task replanning: the blocked agent waits, the helper is sent to
+        the nearest resolution state; no spec changes."""
+        for agent in self.scenario.agents:
+            name, objective = agent.name, self.objectives[agent.name]
+            goal = None
+            if objective.kind == "reach":
+                goal = nearest(self.world, agent, self.states[name], objective.cells)
+            request = (objective.kind == "stay", goal)
+            if request != self.requests[name]:
+                self.requests[name] = request
+                self.events.append(event("inputs_set", agent=name, wait=request[0], goal=goal))
+        self.stale.clear()
+
+    def synthesis_event(self, s: Synthesis) -> None:
+        self.events.append(
+            event(
+                "synthesis",
+                agent=s.agent,
+                objective=self.objective_text(s.objective),
+                verdict=s.result.verdict.value,
+                variables=s.result.sizes.variables,
+                nodes=s.result.sizes.strategy_nodes,
+                time_s=round(s.seconds, 6),
+            )
+        )
+
     def refresh(self) -> None:
         """Resynthesize every agent whose objective or known obstacles changed, or whose
         automaton no longer matches its state, from the state it is in."""
+        if self.assignable:
+            self.set_inputs()
+            return
         for agent in self.scenario.agents:
             name = agent.name
             current = self.controllers.get(name)
@@ -392,19 +518,10 @@ class _Run:
                 scout,
                 self.backend,
                 self.options.synth,
+                others={n: st for n, st in self.states.items() if n != name},
             )
             self.syntheses.append(s)
-            self.events.append(
-                event(
-                    "synthesis",
-                    agent=name,
-                    objective=self.objective_text(objective),
-                    verdict=s.result.verdict.value,
-                    variables=s.result.sizes.variables,
-                    nodes=s.result.sizes.strategy_nodes,
-                    time_s=round(s.seconds, 6),
-                )
-            )
+            self.synthesis_event(s)
             if s.controller is not None:
                 self.controllers[name] = s.controller
                 self.stale.discard(name)

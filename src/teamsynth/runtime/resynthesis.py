@@ -8,9 +8,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from teamsynth.runtime.controller import Controller
-from teamsynth.runtime.world import World
+from teamsynth.runtime.world import World, cell_of
 from teamsynth.scenario.model import Objective
-from teamsynth.spec.compile import State, compile_agent
+from teamsynth.spec.compile import AgentEncoding, State, compile_agent
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
 
@@ -32,21 +32,25 @@ def synthesize(
     scout: bool,
     backend: Backend,
     options: SynthOptions,
+    others: Mapping[str, State] | None = None,
 ) -> Synthesis:
-    """The agent's controller for `objective` from `state`, with what the team knows now."""
+    """The agent's controller for `objective` from `state`, with what the team knows now;
+    `others` are the other agents' states (for `others: avoid`)."""
     began = time.monotonic()
-    compiled = compile_agent(world.scenario, agent, objective, world.known(), state, scout)
+    compiled = compile_agent(
+        world.scenario, agent, objective, world.known(), state, scout, others=others
+    )
     result = backend.solve(compiled.spec(), options)
     controller = None
     if result.verdict is Verdict.REALIZABLE and result.strategy is not None:
         controller = Controller(
             agent, objective, compiled.encoding, result.strategy, compiled.avoided
-        ).started_at(state)
+        ).started_at(state, _initial_inputs(compiled.encoding, others))
     return Synthesis(agent, objective, result, controller, time.monotonic() - began)
 
 
-def observed_inputs(controller: Controller, cells: Mapping[str, int]) -> dict[str, int]:
-    """The controller's inputs as the agent observes them: other agents' cells."""
-    inputs = getattr(controller.encoding, "inputs", ())
-    names = inputs.values() if isinstance(inputs, Mapping) else inputs
-    return {v.name: cells[v.name.removeprefix("cell_")] for v in names}
+def _initial_inputs(encoding: AgentEncoding, others: Mapping[str, State] | None) -> dict[str, int]:
+    """The start node must also agree with the other agents' cells the spec starts from."""
+    if not others:
+        return {}
+    return encoding.input_values({n: cell_of(s) for n, s in others.items()})

@@ -31,6 +31,7 @@ EVENT_KINDS = (
     "objectives_pushed",  # depth, objectives {agent: goal}
     "objectives_popped",  # depth, objectives {agent: goal}
     "resolved",  # agent, cell, obstacle, outcome (opened | traversable | not traversable)
+    "inputs_set",  # agent, wait, goal (assignable mode: what the coordination layer set)
     "goal_reached",  # agent, cell, cycles
     "operator_needed",  # agent, cell, obstacle, objective, reason
     "deadlock",  # ticks

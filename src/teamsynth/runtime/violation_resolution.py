@@ -46,6 +46,12 @@ def distance(world: World, agent: Agent, start: State, targets: frozenset[int]) 
     return None
 
 
+def nearest(world: World, agent: Agent, start: State, targets: tuple[int, ...]) -> int | None:
+    """The target cell the agent reaches in the fewest moves (ties: the lowest cell)."""
+    found = [(distance(world, agent, start, frozenset({t})), t) for t in targets]
+    return min(((d, t) for d, t in found if d is not None), default=(None, None))[1]
+
+
 def assign(
     world: World,
     obstacle: Obstacle,

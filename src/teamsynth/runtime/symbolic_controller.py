@@ -1,0 +1,128 @@
+"""A controller that steps the built-in engine's strategy in memory, on its BDDs.
+
+Used where an explicit automaton would be too large: a spec whose inputs the coordination
+layer sets at run time (the assignable mode) has a successor per input valuation. The rules
+are the explicit extraction's, so a step here is the step the automaton would take: the
+first strategy layer's move for the current liveness rank, the least outputs (declaration
+order, FALSE first), and the rank advanced past every guarantee the move satisfies.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cached_property
+
+from teamsynth.runtime.controller import ControllerError
+from teamsynth.scenario.model import Objective
+from teamsynth.spec.compile import AgentEncoding, State
+from teamsynth.spec.encoding import decode, encode
+from teamsynth.synth import cudd
+from teamsynth.synth.builtin import SymbolicStrategy
+from teamsynth.synth.choice import least_valuation
+from teamsynth.synth.strategy import least_outputs, positional_strategies
+
+
+@dataclass(eq=False)
+class Stepper:
+    """The per-goal deterministic move relations of one strategy, computed once."""
+
+    strategy: SymbolicStrategy
+
+    @cached_property
+    def moves(self) -> tuple[cudd.Function, ...]:
+        sym = self.strategy.spec
+        return tuple(
+            least_outputs(sym, s & sym.env_trans)
+            for s in positional_strategies(sym, self.strategy.iterates)
+        )
+
+    def holds(self, u: cudd.Function, bits: Mapping[str, bool]) -> bool:
+        return self.strategy.spec.mgr.let(dict(bits), u) == self.strategy.spec.mgr.true
+
+
+@dataclass(frozen=True)
+class SymbolicController:
+    agent: str
+    objective: Objective
+    encoding: AgentEncoding
+    stepper: Stepper
+    avoided: tuple[int, ...]
+    #: the current state: a value for every input and output bit (unprimed names)
+    bits: Mapping[str, bool]
+    rank: int = 0
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return self.stepper.strategy.spec.pre
+
+    def values(self) -> dict[str, int | bool]:
+        return decode(self.variables, tuple(self.bits[v] for v in self.variables))
+
+    @property
+    def state(self) -> State:
+        return self.encoding.state(self.values())
+
+    def propose(self, inputs: Mapping[str, int | bool]) -> tuple[dict[str, int | bool], tuple]:
+        """The next state's values given the next inputs, and the token `moved_to` takes."""
+        sym = self.stepper.strategy.spec
+        primed = encode(sym.inputs, {**self.values(), **inputs}, primed=True)
+        moves = sym.mgr.let({**self.bits, **primed}, self.stepper.moves[self.rank])
+        if moves == sym.mgr.false:
+            raise ControllerError(
+                f"{self.agent}'s strategy has no move for inputs {dict(inputs)} from {self.state}"
+            )
+        outputs, _ = least_valuation(sym.mgr, moves, [v + "'" for v in sym.outputs])
+        nxt = {**primed, **outputs}
+        rank, goals = self.rank, sym.sys_liveness
+        for _ in range(len(goals)):
+            if not self.stepper.holds(goals[rank], {**self.bits, **nxt}):
+                break
+            rank = (rank + 1) % len(goals)
+        unprimed = {k[:-1]: v for k, v in nxt.items()}
+        return decode(self.variables, tuple(unprimed[v] for v in self.variables)), (unprimed, rank)
+
+    def moved_to(self, token: tuple) -> SymbolicController:
+        bits, rank = token
+        return dataclasses.replace(self, bits=bits, rank=rank)
+
+    def jumped_to(
+        self, state: State, inputs: Mapping[str, int | bool]
+    ) -> SymbolicController | None:
+        """This controller moved to `state` by a move its strategy did not choose (a safe
+        action), if that move obeys SYS_TRANS and lands in the winning set; else None."""
+        sym = self.stepper.strategy.spec
+        mgr = sym.mgr
+        fixed = {**self.values(), **inputs, **self.encoding.values(state)}
+        motion = {
+            k: v
+            for k, v in encode(sym.pre, fixed, primed=True).items()
+            if k[:-1] not in sym.outputs or _is_motion(k, self.encoding)
+        }
+        rest = mgr.let(
+            {**self.bits, **motion},
+            sym.sys_trans & sym.prime(self.stepper.strategy.iterates.winning),
+        )
+        if rest == mgr.false:
+            return None
+        outputs, _ = least_valuation(
+            mgr, rest, [v + "'" for v in sym.outputs if v + "'" not in motion]
+        )
+        nxt = {k[:-1]: v for k, v in {**motion, **outputs}.items()}
+        return dataclasses.replace(self, bits=nxt)
+
+
+def _is_motion(primed_bit: str, encoding: AgentEncoding) -> bool:
+    name = primed_bit[:-1].split("@", 1)[0]
+    return name in {encoding.cell.name, *(v.name for v in (encoding.heading, encoding.moving) if v)}
+
+
+def initial_bits(strategy: SymbolicStrategy) -> dict[str, bool]:
+    """The least initial winning state, the one extraction would number first."""
+    sym = strategy.spec
+    start = strategy.iterates.winning & sym.sys_init & sym.env_init
+    bits, rest = least_valuation(sym.mgr, start, sym.pre)
+    if rest == sym.mgr.false:
+        raise ControllerError("the strategy has no initial winning state")
+    return bits
