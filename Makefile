@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo install test bench lint specs clean
+.PHONY: demo install test bench lint specs golden clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -14,10 +14,9 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-## The main job: synthesize the example spec shipped in the repo with the built-in engine.
+## The main job: the paper's first case study, the door, run with the coordination layer.
 demo: $(STAMP)
-	$(BIN)/teamsynth synthesize examples/corridor.structuredslugs -o build/corridor.json
-	$(BIN)/teamsynth verify examples/corridor.structuredslugs build/corridor.json
+	$(BIN)/teamsynth simulate scenarios/door.yaml --trace build/door.jsonl --waypoints build/door.csv
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
@@ -31,6 +30,10 @@ specs: $(STAMP)
 	for f in scenarios/*.yaml; do \
 		$(BIN)/teamsynth compile $$f -o specs/$$(basename $$f .yaml) || exit 2; \
 	done
+
+## Regenerate the golden traces (tests/golden/) after an intended change; review the diff.
+golden: $(STAMP)
+	$(BIN)/python tests/golden_runs.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench

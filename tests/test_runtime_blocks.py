@@ -1,0 +1,230 @@
+"""The coordination layer's blocks one at a time, on small hand-made worlds."""
+
+from __future__ import annotations
+
+import pytest
+
+from teamsynth.runtime import environment_characterization as ec
+from teamsynth.runtime.controller import Controller, ControllerError
+from teamsynth.runtime.executor import Outcome, RunOptions, simulate
+from teamsynth.runtime.safe_action_replanning import reachable_cells, resting, safe_actions
+from teamsynth.runtime.task_replanning import Frame, ObjectiveStack
+from teamsynth.runtime.violation_resolution import assign
+from teamsynth.runtime.world import Status, World
+from teamsynth.scenario.load import parse_scenario
+from teamsynth.scenario.model import Heading, Objective
+from teamsynth.spec.motion import Pose
+from trace_checks import check_trace, events
+
+SCOUTING_MAP = """\
+    #############
+    #.......#...#
+    #...........#
+    #...#...#...#
+    #...........#
+    #.......#...#
+    #############
+"""
+
+
+def scenario(agents: str, hidden: str = "", map_: str = SCOUTING_MAP, name: str = "t"):
+    text = f"""\
+name: {name}
+grid:
+  map: |
+{map_}
+obstacle_types:
+  door:      {{action: push,  resolve_at: self}}
+  uncertain: {{action: sense, resolve_at: neighbours}}
+hidden:
+{hidden or "  []"}
+agents:
+{agents}
+"""
+    return parse_scenario(text.replace("hidden:\n  []", "hidden: []"), f"{name}.yaml")
+
+
+DOOR_MAP = """\
+    #############
+    #.......#...#
+    #.......#...#
+    #...#.......#
+    #.......#...#
+    #.......#...#
+    #############
+"""
+
+DIGIT_AND_QUAD = """\
+  quad:  {capabilities: [fly, sense], motion: omni, start: 14, patrol: [28, 58]}
+  digit: {capabilities: [push, grab], motion: heading, start: 71, heading: E, patrol: [41, 49]}
+"""
+UNCERTAIN_34 = "  - {cell: 34, type: uncertain, traversable: false}"
+
+
+def test_discovery_happens_on_the_cell_about_to_be_entered_or_within_sensing_range():
+    world = World.initial(scenario(DIGIT_AND_QUAD, UNCERTAIN_34))
+    assert [o.cell for o in ec.discoveries(world, 33, 34)] == [34]
+    assert ec.discoveries(world, 32, 33) == []
+    assert [o.cell for o in ec.discoveries(world, 32, 33, sensing_range=2)] == [34]
+    assert ec.discoveries(world, 32, 33, sensing_range=1) == []
+
+
+def test_a_move_violates_only_once_the_obstacle_is_known_and_only_for_agents_it_hinders():
+    s = scenario(DIGIT_AND_QUAD, UNCERTAIN_34)
+    world = World.initial(s)
+    digit, quad = s.agent("digit"), s.agent("quad")
+    assert ec.violation(world, digit, 34) is None  # hidden: nobody knows yet
+    world = world.discover(34)
+    assert ec.violation(world, digit, 34).cell == 34
+    assert ec.violation(world, quad, 34) is None  # the quadcopter can sense it
+    world, outcome = world.resolve(34)
+    assert outcome == "not traversable" and world.obstacles[34].status is Status.WALL
+    assert ec.violation(world, quad, 34).cell == 34  # a wall now, for everyone
+
+
+def test_safe_action_never_leaves_digit_standing_in_front_of_the_obstacle():
+    s = scenario(DIGIT_AND_QUAD, UNCERTAIN_34)
+    world = World.initial(s).discover(34)
+    digit = s.agent("digit")
+    walking_east = Pose(33, Heading.E, True)
+    best = safe_actions(world, digit, walking_east)[0]
+    # stopping at 33 facing the region would strand Digit: it only restarts straight ahead
+    assert reachable_cells(world, digit, Pose(33, Heading.E, False)) == {33}
+    assert best.cell in (20, 46) and best.moving
+    assert len(reachable_cells(world, digit, resting(best))) > 40
+
+
+def test_safe_action_of_the_quadcopter_is_to_stay():
+    s = scenario(DIGIT_AND_QUAD, "  - {cell: 47, type: door}", DOOR_MAP)
+    world = World.initial(s).discover(47)
+    assert safe_actions(world, s.agent("quad"), 46)[0] == 46
+
+
+THREE = """\
+  far:   {capabilities: [push], motion: omni, start: 14, patrol: [14, 15]}
+  near:  {capabilities: [push], motion: omni, start: 45, patrol: [45, 44]}
+  quad:  {capabilities: [fly], motion: omni, start: 49, patrol: [49, 54]}
+"""
+
+
+def test_violation_resolution_picks_the_nearest_capable_agent_or_the_first_one():
+    s = scenario(THREE, "  - {cell: 47, type: door}", DOOR_MAP)
+    world = World.initial(s).discover(47)
+    states = {a.name: a.start for a in s.agents}
+    nearest = assign(world, world.obstacles[47], states, "quad")
+    assert (nearest.helper, nearest.distance) == ("near", 2)
+    first = assign(world, world.obstacles[47], states, "quad", rule="first")
+    assert first.helper == "far" and first.distance > 2
+    assert assign(world, world.obstacles[47], states, "near", rule="nearest").helper == "far"
+
+
+def test_violation_resolution_breaks_distance_ties_by_name():
+    s = scenario(
+        """\
+  b: {capabilities: [push], motion: omni, start: 45, patrol: [45, 44]}
+  a: {capabilities: [push], motion: omni, start: 49, patrol: [49, 50]}
+  quad: {capabilities: [fly], motion: omni, start: 14, patrol: [14, 15]}
+""",
+        "  - {cell: 47, type: door}",
+        DOOR_MAP,
+    )
+    world = World.initial(s).discover(47)
+    chosen = assign(world, world.obstacles[47], {a.name: a.start for a in s.agents}, "quad")
+    assert (chosen.helper, chosen.distance) == ("a", 2)
+
+
+def test_run_with_assign_first_sends_the_first_capable_agent_even_when_it_is_farther():
+    s = scenario(THREE, "  - {cell: 47, type: door}", DOOR_MAP)
+    nearest = simulate(s, RunOptions(cycles=1))
+    first = simulate(s, RunOptions(cycles=1, assign="first"))
+    assert [e["agent"] for _, e in nearest.trace.events("helper_assigned")] == ["near"]
+    assert [e["agent"] for _, e in first.trace.events("helper_assigned")] == ["far"]
+    for result in (nearest, first):
+        assert result.outcome is Outcome.COMPLETED, result.message
+        check_trace(s, result.trace)
+
+
+def test_an_agent_passing_by_resolves_what_it_can_without_being_asked():
+    corridor = "    #######\n    #.....#\n    #######\n"
+    s = scenario(
+        "  quad: {capabilities: [fly, sense], motion: omni, start: 8, patrol: [8, 12]}\n",
+        "  - {cell: 10, type: uncertain, traversable: true}",
+        corridor,
+    )
+    result = simulate(s, RunOptions(cycles=1))
+    assert result.outcome is Outcome.COMPLETED, result.message
+    ((_, resolved),) = events(result.trace, "resolved")
+    assert resolved["agent"] == "quad" and resolved["from"] == 9
+    assert resolved["outcome"] == "traversable"
+    assert events(result.trace, "help_requested") == []
+    assert 10 in [t.agents["quad"].cell for t in result.trace.ticks]
+
+
+def test_a_region_sensed_not_traversable_on_the_only_way_needs_an_operator():
+    corridor = "    #######\n    #.....#\n    #######\n"
+    s = scenario(
+        "  quad: {capabilities: [fly, sense], motion: omni, start: 8, patrol: [8, 12]}\n",
+        "  - {cell: 10, type: uncertain, traversable: false}",
+        corridor,
+    )
+    result = simulate(s, RunOptions(cycles=1))
+    assert result.outcome is Outcome.OPERATOR_NEEDED
+    assert "quad" in result.message and "patrol [8, 12]" in result.message
+    check_trace(s, result.trace)
+
+
+def test_the_step_limit_ends_a_run_normally():
+    s = scenario(DIGIT_AND_QUAD)
+    result = simulate(s, RunOptions(steps=5))
+    assert result.outcome is Outcome.STEP_LIMIT and result.outcome.exit_code == 0
+    assert [t.tick for t in result.trace.ticks] == [0, 1, 2, 3, 4, 5]
+
+
+def test_no_agent_moving_for_the_bound_is_a_deadlock(monkeypatch):
+    monkeypatch.setattr(Controller, "successor", lambda self, observed={}: self.node)
+    s = scenario(DIGIT_AND_QUAD)
+    result = simulate(s, RunOptions(deadlock_ticks=7))
+    assert result.outcome is Outcome.DEADLOCK and result.outcome.exit_code == 1
+    assert result.trace.ticks[-1].tick == 7
+    ((_, e),) = events(result.trace, "deadlock")
+    assert e["ticks"] == 7
+
+
+def test_sensing_range_discovers_the_door_earlier_and_the_run_still_completes():
+    from pathlib import Path
+
+    from teamsynth.scenario.load import load_scenario
+
+    door = load_scenario(Path(__file__).resolve().parent.parent / "scenarios" / "door.yaml")
+    result = simulate(door, RunOptions(sensing_range=3))
+    ((_, found),) = events(result.trace, "discovered")
+    assert found["cell"] == 47 and found["from"] != 46
+    assert result.outcome is Outcome.COMPLETED, result.message
+    check_trace(door, result.trace)
+
+
+def test_a_controller_refuses_a_state_its_automaton_does_not_have():
+    from pathlib import Path
+
+    from teamsynth.runtime.resynthesis import synthesize
+    from teamsynth.synth.backend import get_backend
+    from teamsynth.synth.result import SynthOptions
+
+    s = scenario(DIGIT_AND_QUAD)
+    world = World.initial(s)
+    made = synthesize(
+        world, "quad", Objective("stay"), 14, False, get_backend("builtin"), SynthOptions()
+    )
+    assert made.controller.state == 14
+    with pytest.raises(ControllerError, match="no node for state 15"):
+        made.controller.started_at(15)
+    del Path
+
+
+def test_resolved_frames_pop_from_the_top_only():
+    stack = ObjectiveStack()
+    stack = stack.push(Frame(43, "digit", "quad", {})).push(Frame(47, "quad", "digit", {}))
+    stack, popped = stack.mark_resolved(43).pop_resolved()
+    assert popped == [] and stack.depth == 2  # 43 is below 47: it waits for 47
+    stack, popped = stack.mark_resolved(47).pop_resolved()
+    assert [f.obstacle for f in popped] == [47, 43] and stack.depth == 0
