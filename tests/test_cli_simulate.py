@@ -12,6 +12,7 @@ from click.testing import CliRunner
 from rich.console import Console
 
 from teamsynth import cli
+from teamsynth.errors import TeamsynthError
 from teamsynth.runtime.trace import AgentSnapshot, Tick, read_trace
 from teamsynth.runtime.world import World
 from teamsynth.scenario.load import load_scenario
@@ -127,6 +128,23 @@ def test_quiet_on_a_terminal_is_the_plain_log(monkeypatch):
     assert result.exit_code == 0, result.output
     assert re.search(r"^tick 12\s+quad\s+discovered door at 47 from 46$", result.stdout, re.M)
     assert "door  tick" not in result.stdout
+
+
+def test_every_option_reaches_the_run_options(monkeypatch):
+    import teamsynth.runtime.executor as executor
+
+    def refuse(scenario, options, on_tick=None):
+        raise TeamsynthError(f"options {options!r}")
+
+    monkeypatch.setattr(executor, "simulate", refuse)
+    result = run("simulate", DOOR, "--cycles", "3", "--steps", "7", "--sensing-range", "2",
+                 "--assign", "first", "--coordination", "assignable", "--deadlock-ticks", "5",
+                 "--robotics-semantics", "--no-recycle", "--timeout", "9")
+    assert result.exit_code == 2, result.output
+    for field in ("cycles=3", "steps=7", "sensing_range=2", "assign='first'",
+                  "coordination='assignable'", "deadlock_ticks=5", "backend='builtin'",
+                  "Semantics.ROBOTICS", "recycle=False", "timeout=9.0"):
+        assert field in result.stderr, field
 
 
 # --- simulate: bad input ----------------------------------------------------------------------

@@ -299,8 +299,8 @@ def _stdout_is_terminal() -> bool:
     return sys.stdout.isatty()
 
 
-def _run_options(cycles, steps, sensing_range, assign, deadlock_ticks, backend, slugs_path,
-                 timeout, recycle, reorder, robotics_semantics):
+def _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks, backend,
+                 slugs_path, timeout, recycle, reorder, robotics_semantics):
     from teamsynth.runtime.executor import RunOptions
 
     for option, value, minimum in (("--cycles", cycles, 1), ("--steps", steps, 0),
@@ -312,7 +312,8 @@ def _run_options(cycles, steps, sensing_range, assign, deadlock_ticks, backend, 
         recycle=recycle, reorder=reorder, timeout=timeout, slugs_path=slugs_path,
     )
     return RunOptions(cycles=cycles, steps=steps, sensing_range=sensing_range, assign=assign,
-                      deadlock_ticks=deadlock_ticks, backend=backend, synth=synth)
+                      coordination=coordination, deadlock_ticks=deadlock_ticks, backend=backend,
+                      synth=synth)
 
 
 @contextmanager
@@ -342,6 +343,11 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
               show_default=True,
               help="Helper choice: shortest path to a resolution state (ties by name), or the "
               "first capable agent in scenario order (Algorithm 1).")
+@click.option("--coordination", type=click.Choice(["resynthesis", "assignable"]),
+              default="resynthesis", show_default=True,
+              help="resynthesis: new controllers when objectives change (Algorithm 1); "
+              "assignable: each spec synthesized once with wait and goal inputs the "
+              "coordination layer sets (builtin backend only).")
 @click.option("--deadlock-ticks", type=int, default=20, show_default=True,
               help="Declare a deadlock after N ticks in which nothing moves or is resolved.")
 @click.option("--trace", "trace_path", type=click.Path(dir_okay=False),
@@ -356,8 +362,8 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
 @output_options(quiet="The plain event log even on a terminal, not the live view.")
 @reports_errors
 def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, assign: str,
-             deadlock_ticks: int, trace_path: str | None, waypoints_path: str | None,
-             delay: float, as_json: bool,
+             coordination: str, deadlock_ticks: int, trace_path: str | None,
+             waypoints_path: str | None, delay: float, as_json: bool,
              backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
              reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
     """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
@@ -375,8 +381,8 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     from teamsynth.scenario.load import load_scenario
     from teamsynth.view.terminal import render_run_summary, run_summary
 
-    options = _run_options(cycles, steps, sensing_range, assign, deadlock_ticks, backend,
-                           slugs_path, timeout, recycle, reorder, robotics_semantics)
+    options = _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks,
+                           backend, slugs_path, timeout, recycle, reorder, robotics_semantics)
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)
     with _run_view(out, model, quiet, as_json, delay) as on_tick:
