@@ -228,3 +228,50 @@ def test_resolved_frames_pop_from_the_top_only():
     assert popped == [] and stack.depth == 2  # 43 is below 47: it waits for 47
     stack, popped = stack.mark_resolved(47).pop_resolved()
     assert [f.obstacle for f in popped] == [47, 43] and stack.depth == 0
+
+
+def test_a_run_on_slugs_json_automata_equals_the_builtin_run(tmp_path):
+    """The slugs backend hands the runtime SLUGS's own JSON; the fake slugs of the backend
+    tests writes that format for specs this small (4 variables)."""
+    import shlex
+    import sys
+    from pathlib import Path
+
+    from teamsynth.runtime.trace import diff
+    from teamsynth.synth.result import SynthOptions
+
+    fake = Path(__file__).with_name("fake_slugs.py")
+    slugs = tmp_path / "slugs"
+    slugs.write_text(
+        f'#!/bin/sh\nexec {shlex.quote(sys.executable)} -S {shlex.quote(str(fake))} "$@"\n'
+    )
+    slugs.chmod(0o755)
+    corridor = "    #######\n    #.....#\n    #######\n"
+    s = scenario(
+        "  quad: {capabilities: [fly, sense], motion: omni, start: 8, patrol: [8, 12]}\n",
+        "  - {cell: 10, type: uncertain, traversable: true}",
+        corridor,
+    )
+    builtin = simulate(s, RunOptions(cycles=2))
+    external = simulate(
+        s, RunOptions(cycles=2, backend="slugs", synth=SynthOptions(slugs_path=str(slugs)))
+    )
+    assert external.outcome is Outcome.COMPLETED, external.message
+    assert external.trace.header["backend"] == "slugs"
+    changes = [
+        line
+        for line in diff(builtin.trace, external.trace)
+        if line.startswith(("+", "-")) and "backend" not in line
+    ]
+    assert changes == ["--- a", "+++ b"]
+
+
+def test_a_trace_header_carries_the_scenario_it_was_made_from():
+    from teamsynth.runtime.trace import parse_trace, scenario_from_header
+
+    s = scenario(DIGIT_AND_QUAD, UNCERTAIN_34)
+    trace = simulate(s, RunOptions(steps=2)).trace
+    again = scenario_from_header(parse_trace(trace.to_jsonl()).header)
+    assert again.grid == s.grid
+    assert again.hidden == s.hidden and again.obstacle_types == s.obstacle_types
+    assert again.agents == s.agents

@@ -25,7 +25,7 @@ from teamsynth.runtime.resynthesis import Synthesis, synthesize
 from teamsynth.runtime.safe_action_replanning import safe_actions
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
-from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event
+from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_record
 from teamsynth.runtime.violation_resolution import RULES, assign, nearest
 from teamsynth.runtime.world import Obstacle, Status, World, cell_of
 from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
@@ -185,6 +185,7 @@ class _Run:
             "backend": self.backend.name,
             "agents": [a.name for a in self.scenario.agents],
             "options": self.options.header(),
+            "world": world_record(self.scenario),
         }
         end = {
             "type": "end",

@@ -1,6 +1,8 @@
 """The trace of a run as JSON Lines (DESIGN §3), its reader, and the golden-trace diff.
 
-Line 1 is the header: `{"type": "header", "scenario", "teamsynth", "backend", "options"}`.
+Line 1 is the header: `{"type": "header", "scenario", "teamsynth", "backend", "agents",
+"options", "world"}`; `world` is the scenario itself (map, obstacle types, hidden obstacles,
+agents), so a trace can be drawn or replayed without its YAML (`scenario_from_header`).
 Then one line per tick, tick 0 being the initial configuration:
 `{"type": "tick", "tick", "agents": {name: {"cell", "heading", "goal", "stack"}}, "events"}`.
 The last line is `{"type": "end", "outcome", "ticks", "message", ...}`.
@@ -21,6 +23,17 @@ from typing import Any
 
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import read_text, write_atomically
+from teamsynth.scenario.model import (
+    Agent,
+    Grid,
+    Heading,
+    HiddenObstacle,
+    Motion,
+    Objective,
+    ObstacleType,
+    ResolveAt,
+    Scenario,
+)
 
 EVENT_KINDS = (
     "synthesis",  # agent, objective, verdict, variables, nodes, time_s
@@ -191,3 +204,71 @@ def summary_counts(events: Iterable[Mapping[str, Any]]) -> dict[str, int]:
     for e in events:
         counts[e["event"]] += 1
     return {k: n for k, n in counts.items() if n}
+
+
+def world_record(scenario: Scenario) -> dict[str, Any]:
+    """The scenario as plain JSON data for the trace header."""
+    g = scenario.grid
+    rows = [
+        "".join("#" if g.cell(r, c) in g.walls else "." for c in range(g.cols))
+        for r in range(g.rows)
+    ]
+    return {
+        "grid": {"rows": g.rows, "cols": g.cols, "map": rows, "cell_size": g.cell_size},
+        "obstacle_types": {
+            t.name: {"action": t.action, "resolve_at": t.resolve_at.value, "cells": list(t.cells)}
+            for t in scenario.obstacle_types
+        },
+        "hidden": [
+            {"cell": h.cell, "type": h.type, "traversable": h.traversable} for h in scenario.hidden
+        ],
+        "agents": [
+            {
+                "name": a.name,
+                "capabilities": sorted(a.capabilities),
+                "motion": a.motion.value,
+                "start": a.start,
+                "heading": a.heading.value if a.heading else None,
+                "objective": {"kind": a.objective.kind, "cells": list(a.objective.cells)},
+                "others": a.others,
+            }
+            for a in scenario.agents
+        ],
+    }
+
+
+def scenario_from_header(header: Mapping[str, Any], source: str = "<trace>") -> Scenario:
+    """The scenario a trace was made from, rebuilt from its header's `world` record."""
+    try:
+        w = header["world"]
+        g = w["grid"]
+        walls = frozenset(
+            r * g["cols"] + c
+            for r, line in enumerate(g["map"])
+            for c, ch in enumerate(line)
+            if ch == "#"
+        )
+        grid = Grid(g["rows"], g["cols"], walls, float(g["cell_size"]))
+        types = tuple(
+            ObstacleType(name, t["action"], ResolveAt(t["resolve_at"]), tuple(t["cells"]))
+            for name, t in w["obstacle_types"].items()
+        )
+        hidden = tuple(HiddenObstacle(h["cell"], h["type"], h["traversable"]) for h in w["hidden"])
+        agents = tuple(
+            Agent(
+                a["name"],
+                frozenset(a["capabilities"]),
+                Motion(a["motion"]),
+                a["start"],
+                Heading(a["heading"]) if a["heading"] else None,
+                Objective(a["objective"]["kind"], tuple(a["objective"]["cells"])),
+                a.get("others", "ignore"),
+            )
+            for a in w["agents"]
+        )
+    except (KeyError, TypeError, ValueError) as e:
+        raise TraceError(
+            f"the header has no usable world record ({type(e).__name__}: {e})",
+            Location(source, 1),
+        ) from None
+    return Scenario(str(header.get("scenario", "?")), grid, types, hidden, agents, source)
