@@ -275,3 +275,34 @@ def test_a_trace_header_carries_the_scenario_it_was_made_from():
     assert again.grid == s.grid
     assert again.hidden == s.hidden and again.obstacle_types == s.obstacle_types
     assert again.agents == s.agents
+
+
+def test_a_safe_action_outside_the_winning_set_is_refused():
+    """Digit walking east at 72 faces the wall at 73: stopping there would strand it for
+    good (it restarts only straight ahead), so that state is not winning for its patrol;
+    turning north into 59 is."""
+    from teamsynth.runtime.resynthesis import synthesize
+    from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
+    from teamsynth.synth.backend import get_backend
+    from teamsynth.synth.result import SynthOptions
+
+    s = scenario(DIGIT_AND_QUAD)
+    made = synthesize(
+        World.initial(s),
+        "digit",
+        s.agent("digit").objective,
+        Pose(72, Heading.E, True),
+        False,
+        get_backend("builtin"),
+        SynthOptions(),
+    )
+    c = made.controller
+    symbolic = SymbolicController(
+        "digit", c.objective, c.encoding, Stepper(c.symbolic), c.avoided, c.bits()
+    )
+    assert symbolic.state == Pose(72, Heading.E, True)
+    assert symbolic.jumped_to(Pose(72, Heading.E, False), {}) is None
+    turned = symbolic.jumped_to(Pose(59, Heading.N, True), {})
+    assert turned is not None and turned.state == Pose(59, Heading.N, True)
+    # a move the motion model forbids (a reversal) is refused too
+    assert symbolic.jumped_to(Pose(71, Heading.W, True), {}) is None

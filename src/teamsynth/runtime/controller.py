@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from teamsynth.errors import TeamsynthError
 from teamsynth.scenario.model import Objective
@@ -34,6 +35,9 @@ class Controller:
     #: cells this controller's spec avoids (eq. 1 and eq. 3)
     avoided: tuple[int, ...]
     node: int = 0
+    #: the builtin engine's strategy behind the automaton, when there is one: it knows the
+    #: winning set, which a safe action must stay inside (synth.builtin.SymbolicStrategy)
+    symbolic: Any = None
 
     def values(self, node: int | None = None) -> dict[str, int | bool]:
         n = self.node if node is None else node
@@ -67,6 +71,10 @@ class Controller:
         """The values of the state the automaton moves to next, and its node."""
         node = self.successor(observed)
         return self.values(node), node
+
+    def bits(self) -> dict[str, bool]:
+        """The current node's state, bit by bit."""
+        return self.automaton.valuation(self.node)
 
     def moved_to(self, node: int) -> Controller:
         return dataclasses.replace(self, node=node)

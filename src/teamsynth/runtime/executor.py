@@ -291,15 +291,28 @@ class _Run:
         return observed
 
     def accepts(self, agent: Agent, candidate: State) -> bool:
-        """Assignable mode: a safe action must leave the agent inside its strategy's
-        winning set (with resynthesis, the next spec starts from wherever it lands)."""
-        if not self.assignable:
+        """A safe action must leave the agent inside the winning set of the spec it runs
+        now. Known only where the builtin engine's strategy is at hand; a SLUGS automaton
+        does not record its winning set, so there every allowed move is taken as safe."""
+        controller = self.controllers[agent.name]
+        inputs = self.inputs(agent)
+        if isinstance(controller, SymbolicController):
+            jumped = controller.jumped_to(candidate, inputs)
+            if jumped is not None:
+                self.controllers[agent.name] = jumped
+            return jumped is not None
+        if controller.symbolic is None:
             return True
-        jumped = self.controllers[agent.name].jumped_to(candidate, self.inputs(agent))
-        if jumped is None:
-            return False
-        self.controllers[agent.name] = jumped
-        return True
+        stepper = Stepper(controller.symbolic)
+        symbolic = SymbolicController(
+            agent.name,
+            controller.objective,
+            controller.encoding,
+            stepper,
+            controller.avoided,
+            controller.bits(),
+        )
+        return symbolic.jumped_to(candidate, inputs) is not None
 
     def discover(self, agent: Agent, here: int, planned: int) -> None:
         for o in ec.discoveries(self.world, here, planned, self.options.sensing_range):

@@ -44,7 +44,12 @@ def synthesize(
     controller = None
     if result.verdict is Verdict.REALIZABLE and result.strategy is not None:
         controller = Controller(
-            agent, objective, compiled.encoding, result.strategy, compiled.avoided
+            agent,
+            objective,
+            compiled.encoding,
+            result.strategy,
+            compiled.avoided,
+            symbolic=result.symbolic,
         ).started_at(state, _initial_inputs(compiled.encoding, others))
     return Synthesis(agent, objective, result, controller, time.monotonic() - began)
 
