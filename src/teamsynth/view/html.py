@@ -1,0 +1,330 @@
+"""The HTML replay of a run: one self-contained page to step through a trace in a browser.
+
+The page is `replay.html` (beside this module) with the run filled in: the trace itself as JSON
+in a `<script type="application/json">`, and, built here, the SVG grid, the agents table and the
+event list. Building the markup in Python keeps the page's script small (it only moves and
+restyles what exists, so it needs no namespace URL and no network), lets the tests read the page
+without a browser, and opens the page at tick 0 even with scripts off.
+
+What the page shows of an obstacle is what the team knew at that tick, replayed through
+`World` from the trace's `discovered` and `resolved` events: hidden (drawn faintly), then a
+closed door or an unknown region, then an open door, a free region, or a wall.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from teamsynth.errors import InvariantViolation, Location
+from teamsynth.io import write_atomically
+from teamsynth.runtime.trace import Trace, TraceError, read_trace, scenario_from_header
+from teamsynth.runtime.world import Status, World
+from teamsynth.scenario.model import Scenario
+from teamsynth.view.live import agent_letters
+from teamsynth.view.terminal import describe_event
+
+TEMPLATE = "replay.html"
+#: SVG user units per grid cell
+CELL = 40
+#: one colour per agent, in scenario order (then round again)
+COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b")
+#: what the page calls an obstacle's state: by (is it a door, i.e. no `traversable` truth; status)
+LOOKS = {
+    (True, Status.HIDDEN): "hidden",
+    (True, Status.KNOWN): "closed",
+    (True, Status.OPEN): "open",
+    (False, Status.HIDDEN): "hidden",
+    (False, Status.KNOWN): "unknown",
+    (False, Status.OPEN): "free",
+    (False, Status.WALL): "wall",
+}
+_DATA_ID = "trace-data"
+_SLOT = re.compile(r"\{\{(\w+)\}\}")
+
+
+@dataclass(frozen=True)
+class ObstacleTrack:
+    """One hidden obstacle and how the page draws it at each tick (index = tick)."""
+
+    cell: int
+    type: str
+    traversable: bool | None
+    looks: tuple[str, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"cell": self.cell, "type": self.type, "traversable": self.traversable,
+                "looks": list(self.looks)}
+
+
+def obstacle_tracks(trace: Trace, scenario: Scenario, source: str = "<trace>"
+                    ) -> tuple[ObstacleTrack, ...]:
+    """Each hidden obstacle's look after each tick's events, replayed through `World`."""
+    world = World.initial(scenario)
+    looks: dict[int, list[str]] = {cell: [] for cell in world.obstacles}
+    for tick in trace.ticks:
+        for e in tick.events:
+            kind = e.get("event")
+            if kind not in ("discovered", "resolved"):
+                continue
+            cell = e.get("cell")
+            if cell not in world.obstacles:
+                raise TraceError(
+                    f"tick {tick.tick}: a {kind} event at cell {cell}, where the world record "
+                    f"has no hidden obstacle (hidden cells: {sorted(world.obstacles)})",
+                    Location(source),
+                )
+            if kind == "resolved":
+                world, _ = world.resolve(cell)
+            elif world.obstacles[cell].status is Status.HIDDEN:
+                world = world.discover(cell)
+        for cell, o in world.obstacles.items():
+            looks[cell].append(LOOKS[o.hidden.traversable is None, o.status])
+    return tuple(
+        ObstacleTrack(h.cell, h.type, h.traversable, tuple(looks[h.cell]))
+        for h in scenario.hidden
+    )
+
+
+def _check_ticks(trace: Trace, scenario: Scenario, source: str) -> None:
+    """What the page's script relies on: ticks 0, 1, 2, … and every agent on the grid."""
+    if not trace.ticks:
+        raise TraceError("the trace has no tick lines to replay", Location(source))
+    names = [a.name for a in scenario.agents]
+    size = scenario.grid.rows * scenario.grid.cols
+    for index, tick in enumerate(trace.ticks):
+        if tick.tick != index:
+            raise TraceError(
+                f"tick lines are numbered 0, 1, 2, … in order; tick line {index + 1} says "
+                f"tick {tick.tick}", Location(source))
+        if sorted(tick.agents) != sorted(names):
+            raise TraceError(
+                f"tick {tick.tick} has agents {sorted(tick.agents)}; the world record's agents "
+                f"are: {', '.join(names)}", Location(source))
+        for name, a in tick.agents.items():
+            if not 0 <= a.cell < size:
+                raise TraceError(f"tick {tick.tick}: {name} is at cell {a.cell}, off the "
+                                 f"{scenario.grid.rows} x {scenario.grid.cols} grid",
+                                 Location(source))
+
+
+def replay_data(trace: Trace, source: str = "<trace>") -> dict[str, Any]:
+    """What the page embeds: the trace's lines as they are, plus the obstacles' looks."""
+    scenario = scenario_from_header(trace.header, source)
+    _check_ticks(trace, scenario, source)
+    return {
+        "format": "teamsynth-replay",
+        "version": 1,
+        "cell": CELL,
+        "cols": scenario.grid.cols,
+        "obstacles": [t.to_json() for t in obstacle_tracks(trace, scenario, source)],
+        "trace": trace.lines(),
+    }
+
+
+def _json_in_script(value: Any) -> str:
+    """JSON that cannot end its <script> element early; JSON.parse reads it unchanged."""
+    text = json.dumps(value, ensure_ascii=False, separators=(",", ":"))
+    return text.replace("&", "\\u0026").replace("<", "\\u003c").replace(">", "\\u003e")
+
+
+def embedded_data(page: str) -> dict[str, Any]:
+    """The data a replay page carries, read back from its text."""
+    m = re.search(rf'<script type="application/json" id="{_DATA_ID}">(.*?)</script>', page, re.S)
+    if m is None:
+        raise ValueError("not a teamsynth replay page: no embedded trace data")
+    return json.loads(m.group(1))
+
+
+def _attrs(**values: object) -> str:
+    """` name="value"` pairs, escaped; a trailing underscore is dropped, `_` becomes `-`."""
+    return "".join(
+        f' {k.rstrip("_").replace("_", "-")}="{html.escape(str(v), quote=True)}"'
+        for k, v in values.items()
+    )
+
+
+def _centre(scenario: Scenario, cell: int) -> tuple[float, float]:
+    row, col = scenario.grid.row_col(cell)
+    return (col + 0.5) * CELL, (row + 0.5) * CELL
+
+
+def _objective_text(objective) -> str:
+    return f"{objective.kind} {list(objective.cells)}" if objective.cells else objective.kind
+
+
+def _svg(scenario: Scenario, trace: Trace, tracks: tuple[ObstacleTrack, ...],
+         colours: Mapping[str, str], letters: Mapping[str, str]) -> str:
+    g = scenario.grid
+    out = [f'<svg id="grid"{_attrs(viewBox=f"-2 -2 {g.cols * CELL + 4} {g.rows * CELL + 4}")}'
+           f' role="img" aria-label="the grid of {html.escape(scenario.name)}">',
+           '<g id="cells">']
+    for cell in range(g.rows * g.cols):
+        row, col = g.row_col(cell)
+        kind = "wall" if cell in g.walls else "free"
+        out.append(f'<rect{_attrs(id=f"cell-{cell}", class_=f"cell {kind}", data_cell=cell)}'
+                   f'{_attrs(x=col * CELL, y=row * CELL, width=CELL, height=CELL)}>'
+                   f'<title>cell {cell} [{row}, {col}]{" wall" if kind == "wall" else ""}'
+                   f'</title></rect>')
+    out.append('</g><g id="targets">')
+    for a in scenario.agents:
+        for i, cell in enumerate(a.objective.cells):
+            x, y = _centre(scenario, cell)
+            out.append(f'<rect{_attrs(class_="target", data_target=a.name, data_cell=cell)}'
+                       f'{_attrs(x=x - CELL * 0.4, y=y - CELL * 0.4, width=CELL * 0.8)}'
+                       f'{_attrs(height=CELL * 0.8, stroke=colours[a.name])}>'
+                       f'<title>{html.escape(a.name)} objective cell {i + 1}: {cell}</title>'
+                       '</rect>')
+        x, y = _centre(scenario, a.start)
+        out.append(f'<circle{_attrs(class_="start", data_start=a.name, cx=x, cy=y)}'
+                   f'{_attrs(r=CELL * 0.3, stroke=colours[a.name])}>'
+                   f'<title>{html.escape(a.name)} starts at {a.start}</title></circle>')
+    out.append('</g><g id="obstacles">')
+    for t in tracks:
+        row, col = g.row_col(t.cell)
+        x0, y0, m = col * CELL, row * CELL, CELL * 0.12
+        out.append(
+            f'<g{_attrs(id=f"obstacle-{t.cell}", class_="obstacle", data_obstacle=t.cell)}'
+            f'{_attrs(data_type=t.type, data_state=t.looks[0])}>'
+            f'<rect class="body"{_attrs(x=x0 + 1, y=y0 + 1, width=CELL - 2, height=CELL - 2)}/>'
+            f'<path class="bar"{_attrs(d=f"M{x0 + m} {y0 + CELL / 2}h{CELL - 2 * m}")}/>'
+            f'<path class="cross"{_attrs(d=_cross(x0, y0, m))}/>'
+            f'<text class="glyph"{_attrs(x=x0 + CELL / 2, y=y0 + CELL / 2)}>?</text>'
+            f'<title>{html.escape(t.type)} at {t.cell}: {t.looks[0]}</title></g>'
+        )
+    out.append('</g><g id="trails">')
+    for a in scenario.agents:
+        out.append(f'<polyline{_attrs(id=f"trail-{a.name}", class_="trail", data_trail=a.name)}'
+                   f'{_attrs(stroke=colours[a.name], points="")}/>')
+    out.append('</g><g id="agent-markers">')
+    first = trace.ticks[0].agents
+    for a in scenario.agents:
+        snap = first[a.name]
+        x, y = _centre(scenario, snap.cell)
+        turn = _ROTATE.get(snap.heading or "", 0)
+        hidden = ' visibility="hidden"' if snap.heading is None else ""
+        out.append(
+            f'<g{_attrs(id=f"agent-{a.name}", class_="agent", data_agent=a.name)}'
+            f'{_attrs(data_cell=snap.cell, data_heading=snap.heading or "")}'
+            f'{_attrs(transform=f"translate({x} {y})")}>'
+            f'<path class="heading"{_attrs(fill=colours[a.name], d=_arrow())}'
+            f'{_attrs(transform=f"rotate({turn})")}{hidden}/>'
+            f'<circle{_attrs(r=CELL * 0.3, fill=colours[a.name])}/>'
+            f'<text>{html.escape(letters[a.name])}</text>'
+            f'<title>{html.escape(a.name)}</title></g>'
+        )
+    out.append("</g></svg>")
+    return "\n".join(out)
+
+
+_ROTATE = {"N": 0, "E": 90, "S": 180, "W": 270}
+
+
+def _arrow() -> str:
+    tip, base, half = CELL * 0.48, CELL * 0.26, CELL * 0.16
+    return f"M0 {-tip}L{half} {-base}L{-half} {-base}Z"
+
+
+def _cross(x0: float, y0: float, m: float) -> str:
+    a, b = m, CELL - m
+    return f"M{x0 + a} {y0 + a}L{x0 + b} {y0 + b}M{x0 + b} {y0 + a}L{x0 + a} {y0 + b}"
+
+
+def _agents_table(scenario: Scenario, trace: Trace, colours: Mapping[str, str]) -> str:
+    rows = []
+    first = trace.ticks[0].agents
+    for a in scenario.agents:
+        snap = first[a.name]
+        row, col = scenario.grid.row_col(snap.cell)
+        cells = [
+            ("name", f'<span class="swatch"{_attrs(style=f"background:{colours[a.name]}")}>'
+                     f'</span>{html.escape(a.name)}'),
+            ("cell", f"{snap.cell} [{row}, {col}]"),
+            ("heading", html.escape(snap.heading or "–")),
+            ("goal", html.escape(snap.goal)),
+            ("stack", str(snap.stack)),
+            ("objective", html.escape(_objective_text(a.objective))),
+            ("capabilities", html.escape(", ".join(sorted(a.capabilities)))),
+        ]
+        tds = "".join(f'<td data-field="{f}">{v}</td>' for f, v in cells)
+        rows.append(f"<tr{_attrs(data_agent=a.name)}>{tds}</tr>")
+    return "\n".join(rows)
+
+
+def _event_items(trace: Trace) -> str:
+    items = []
+    for tick, e in trace.events():
+        who, what = describe_event(dict(e))
+        kind = str(e.get("event", "?"))
+        items.append(
+            f'<li{_attrs(data_tick=tick, data_kind=kind, tabindex=0)}>'
+            f'<span class="t">{tick}</span><span class="who">{html.escape(who)}</span>'
+            f'<span class="what">{html.escape(what)}</span></li>'
+        )
+    return "\n".join(items)
+
+
+def _outcome(trace: Trace) -> tuple[str, str]:
+    end = trace.end
+    if not end:
+        return "unfinished", "the trace has no end line: the run stopped early"
+    outcome = str(end.get("outcome", "?"))
+    return outcome, f"{outcome}: {end.get('message', '')}".rstrip(": ")
+
+
+def replay_html(trace: Trace, source: str = "<trace>") -> str:
+    """The whole replay page for `trace` (the header must carry its world record)."""
+    data = replay_data(trace, source)
+    scenario = scenario_from_header(trace.header, source)
+    tracks = tuple(ObstacleTrack(o["cell"], o["type"], o["traversable"], tuple(o["looks"]))
+                   for o in data["obstacles"])
+    names = [a.name for a in scenario.agents]
+    colours = {n: COLOURS[i % len(COLOURS)] for i, n in enumerate(names)}
+    outcome, message = _outcome(trace)
+    options = trace.header.get("options") or {}
+    facts = [f"backend {trace.header.get('backend', '?')}",
+             *(f"{k} {v}" for k, v in options.items() if v is not None),
+             f"teamsynth {trace.header.get('teamsynth', '?')}"]
+    slots = {
+        "title": html.escape(f"{scenario.name}: teamsynth replay"),
+        "scenario": html.escape(scenario.name),
+        "outcome": html.escape(outcome, quote=True),
+        "message": html.escape(message),
+        "facts": html.escape(", ".join(facts)),
+        "last": str(len(trace.ticks) - 1),
+        "svg": _svg(scenario, trace, tracks, colours, agent_letters(names)),
+        "agents": _agents_table(scenario, trace, colours),
+        "events": _event_items(trace),
+        "data_id": _DATA_ID,
+        "data": _json_in_script(data),
+    }
+    template = resources.files(__package__).joinpath(TEMPLATE).read_text(encoding="utf-8")
+
+    def fill(m: re.Match[str]) -> str:
+        if m.group(1) not in slots:
+            raise InvariantViolation(f"internal invariant failed: {TEMPLATE} has no slot "
+                                     f"'{m.group(1)}'")
+        return slots[m.group(1)]
+
+    return _SLOT.sub(fill, template)
+
+
+def write_replay(path: Path, trace: Trace, source: str = "<trace>") -> None:
+    """The page, written beside `path` and renamed over it: all of it or nothing."""
+    write_atomically(path, replay_html(trace, source))
+
+
+def replay_file(trace_path: str | Path, html_path: Path) -> Trace:
+    """Read a trace file and write its replay page; the trace, for the caller's summary."""
+    trace = read_trace(trace_path)
+    if html_path.resolve() == Path(trace_path).resolve():
+        raise TraceError("the replay would overwrite its own trace; give another file with -o",
+                         Location(str(trace_path)))
+    write_replay(html_path, trace, str(trace_path))
+    return trace
