@@ -354,6 +354,8 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
               help="Write the run's trace (JSON Lines) here, completely or not at all.")
 @click.option("--waypoints", "waypoints_path", type=click.Path(dir_okay=False),
               help="Write each agent's cell centre in metres per tick (CSV) here.")
+@click.option("--html", "html_path", type=click.Path(dir_okay=False),
+              help="Write a self-contained HTML replay of the run here (as `teamsynth replay`).")
 @click.option("--delay", type=click.FloatRange(min=0), default=0.2, show_default=True,
               help="Seconds each frame of the live view stays up.")
 @click.option("--json", "as_json", is_flag=True,
@@ -363,7 +365,7 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
 @reports_errors
 def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, assign: str,
              coordination: str, deadlock_ticks: int, trace_path: str | None,
-             waypoints_path: str | None, delay: float, as_json: bool,
+             waypoints_path: str | None, html_path: str | None, delay: float, as_json: bool,
              backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
              reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
     """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
@@ -391,6 +393,10 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
         write_trace(Path(trace_path), result.trace)
     if waypoints_path:
         write_waypoints(Path(waypoints_path), result.trace, model.grid)
+    if html_path:
+        from teamsynth.view.html import write_replay
+
+        write_replay(Path(html_path), result.trace, scenario)
     summary = run_summary(result)
     if as_json:
         click.echo(json.dumps(summary))
@@ -434,3 +440,29 @@ def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
             out.print(f"{a} and {b} are the same run (timings and version ignored)",
                       markup=False)
     sys.exit(1 if lines else 0)
+
+
+@main.command()
+@click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False),
+              help="The HTML file to write (default: TRACE with the suffix .html).")
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> None:
+    """Write one self-contained HTML page that replays TRACE in a browser, offline: the
+    grid with the agents, their trails and the obstacles as the team knew them; play/pause,
+    a tick slider and step buttons; the event list (click one to go to its tick); each
+    agent's cell, goal and objective-stack depth at the current tick.
+
+    Exit status: 0 written, 2 the file is unreadable, not a trace, or has no world record
+    (then nothing is written).
+
+    Example: teamsynth replay build/door.jsonl -o build/door.html
+    """
+    from teamsynth.view.html import replay_file
+
+    target = Path(output) if output else Path(trace_path).with_suffix(".html")
+    trace = replay_file(trace_path, target)
+    if not quiet:
+        click.echo(f"{target}: replay of {trace.header.get('scenario', '?')}, "
+                   f"ticks 0-{len(trace.ticks) - 1}")
