@@ -22,11 +22,11 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from teamsynth.errors import InvariantViolation, Location
+from teamsynth.errors import Location, check
 from teamsynth.io import write_atomically
 from teamsynth.runtime.trace import Trace, TraceError, read_trace, scenario_from_header
 from teamsynth.runtime.world import Status, World
-from teamsynth.scenario.model import Scenario
+from teamsynth.scenario.model import Objective, Scenario
 from teamsynth.view.live import agent_letters
 from teamsynth.view.terminal import describe_event
 
@@ -155,7 +155,7 @@ def _centre(scenario: Scenario, cell: int) -> tuple[float, float]:
     return (col + 0.5) * CELL, (row + 0.5) * CELL
 
 
-def _objective_text(objective) -> str:
+def _objective_text(objective: Objective) -> str:
     return f"{objective.kind} {list(objective.cells)}" if objective.cells else objective.kind
 
 
@@ -307,9 +307,7 @@ def replay_html(trace: Trace, source: str = "<trace>") -> str:
     template = resources.files(__package__).joinpath(TEMPLATE).read_text(encoding="utf-8")
 
     def fill(m: re.Match[str]) -> str:
-        if m.group(1) not in slots:
-            raise InvariantViolation(f"internal invariant failed: {TEMPLATE} has no slot "
-                                     f"'{m.group(1)}'")
+        check(m.group(1) in slots, f"{TEMPLATE}'s slot {m.group(0)} has a value to fill it")
         return slots[m.group(1)]
 
     return _SLOT.sub(fill, template)
