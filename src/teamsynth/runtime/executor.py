@@ -265,13 +265,7 @@ class _Run:
                 values, token = controller.propose(self.inputs(agent))
             except ControllerError as e:
                 if attempt or self.assignable:
-                    raise _OperatorNeeded(
-                        e.message,
-                        agent=agent.name,
-                        cell=cell_of(self.states[agent.name]),
-                        obstacle=None,
-                        objective=self.objective_text(self.objectives[agent.name]),
-                    ) from None
+                    raise self.operator_needed(agent.name, e.message) from None
                 self.stale.add(agent.name)  # the observation left the automaton: start afresh
                 self.refresh()
                 continue
@@ -359,12 +353,8 @@ class _Run:
             ):
                 break
         else:
-            raise _OperatorNeeded(
-                f"{name} has no safe move at cell {cell_of(state)}",
-                agent=name,
-                cell=obstacle.cell,
-                obstacle=obstacle.type,
-                objective=self.objective_text(self.objectives[name]),
+            raise self.operator_needed(
+                name, f"{name} has no safe move at cell {cell_of(state)}", obstacle
             )
         self.events.append(
             event(
@@ -399,13 +389,11 @@ class _Run:
         )
         chosen = assign(self.world, obstacle, self.states, name, self.options.assign)
         if chosen is None:
-            raise _OperatorNeeded(
+            raise self.operator_needed(
+                name,
                 f"no agent can {action} the {obstacle.type} at cell {obstacle.cell}, which blocks "
                 f"{name}'s objective {self.objective_text(self.objectives[name])}",
-                agent=name,
-                cell=obstacle.cell,
-                obstacle=obstacle.type,
-                objective=self.objective_text(self.objectives[name]),
+                obstacle,
             )
         self.events.append(
             event(
@@ -459,12 +447,8 @@ class _Run:
             self.syntheses.append(s)
             self.synthesis_event(s)
             if result.symbolic is None:
-                raise _OperatorNeeded(
-                    f"{agent.name}'s assignable spec is {result.verdict.value}",
-                    agent=agent.name,
-                    cell=agent.start,
-                    obstacle=None,
-                    objective=self.objective_text(agent.objective),
+                raise self.operator_needed(
+                    agent.name, f"{agent.name}'s assignable spec is {result.verdict.value}"
                 )
             compiled = spec.compiled
             bits = initial_bits(result.symbolic)
@@ -544,15 +528,24 @@ class _Run:
                 # it; environment characterization stops the agent if it does
                 continue
             else:
-                raise _OperatorNeeded(
+                raise self.operator_needed(
+                    name,
                     f"{name}'s objective {self.objective_text(objective)} is "
                     f"{s.result.verdict.value} from cell {cell_of(self.states[name])} with what "
                     f"is known now",
-                    agent=name,
-                    cell=cell_of(self.states[name]),
-                    obstacle=None,
-                    objective=self.objective_text(objective),
                 )
+
+    def operator_needed(
+        self, name: str, message: str, obstacle: Obstacle | None = None
+    ) -> _OperatorNeeded:
+        """The end of the run, naming the agent, the obstacle (if any) and the objective."""
+        return _OperatorNeeded(
+            message,
+            agent=name,
+            cell=cell_of(self.states[name]) if obstacle is None else obstacle.cell,
+            obstacle=None if obstacle is None else obstacle.type,
+            objective=self.objective_text(self.objectives[name]),
+        )
 
     def labels(self) -> dict[str, str]:
         return {a.name: self.objective_text(self.objectives[a.name]) for a in self.scenario.agents}
