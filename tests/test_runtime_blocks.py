@@ -144,13 +144,18 @@ def test_run_with_assign_first_sends_the_first_capable_agent_even_when_it_is_far
         check_trace(s, result.trace)
 
 
-def test_an_agent_passing_by_resolves_what_it_can_without_being_asked():
-    corridor = "    #######\n    #.....#\n    #######\n"
-    s = scenario(
+def sensing_corridor(traversable: bool):
+    """A one-row corridor, the quadcopter patrolling it end to end, an uncertain region in
+    the middle (cell 10)."""
+    return scenario(
         "  quad: {capabilities: [fly, sense], motion: omni, start: 8, patrol: [8, 12]}\n",
-        "  - {cell: 10, type: uncertain, traversable: true}",
-        corridor,
+        f"  - {{cell: 10, type: uncertain, traversable: {str(traversable).lower()}}}",
+        "    #######\n    #.....#\n    #######\n",
     )
+
+
+def test_an_agent_passing_by_resolves_what_it_can_without_being_asked():
+    s = sensing_corridor(traversable=True)
     result = simulate(s, RunOptions(cycles=1))
     assert result.outcome is Outcome.COMPLETED, result.message
     ((_, resolved),) = events(result.trace, "resolved")
@@ -161,12 +166,7 @@ def test_an_agent_passing_by_resolves_what_it_can_without_being_asked():
 
 
 def test_a_region_sensed_not_traversable_on_the_only_way_needs_an_operator():
-    corridor = "    #######\n    #.....#\n    #######\n"
-    s = scenario(
-        "  quad: {capabilities: [fly, sense], motion: omni, start: 8, patrol: [8, 12]}\n",
-        "  - {cell: 10, type: uncertain, traversable: false}",
-        corridor,
-    )
+    s = sensing_corridor(traversable=False)
     result = simulate(s, RunOptions(cycles=1))
     assert result.outcome is Outcome.OPERATOR_NEEDED
     assert "quad" in result.message and "patrol [8, 12]" in result.message
@@ -246,12 +246,7 @@ def test_a_run_on_slugs_json_automata_equals_the_builtin_run(tmp_path):
         f'#!/bin/sh\nexec {shlex.quote(sys.executable)} -S {shlex.quote(str(fake))} "$@"\n'
     )
     slugs.chmod(0o755)
-    corridor = "    #######\n    #.....#\n    #######\n"
-    s = scenario(
-        "  quad: {capabilities: [fly, sense], motion: omni, start: 8, patrol: [8, 12]}\n",
-        "  - {cell: 10, type: uncertain, traversable: true}",
-        corridor,
-    )
+    s = sensing_corridor(traversable=True)
     builtin = simulate(s, RunOptions(cycles=2))
     external = simulate(
         s, RunOptions(cycles=2, backend="slugs", synth=SynthOptions(slugs_path=str(slugs)))
