@@ -301,3 +301,32 @@ def test_a_safe_action_outside_the_winning_set_is_refused():
     assert turned is not None and turned.state == Pose(59, Heading.N, True)
     # a move the motion model forbids (a reversal) is refused too
     assert symbolic.jumped_to(Pose(71, Heading.W, True), {}) is None
+
+
+OPEN_ROOM = "    #######\n    #.....#\n    #.....#\n    #.....#\n    #.....#\n    #######\n"
+
+
+def test_agents_that_avoid_each_other_never_share_a_cell_and_a_mutual_wait_is_a_deadlock():
+    """Each strategy may wait for the other to move (the other agent's progress is an
+    environment assumption): the run does not crash or spin, it reports a deadlock."""
+    s = scenario(
+        "  a: {capabilities: [push], motion: omni, start: 8, patrol: [8, 26], others: avoid}\n"
+        "  b: {capabilities: [fly], motion: omni, start: 12, patrol: [12, 22], others: avoid}\n",
+        map_=OPEN_ROOM,
+    )
+    result = simulate(s, RunOptions(deadlock_ticks=5))
+    assert result.outcome is Outcome.DEADLOCK
+    for tick in result.trace.ticks:
+        assert tick.agents["a"].cell != tick.agents["b"].cell
+    check_trace(s, result.trace)
+
+
+def test_an_ignoring_agent_walking_onto_an_avoiding_one_needs_an_operator_not_a_traceback():
+    s = scenario(
+        "  a: {capabilities: [push], motion: omni, start: 8, patrol: [8, 26], others: avoid}\n"
+        "  b: {capabilities: [fly], motion: omni, start: 12, patrol: [12, 22]}\n",
+        map_=OPEN_ROOM,
+    )
+    result = simulate(s, RunOptions())
+    assert result.outcome is Outcome.OPERATOR_NEEDED
+    assert "no two agents share a cell" in result.message

@@ -30,7 +30,7 @@ from teamsynth.runtime.violation_resolution import RULES, assign, nearest
 from teamsynth.runtime.world import Obstacle, Status, World, cell_of
 from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
 from teamsynth.spec.assignable import AssignableAgent, compile_assignable
-from teamsynth.spec.compile import State
+from teamsynth.spec.compile import SpecCompileError, State
 from teamsynth.spec.motion import Pose
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions
@@ -508,16 +508,21 @@ class _Run:
             ):
                 continue
             scout = self.progress[name].scout if objective.kind == "patrol" else False
-            s = synthesize(
-                self.world,
-                name,
-                objective,
-                self.states[name],
-                scout,
-                self.backend,
-                self.options.synth,
-                others={n: st for n, st in self.states.items() if n != name},
-            )
+            try:
+                s = synthesize(
+                    self.world,
+                    name,
+                    objective,
+                    self.states[name],
+                    scout,
+                    self.backend,
+                    self.options.synth,
+                    others={n: st for n, st in self.states.items() if n != name},
+                    other_objectives={n: o for n, o in self.objectives.items() if n != name},
+                )
+            except SpecCompileError as e:
+                # e.g. an agent that ignores others has walked onto one that avoids them
+                raise self.operator_needed(name, f"cannot respecify {name}: {e.message}") from None
             self.syntheses.append(s)
             self.synthesis_event(s)
             if s.controller is not None:

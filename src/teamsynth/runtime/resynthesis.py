@@ -33,12 +33,21 @@ def synthesize(
     backend: Backend,
     options: SynthOptions,
     others: Mapping[str, State] | None = None,
+    other_objectives: Mapping[str, Objective] | None = None,
 ) -> Synthesis:
     """The agent's controller for `objective` from `state`, with what the team knows now;
-    `others` are the other agents' states (for `others: avoid`)."""
+    `others` are the other agents' states and `other_objectives` what they pursue now (both
+    matter only under `others: avoid`)."""
     began = time.monotonic()
     compiled = compile_agent(
-        world.scenario, agent, objective, world.known(), state, scout, others=others
+        world.scenario,
+        agent,
+        objective,
+        world.known(),
+        state,
+        scout,
+        others=others,
+        other_objectives=other_objectives,
     )
     result = backend.solve(compiled.spec(), options)
     controller = None
