@@ -11,26 +11,23 @@ specification changed are resynthesized from the states they are in.
 
 from __future__ import annotations
 
-import dataclasses
 import enum
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
-from teamsynth.errors import TeamsynthError
 from teamsynth.runtime import environment_characterization as ec
+from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import Controller, ControllerError
-from teamsynth.runtime.resynthesis import Synthesis, synthesize
+from teamsynth.runtime.resynthesis import Coordination, ResynthesisCoordination, Synthesis
 from teamsynth.runtime.safe_action_replanning import safe_actions
-from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
+from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
 from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_record
-from teamsynth.runtime.violation_resolution import RULES, assign, nearest
+from teamsynth.runtime.violation_resolution import RULES, assign
 from teamsynth.runtime.world import Obstacle, Status, World, cell_of
 from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
-from teamsynth.spec.assignable import AssignableAgent, compile_assignable
-from teamsynth.spec.compile import SpecCompileError, State
+from teamsynth.spec.compile import State
 from teamsynth.spec.motion import Pose
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions
@@ -137,24 +134,18 @@ class _Run:
         self.events: list[dict] = []
         self.ticks: list[Tick] = []
         self.syntheses: list[Synthesis] = []
-        #: assignable mode: each agent's spec with its inputs, and what was last asked of it
-        self.assignable = options.coordination == "assignable"
-        self.specs: dict[str, AssignableAgent] = {}
-        self.requests: dict[str, tuple[bool, int | None]] = {}
-        if self.assignable and self.backend.name != "builtin":
-            raise TeamsynthError(
-                "--coordination assignable needs the builtin backend: its strategies are "
-                "stepped in memory, where an explicit automaton would have a successor per input"
-            )
+        self.coordination: Coordination = (
+            AssignableCoordination(self.backend)
+            if options.coordination == "assignable"
+            else ResynthesisCoordination()
+        )
 
     # ---- the run ---------------------------------------------------------------------
     def run(self) -> RunResult:
         limit = self.options.steps if self.options.steps is not None else MAX_TICKS
         outcome, message, quiet = Outcome.STEP_LIMIT, f"stopped after {limit} ticks", 0
         try:
-            if self.assignable:
-                self.synthesize_assignable()
-            self.refresh()
+            self.coordination.start(self)
             self.record(0)
             for t in range(1, limit + 1):
                 before = dict(self.states), dict(self.world.obstacles)
@@ -168,14 +159,14 @@ class _Run:
                     outcome, message = Outcome.COMPLETED, self.completion_message()
                     break
                 if quiet >= self.options.deadlock_ticks:
-                    self.events.append(event("deadlock", ticks=quiet))
+                    self.note("deadlock", ticks=quiet)
                     self.record(t)
                     outcome = Outcome.DEADLOCK
                     message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
                     break
                 self.record(t)
         except _OperatorNeeded as e:
-            self.events.append(event("operator_needed", **e.fields, reason=e.message))
+            self.note("operator_needed", **e.fields, reason=e.message)
             self.record(len(self.ticks))
             outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {e.message}"
         header = {
@@ -264,7 +255,7 @@ class _Run:
             try:
                 values, token = controller.propose(self.inputs(agent))
             except ControllerError as e:
-                if attempt or self.assignable:
+                if attempt or not self.coordination.resynthesizes:
                     raise self.operator_needed(agent.name, e.message) from None
                 self.stale.add(agent.name)  # the observation left the automaton: start afresh
                 self.refresh()
@@ -278,10 +269,7 @@ class _Run:
         controller = self.controllers[agent.name]
         cells = {n: cell_of(s) for n, s in self.states.items()}
         observed: dict[str, int | bool] = dict(controller.encoding.input_values(cells))
-        if self.assignable:
-            wait, goal = self.requests[agent.name]
-            spec = self.specs[agent.name]
-            observed.update(spec.next_inputs(controller.values(), wait, goal))
+        observed.update(self.coordination.inputs(self, agent))
         return observed
 
     def accepts(self, agent: Agent, candidate: State) -> bool:
@@ -311,10 +299,8 @@ class _Run:
     def discover(self, agent: Agent, here: int, planned: int) -> None:
         for o in ec.discoveries(self.world, here, planned, self.options.sensing_range):
             self.world = self.world.discover(o.cell)
-            self.events.append(
-                event(
-                    "discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here}
-                )
+            self.note(
+                "discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here}
             )
 
     def resolve_from(self, agent: Agent, here: int) -> bool:
@@ -322,24 +308,20 @@ class _Run:
         resolved = self.world.resolvable_from(agent, here)
         for o in resolved:
             self.world, outcome = self.world.resolve(o.cell)
-            self.events.append(
-                event(
-                    "resolved",
-                    agent=agent.name,
-                    cell=o.cell,
-                    obstacle=o.type,
-                    outcome=outcome,
-                    **{"from": here},
-                )
+            self.note(
+                "resolved",
+                agent=agent.name,
+                cell=o.cell,
+                obstacle=o.type,
+                outcome=outcome,
+                **{"from": here},
             )
             self.stack = self.stack.mark_resolved(o.cell)
         if resolved:
             self.stack, popped = self.stack.pop_resolved()
             for frame in popped:
                 self.objectives.update(frame.saved)
-                self.events.append(
-                    event("objectives_popped", depth=self.stack.depth, objectives=self.labels())
-                )
+                self.note("objectives_popped", depth=self.stack.depth, objectives=self.labels())
             self.refresh()
         return bool(resolved)
 
@@ -356,19 +338,17 @@ class _Run:
             raise self.operator_needed(
                 name, f"{name} has no safe move at cell {cell_of(state)}", obstacle
             )
-        self.events.append(
-            event(
-                "move_replaced",
-                agent=name,
-                planned=cell_of(planned),
-                safe=cell_of(candidate),
-                obstacle=obstacle.type,
-                cell=obstacle.cell,
-            )
+        self.note(
+            "move_replaced",
+            agent=name,
+            planned=cell_of(planned),
+            safe=cell_of(candidate),
+            obstacle=obstacle.type,
+            cell=obstacle.cell,
         )
         self.states[name] = candidate
         self.stale.add(name)
-        if obstacle.status is Status.WALL and self.assignable:
+        if obstacle.status is Status.WALL and not self.coordination.resynthesizes:
             # the spec never learns the wall: each time its strategy heads into it, safe
             # action replanning turns the agent away again, inside the winning set
             return
@@ -378,14 +358,12 @@ class _Run:
             self.refresh()
             return
         action = self.world.action(obstacle)
-        self.events.append(
-            event(
-                "help_requested",
-                agent=name,
-                cell=obstacle.cell,
-                obstacle=obstacle.type,
-                action=action,
-            )
+        self.note(
+            "help_requested",
+            agent=name,
+            cell=obstacle.cell,
+            obstacle=obstacle.type,
+            action=action,
         )
         chosen = assign(self.world, obstacle, self.states, name, self.options.assign)
         if chosen is None:
@@ -395,24 +373,20 @@ class _Run:
                 f"{name}'s objective {self.objective_text(self.objectives[name])}",
                 obstacle,
             )
-        self.events.append(
-            event(
-                "helper_assigned",
-                agent=chosen.helper,
-                cell=obstacle.cell,
-                obstacle=obstacle.type,
-                resolution_states=list(chosen.resolution_states),
-                distance=chosen.distance,
-            )
+        self.note(
+            "helper_assigned",
+            agent=chosen.helper,
+            cell=obstacle.cell,
+            obstacle=obstacle.type,
+            resolution_states=list(chosen.resolution_states),
+            distance=chosen.distance,
         )
         self.stack = self.stack.push(
             Frame(obstacle.cell, name, chosen.helper, dict(self.objectives))
         )
         self.objectives[name] = WAIT
         self.objectives[chosen.helper] = helping(chosen.resolution_states)
-        self.events.append(
-            event("objectives_pushed", depth=self.stack.depth, objectives=self.labels())
-        )
+        self.note("objectives_pushed", depth=self.stack.depth, objectives=self.labels())
         self.refresh()
 
     def account(self, agent: Agent) -> None:
@@ -423,122 +397,40 @@ class _Run:
             a, b = objective.cells
             if cell == a and not p.scout:
                 p.scout = True
-                self.events.append(event("goal_reached", agent=name, cell=cell, cycles=p.cycles))
+                self.note("goal_reached", agent=name, cell=cell, cycles=p.cycles)
             elif cell == b and p.scout:
                 p.scout, p.cycles = False, p.cycles + 1
-                self.events.append(event("goal_reached", agent=name, cell=cell, cycles=p.cycles))
+                self.note("goal_reached", agent=name, cell=cell, cycles=p.cycles)
         elif objective.kind == "visit" and p.visited < len(objective.cells):
             if cell == objective.cells[p.visited]:
                 p.visited += 1
-                self.events.append(event("goal_reached", agent=name, cell=cell, cycles=p.visited))
+                self.note("goal_reached", agent=name, cell=cell, cycles=p.visited)
 
     # ---- task replanning: resynthesize what changed ------------------------------------
     def avoided(self, agent: Agent) -> tuple[int, ...]:
         return tuple(c for c in sorted(self.world.obstacles) if self.world.known_blocks(agent, c))
 
-    def synthesize_assignable(self) -> None:
-        """Assignable mode: each agent's spec, synthesized once, stepped in memory."""
-        options = dataclasses.replace(self.options.synth, explicit=False)
-        for agent in self.scenario.agents:
-            spec = compile_assignable(self.scenario, agent.name)
-            began = time.monotonic()
-            result = self.backend.solve(spec.compiled.spec(), options)
-            s = Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
-            self.syntheses.append(s)
-            self.synthesis_event(s)
-            if result.symbolic is None:
-                raise self.operator_needed(
-                    agent.name, f"{agent.name}'s assignable spec is {result.verdict.value}"
-                )
-            compiled = spec.compiled
-            bits = initial_bits(result.symbolic)
-            self.specs[agent.name] = spec
-            self.controllers[agent.name] = SymbolicController(
-                agent.name,
-                agent.objective,
-                compiled.encoding,
-                Stepper(result.symbolic),
-                compiled.avoided,
-                bits,
-            )
-            self.requests[agent.name] = (False, None)
+    def note(self, kind: str, **fields: object) -> None:
+        """An event of this tick."""
+        self.events.append(event(kind, **fields))
 
-    def set_inputs(self) -> None:
-        """Assignable mode's task replanning: the blocked agent waits, the helper is sent to
-        the nearest resolution state; no spec changes."""
-        for agent in self.scenario.agents:
-            name, objective = agent.name, self.objectives[agent.name]
-            goal = None
-            if objective.kind == "reach":
-                goal = nearest(self.world, agent, self.states[name], objective.cells)
-            request = (objective.kind == "stay", goal)
-            if request != self.requests[name]:
-                self.requests[name] = request
-                self.events.append(event("inputs_set", agent=name, wait=request[0], goal=goal))
-        self.stale.clear()
-
-    def synthesis_event(self, s: Synthesis) -> None:
-        self.events.append(
-            event(
-                "synthesis",
-                agent=s.agent,
-                objective=self.objective_text(s.objective),
-                verdict=s.result.verdict.value,
-                variables=s.result.sizes.variables,
-                nodes=s.result.sizes.strategy_nodes,
-                time_s=round(s.seconds, 6),
-            )
+    def synthesized(self, s: Synthesis) -> None:
+        """Count a synthesis and note it."""
+        self.syntheses.append(s)
+        self.note(
+            "synthesis",
+            agent=s.agent,
+            objective=self.objective_text(s.objective),
+            verdict=s.result.verdict.value,
+            variables=s.result.sizes.variables,
+            nodes=s.result.sizes.strategy_nodes,
+            time_s=round(s.seconds, 6),
         )
 
     def refresh(self) -> None:
-        """Resynthesize every agent whose objective or known obstacles changed, or whose
-        automaton no longer matches its state, from the state it is in."""
-        if self.assignable:
-            self.set_inputs()
-            return
-        for agent in self.scenario.agents:
-            name = agent.name
-            current = self.controllers.get(name)
-            objective = self.objectives[name]
-            if (
-                current is not None
-                and name not in self.stale
-                and current.objective == objective
-                and tuple(sorted(current.avoided)) == self.avoided(agent)
-            ):
-                continue
-            scout = self.progress[name].scout if objective.kind == "patrol" else False
-            try:
-                s = synthesize(
-                    self.world,
-                    name,
-                    objective,
-                    self.states[name],
-                    scout,
-                    self.backend,
-                    self.options.synth,
-                    others={n: st for n, st in self.states.items() if n != name},
-                    other_objectives={n: o for n, o in self.objectives.items() if n != name},
-                )
-            except SpecCompileError as e:
-                # e.g. an agent that ignores others has walked onto one that avoids them
-                raise self.operator_needed(name, f"cannot respecify {name}: {e.message}") from None
-            self.syntheses.append(s)
-            self.synthesis_event(s)
-            if s.controller is not None:
-                self.controllers[name] = s.controller
-                self.stale.discard(name)
-            elif current is not None and current.objective == objective and name not in self.stale:
-                # new knowledge made the objective impossible, but the old plan may never meet
-                # it; environment characterization stops the agent if it does
-                continue
-            else:
-                raise self.operator_needed(
-                    name,
-                    f"{name}'s objective {self.objective_text(objective)} is "
-                    f"{s.result.verdict.value} from cell {cell_of(self.states[name])} with what "
-                    f"is known now",
-                )
+        """Task replanning's last step, by the coordination mode: resynthesize what changed,
+        or set the inputs of specs synthesized once."""
+        self.coordination.refresh(self)
 
     def operator_needed(
         self, name: str, message: str, obstacle: Obstacle | None = None
