@@ -407,6 +407,36 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     sys.exit(code)
 
 
+@main.command()
+@click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False),
+              help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).")
+@click.option("--panels", is_flag=True,
+              help="The paper's three panels, split at the coordination events: before the "
+              "violation, while resolving, after resolution.")
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_color: bool
+         ) -> None:
+    """Draw TRACE as a picture: the grid with walls and obstacles as known at the end, each
+    agent's path in its own colour with direction arrows, starts and objective cells, and
+    the coordination events (discovered, waiting, assigned, resolved) numbered where they
+    happened, with a legend and the event list.
+
+    Exit status: 0 written, 2 the trace is unreadable, not a trace, has no world record,
+    or (with --panels) has no coordination events; the format is unknown (then nothing
+    is written).
+
+    Example: teamsynth plot tests/golden/door.jsonl --panels -o build/door.png
+    """
+    from teamsynth.view.plot import write_plot
+
+    target = Path(output) if output else Path(trace_path).with_suffix(".png")
+    picture = write_plot(trace_path, target, panels)
+    if not quiet:
+        click.echo(f"{target}: {len(picture.grids)} panel{'s' * (len(picture.grids) > 1)}")
+
+
 @main.group()
 def trace() -> None:
     """Work with run traces, the JSON Lines files `teamsynth simulate --trace` writes.

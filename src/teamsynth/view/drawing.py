@@ -1,0 +1,333 @@
+"""What `plot` and `animate` share: a run read back from its trace, the obstacles as the team
+knew them tick by tick, the grid's colours and geometry, and writing a picture whole or not
+at all.
+
+Geometry: one data unit per cell, x = column, y = row, the y axis inverted so that row 0
+(north) is at the top as in the paper; a cell's centre is (col + 0.5, row + 0.5). Inside a
+cell the centre is left clear (so its colour says what the cell is): the cell number sits in
+the top-left corner, event badges down the right edge, patrol targets along the bottom, and
+each agent's path runs at its own offset from the centre, so overlapping paths stay apart.
+
+A hidden obstacle is drawn as a free cell with a dashed outline until it is discovered: the
+team does not know it yet, the viewer is shown where it is.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from matplotlib.axes import Axes
+from matplotlib.collections import LineCollection, PatchCollection
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Rectangle
+
+from teamsynth.errors import Location, TeamsynthError
+from teamsynth.runtime.trace import Trace, TraceError, read_trace, scenario_from_header
+from teamsynth.runtime.world import Obstacle, Status, World
+from teamsynth.scenario.model import Grid, Scenario
+
+FREE = "#ffffff"
+GRID_LINE = "#d4d4d4"
+WALL = "#3f3f46"
+DOOR_CLOSED = "#9c5b2e"
+DOOR_OPEN = "#f0d9bd"
+UNKNOWN = "#f5c542"  # an uncertain region the team knows of, not yet sensed
+SENSED_FREE = "#c8e6c0"
+SENSED_WALL = "#77728c"
+NUMBER = "#9a9a9a"
+#: agents in scenario order; none of them is an obstacle's colour
+AGENT_COLOURS = ("#1f5fbf", "#d62728", "#7b3fb5", "#0f9b9b", "#ef7d00", "#d6449e", "#6b8e23",
+                 "#555555")
+
+#: matplotlib settings every picture is drawn and saved under: the bundled font, no
+#: random ids in SVG, so the same trace gives the same bytes
+STYLE: dict[str, Any] = {
+    "font.family": "DejaVu Sans",
+    "svg.hashsalt": "teamsynth",
+    "svg.fonttype": "path",
+    "path.simplify": False,
+    "savefig.facecolor": "white",
+}
+#: per format, metadata left out so that reruns are byte-identical
+METADATA: dict[str, dict[str, Any]] = {
+    "png": {"Software": None},
+    "svg": {"Date": None, "Creator": None},
+    "pdf": {"CreationDate": None, "Creator": None, "Producer": None},
+}
+
+
+class PictureError(TeamsynthError):
+    """A picture that cannot be made: a format teamsynth does not write, a missing tool."""
+
+
+@dataclass(frozen=True)
+class Run:
+    """A trace with the scenario its header describes, and the team's knowledge per tick."""
+
+    trace: Trace
+    scenario: Scenario
+    source: str = "<trace>"
+    _worlds: dict[int, World] = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def agents(self) -> tuple[str, ...]:
+        names = [a.name for a in self.scenario.agents]
+        for t in self.trace.ticks:
+            names += [n for n in t.agents if n not in names]
+        return tuple(names)
+
+    @property
+    def first(self) -> int:
+        return self.trace.ticks[0].tick
+
+    @property
+    def last(self) -> int:
+        return self.trace.ticks[-1].tick
+
+    def world_after(self, tick: int) -> World:
+        """The obstacles as the team knew them after the events of `tick` (before the
+        first tick: all hidden)."""
+        if not self._worlds:
+            world = World.initial(self.scenario)
+            self._worlds[self.first - 1] = world
+            for t in self.trace.ticks:
+                for e in t.events:
+                    world = _apply(world, e)
+                self._worlds[t.tick] = world
+        known = [t for t in self._worlds if t <= tick]
+        return self._worlds[max(known) if known else self.first - 1]
+
+    def cells(self, name: str, first: int, last: int) -> list[int]:
+        """`name`'s cell at every tick from `first` to `last` (ticks it is absent skipped)."""
+        return [t.agents[name].cell for t in self.trace.ticks
+                if first <= t.tick <= last and name in t.agents]
+
+
+def _apply(world: World, e: Mapping[str, Any]) -> World:
+    cell = e.get("cell")
+    if cell not in world.obstacles:
+        return world
+    if e.get("event") == "discovered" and world.obstacles[cell].status is Status.HIDDEN:
+        return world.discover(cell)
+    if e.get("event") == "resolved" and world.obstacles[cell].unresolved:
+        return world.resolve(cell)[0]
+    return world
+
+
+def load_run(path: str | Path) -> Run:
+    """A trace file with a world header and at least one tick, every agent inside the grid."""
+    trace = read_trace(path)
+    scenario = scenario_from_header(trace.header, str(path))
+    if not trace.ticks:
+        raise TraceError("the trace has no ticks to draw", Location(str(path)))
+    grid = scenario.grid
+    for t in trace.ticks:
+        for name, snap in t.agents.items():
+            if not 0 <= snap.cell < grid.rows * grid.cols:
+                raise TraceError(
+                    f"tick {t.tick}: {name} is at cell {snap.cell}, outside the "
+                    f"{grid.rows}x{grid.cols} grid (cells 0-{grid.rows * grid.cols - 1})",
+                    Location(str(path)),
+                )
+    return Run(trace, scenario, str(path))
+
+
+# --- output files --------------------------------------------------------------------------
+
+
+def output_format(path: Path, formats: Sequence[str]) -> str:
+    """The format named by `path`'s extension, one of `formats`, else a PictureError."""
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in formats:
+        valid = ", ".join(f".{f}" for f in formats)
+        what = f"'{path.suffix}'" if path.suffix else "no extension"
+        raise PictureError(f"cannot tell the picture format from {what}; formats are: {valid}",
+                           Location(str(path)))
+    return fmt
+
+
+@contextmanager
+def atomic_output(path: Path) -> Iterator[Path]:
+    """A temporary path beside `path`, renamed over it when the block succeeds and removed
+    when it fails (as teamsynth.io.write_atomically does for text)."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        os.close(fd)
+    except OSError as e:
+        raise TeamsynthError(f"cannot write file: {e.strerror}", Location(str(path))) from e
+    tmp = Path(name)
+    try:
+        yield tmp
+        mask = os.umask(0)
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
+        os.replace(tmp, path)
+    except OSError as e:
+        tmp.unlink(missing_ok=True)
+        raise TeamsynthError(f"cannot write file: {e.strerror}", Location(str(path))) from e
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+# --- colours and geometry ------------------------------------------------------------------
+
+
+def agent_colours(names: Sequence[str]) -> dict[str, str]:
+    return {n: AGENT_COLOURS[i % len(AGENT_COLOURS)] for i, n in enumerate(names)}
+
+
+def agent_offsets(names: Sequence[str], radius: float = 0.2) -> dict[str, tuple[float, float]]:
+    """Each agent's offset from a cell's centre: evenly round a circle, the first towards
+    the top-left, so no path runs through a centre and two agents in a cell never meet."""
+    n = max(len(names), 1)
+    return {
+        name: (radius * math.cos(5 * math.pi / 4 + 2 * math.pi * i / n),
+               radius * math.sin(5 * math.pi / 4 + 2 * math.pi * i / n))
+        for i, name in enumerate(names)
+    }
+
+
+def centre(grid: Grid, cell: int) -> tuple[float, float]:
+    row, col = grid.row_col(cell)
+    return col + 0.5, row + 0.5
+
+
+def view_limits(grid: Grid, border: float = 0.3) -> tuple[tuple[float, float],
+                                                          tuple[float, float]]:
+    """The x and y ranges to show: the free cells' bounding box and a strip of the wall
+    around them (the outer wall ring of a map is not worth a whole cell on each side)."""
+    cells = grid.free_cells or tuple(range(grid.rows * grid.cols))
+    rows = [grid.row_col(c)[0] for c in cells]
+    cols = [grid.row_col(c)[1] for c in cells]
+    return ((max(0.0, min(cols) - border), min(float(grid.cols), max(cols) + 1 + border)),
+            (max(0.0, min(rows) - border), min(float(grid.rows), max(rows) + 1 + border)))
+
+
+def is_door_like(obstacle: Obstacle) -> bool:
+    """Doors have no truth to find out (they open); uncertain regions have one."""
+    return obstacle.hidden.traversable is None
+
+
+def obstacle_style(obstacle: Obstacle) -> tuple[str, str, str]:
+    """(face colour, edge colour, line style) of an obstacle cell as the team knows it."""
+    door = is_door_like(obstacle)
+    if obstacle.status is Status.HIDDEN:
+        return FREE, DOOR_CLOSED if door else "#c99a06", "--"
+    if obstacle.status is Status.KNOWN:
+        return (DOOR_CLOSED if door else UNKNOWN), GRID_LINE, "-"
+    if obstacle.status is Status.OPEN:
+        return (DOOR_OPEN if door else SENSED_FREE), GRID_LINE, "-"
+    return SENSED_WALL, GRID_LINE, "-"
+
+
+def status_words(obstacle: Obstacle) -> str:
+    door = is_door_like(obstacle)
+    return {
+        Status.HIDDEN: "hidden (not yet discovered)",
+        Status.KNOWN: f"{obstacle.type} ({'closed' if door else 'unknown'})",
+        Status.OPEN: f"{obstacle.type} ({'open' if door else 'sensed free'})",
+        Status.WALL: f"{obstacle.type} (sensed wall)",
+    }[obstacle.status]
+
+
+def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float
+              ) -> dict[int, Rectangle]:
+    """Walls, free cells, cell numbers and the obstacles as `world` knows them; returns the
+    obstacle patches by cell, for `paint_obstacles` to recolour."""
+    grid = scenario.grid
+    (x0, x1), (y0, y1) = view_limits(grid)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y1, y0)
+    ax.set_facecolor(FREE)
+    ax.set_xticks([])
+    ax.set_yticks([])
+    for spine in ax.spines.values():
+        spine.set_visible(False)
+    lines = [[(c, 0), (c, grid.rows)] for c in range(grid.cols + 1)]
+    lines += [[(0, r), (grid.cols, r)] for r in range(grid.rows + 1)]
+    ax.add_collection(LineCollection(lines, colors=GRID_LINE, linewidths=0.6, zorder=1))
+    walls = [Rectangle((c, r), 1, 1) for cell in sorted(grid.walls)
+             for r, c in [grid.row_col(cell)]]
+    ax.add_collection(PatchCollection(walls, facecolor=WALL, edgecolor=WALL, linewidth=0.5,
+                                      zorder=2))
+    for cell in grid.free_cells:
+        row, col = grid.row_col(cell)
+        ax.text(col + 0.05, row + 0.05, str(cell), fontsize=cell_pt * 0.15, color=NUMBER,
+                ha="left", va="top", zorder=3)
+    patches = {}
+    for cell in sorted(world.obstacles):
+        row, col = grid.row_col(cell)
+        patch = Rectangle((col, row), 1, 1, linewidth=1.2, zorder=2)
+        ax.add_patch(patch)
+        patches[cell] = patch
+    paint_obstacles(patches, world)
+    return patches
+
+
+def paint_obstacles(patches: Mapping[int, Rectangle], world: World) -> None:
+    for cell, patch in patches.items():
+        face, edge, style = obstacle_style(world.obstacles[cell])
+        patch.set_facecolor(face)
+        patch.set_edgecolor(edge)
+        patch.set_linestyle(style)
+        # a hidden obstacle's dashed outline drawn thicker, so the grid lines do not hide it
+        patch.set_linewidth(1.6 if style == "--" else 0.6)
+
+
+def draw_targets(ax: Axes, scenario: Scenario, colours: Mapping[str, str], cell_pt: float
+                 ) -> None:
+    """Each agent's objective cells as stars in its colour in a bottom corner of the cell
+    (the first agent's left, the second's right, more inwards), clear of every path."""
+    places = (0.13, 0.87, 0.3, 0.7)
+    for i, agent in enumerate(scenario.agents):
+        for cell in agent.objective.cells:
+            row, col = scenario.grid.row_col(cell)
+            ax.plot([col + places[i % len(places)]], [row + 0.86], marker="*",
+                    markersize=cell_pt * 0.26,
+                    color=colours.get(agent.name, "black"), markeredgecolor="black",
+                    markeredgewidth=0.4, linestyle="none", zorder=6)
+
+
+def legend_handles(run: Run, colours: Mapping[str, str], paths: bool = True) -> list[Any]:
+    """Swatches for what this scenario can show, one line per agent, then the marks (start
+    and end only where `paths` are drawn)."""
+    handles: list[Any] = [
+        Patch(facecolor=WALL, edgecolor=WALL, label="wall"),
+        Patch(facecolor=FREE, edgecolor=GRID_LINE, label="free"),
+    ]
+    obstacles = list(World.initial(run.scenario).obstacles.values())
+    if obstacles:
+        handles.append(Patch(facecolor=FREE, edgecolor="#777777", linestyle="--",
+                             linewidth=1.2, label="hidden, not yet discovered"))
+    kinds = {(is_door_like(o), o.type) for o in obstacles}
+    for door, name in sorted(kinds, key=lambda k: (not k[0], k[1])):
+        if door:
+            handles += [Patch(facecolor=DOOR_CLOSED, label=f"{name}: closed"),
+                        Patch(facecolor=DOOR_OPEN, edgecolor=GRID_LINE, label=f"{name}: open")]
+        else:
+            handles += [Patch(facecolor=UNKNOWN, label=f"{name}: unknown"),
+                        Patch(facecolor=SENSED_FREE, label=f"{name}: sensed free"),
+                        Patch(facecolor=SENSED_WALL, label=f"{name}: sensed wall")]
+    for agent in run.scenario.agents:
+        caps = ", ".join(sorted(agent.capabilities))
+        handles.append(Line2D([], [], color=colours[agent.name], linewidth=2, marker=">",
+                              markersize=6, label=f"{agent.name} ({agent.motion.value}; {caps})"))
+    if paths:
+        handles += [
+            Line2D([], [], color="black", marker="o", markersize=7, linestyle="none",
+                   markerfacecolor="white", label="start (triangle: heading)"),
+            Line2D([], [], color="black", marker="s", markersize=6, linestyle="none",
+                   label="end"),
+        ]
+    handles.append(Line2D([], [], color="black", marker="*", markersize=9, linestyle="none",
+                          markerfacecolor="white", label="objective cell"))
+    return handles
