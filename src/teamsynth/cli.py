@@ -437,6 +437,34 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
         click.echo(f"{target}: {len(picture.grids)} panel{'s' * (len(picture.grids) > 1)}")
 
 
+@main.command()
+@click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", type=click.Path(dir_okay=False),
+              help="The animation to write, .gif, or .mp4 with ffmpeg on PATH "
+              "(default: TRACE as .gif).")
+@click.option("--fps", type=click.FloatRange(min=0.5, max=50), default=4, show_default=True,
+              help="Frames (ticks) per second.")
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_color: bool
+            ) -> None:
+    """Animate TRACE, one frame per tick: the agents moving, the obstacles as the team
+    knows them at that tick (hidden ones dashed until discovered), the tick's events as a
+    caption and each agent's goal.
+
+    Exit status: 0 written, 2 the trace is unreadable, not a trace or has no world record;
+    the format is unknown; .mp4 without ffmpeg (then nothing is written).
+
+    Example: teamsynth animate tests/golden/door.jsonl -o build/door.gif
+    """
+    from teamsynth.view.animate import write_animation
+
+    target = Path(output) if output else Path(trace_path).with_suffix(".gif")
+    count = write_animation(trace_path, target, fps)
+    if not quiet:
+        click.echo(f"{target}: {count} frames at {fps:g} per second")
+
+
 @main.group()
 def trace() -> None:
     """Work with run traces, the JSON Lines files `teamsynth simulate --trace` writes.
