@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo install test bench lint specs golden clean
+.PHONY: demo install test bench lint specs golden figures clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,14 @@ specs: $(STAMP)
 ## Regenerate the golden traces (tests/golden/) after an intended change; review the diff.
 golden: $(STAMP)
 	$(BIN)/python tests/golden_runs.py
+
+## Regenerate the case-study pictures in docs/ (checked in, shown in the README) from the
+## golden traces: the paper's three panels for each, and the door as an animation.
+figures: $(STAMP)
+	for c in door scouting chain; do \
+		$(BIN)/teamsynth plot tests/golden/$$c.jsonl --panels -o docs/$$c.png || exit 2; \
+	done
+	$(BIN)/teamsynth animate tests/golden/door.jsonl -o docs/door.gif
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench

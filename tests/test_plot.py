@@ -267,3 +267,12 @@ def test_a_failed_save_leaves_neither_the_target_nor_a_temporary_file(door_run, 
     with pytest.raises(RuntimeError):
         save_picture(picture, tmp_path / "x.png")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_readme_shows_each_case_study_from_docs():
+    root = Path(__file__).parents[1]
+    readme = (root / "README.md").read_text()
+    for case in ("door", "scouting", "chain"):
+        assert f"](docs/{case}.png)" in readme
+        with Image.open(root / "docs" / f"{case}.png") as image:
+            assert image.format == "PNG" and image.size[0] > 1000
