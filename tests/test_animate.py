@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import stat
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -149,6 +151,17 @@ def test_mp4_is_made_by_ffmpeg_from_one_png_per_tick(tmp_path):
                  env={"PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}"})
     assert result.exit_code == 0, result.output
     assert (tmp_path / "door.mp4").read_text().strip() == "44"
+
+
+@pytest.mark.skipif(not (shutil.which("ffmpeg") and shutil.which("ffprobe")),
+                    reason="ffmpeg and ffprobe are not on PATH")
+def test_a_real_ffmpeg_makes_an_h264_video_with_one_frame_per_tick(tmp_path):
+    path = tmp_path / "door.mp4"
+    assert run("animate", DOOR, "-o", path, "-q").exit_code == 0
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0",
+                            "-show_entries", "stream=codec_name,nb_read_frames", "-of", "csv=p=0",
+                            str(path)], capture_output=True, text=True, timeout=60, check=True)
+    assert probe.stdout.strip() == "h264,44"
 
 
 def test_a_failing_ffmpeg_is_one_error_line_with_what_it_said_and_no_file(tmp_path):
