@@ -18,7 +18,7 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, lru_cache
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
@@ -170,10 +170,18 @@ def _syntax_error(e: UnexpectedInput, text: str, ctx: Context) -> SpecSyntaxErro
     return ctx.error(f"unexpected {e.token.value!r}{wanted}", e.column)
 
 
+@lru_cache(maxsize=1 << 14)
+def _parse(text: str) -> Tree:
+    """The parse tree of one line. Cached because resynthesis at run time compiles specs
+    that differ from the last one in a few lines (the motion model's hundreds stay); the
+    translator only reads trees, and a line that fails to parse raises and is not cached."""
+    return _parser().parse(text)
+
+
 def translate(text: str, ctx: Context) -> str:
     """The prefix slugsin formula of one infix line (`text` is the line as written)."""
     try:
-        tree = _parser().parse(text)
+        tree = _parse(text)
     except UnexpectedInput as e:
         raise _syntax_error(e, text, ctx) from None
     return _Translator(ctx).formula(tree, primed=False)
