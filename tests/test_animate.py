@@ -10,11 +10,10 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 from matplotlib.colors import to_rgb
 from PIL import Image
 
-from teamsynth import cli
+from cli_run import run
 from teamsynth.view import drawing
 from teamsynth.view.animate import Frames, caption
 from teamsynth.view.drawing import load_run
@@ -24,8 +23,6 @@ DOOR, SCOUTING = GOLDEN / "door.jsonl", GOLDEN / "scouting.jsonl"
 DOOR_CELL = 47
 
 
-def run(*args: str | Path, env: dict[str, str] | None = None):
-    return CliRunner().invoke(cli.main, [str(a) for a in args], env=env)
 
 
 def close_to(got, colour: str, tolerance: int = 3) -> bool:

@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
+from cli_run import assert_one_error_line, run
 from teamsynth.cli import main
 from teamsynth.slugs.automaton import automaton_from_json
 from teamsynth.slugs.slugsin import parse_slugsin
@@ -31,19 +31,8 @@ ANSI = re.compile(r"\x1b\[")
 SUMMARY_KEYS = {"verdict", "variables", "winning_bdd_nodes", "strategy_nodes", "realizability_s"}
 
 
-def run(*args: str | Path, env: dict[str, str | None] | None = None):
-    return CliRunner().invoke(main, [str(a) for a in args], env=env)
 
 
-def assert_one_error_line(result, pattern: str) -> None:
-    """Exit 2, nothing on stdout, exactly one `error: …` line on stderr, no traceback."""
-    assert result.exit_code == 2, result.output
-    assert isinstance(result.exception, SystemExit), result.exception
-    assert result.stdout == ""
-    lines = result.stderr.splitlines()
-    assert len(lines) == 1, result.stderr
-    assert re.fullmatch(pattern, lines[0]), lines[0]
-    assert "Traceback" not in result.stderr
 
 
 @pytest.fixture

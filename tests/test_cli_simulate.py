@@ -8,9 +8,9 @@ import re
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 from rich.console import Console
 
+from cli_run import assert_one_error_line, run
 from teamsynth import cli
 from teamsynth.errors import TeamsynthError
 from teamsynth.runtime.trace import AgentSnapshot, Tick, read_trace
@@ -24,19 +24,8 @@ ANSI = re.compile(r"\x1b\[")
 FORCED = {"FORCE_COLOR": "1", "TERM": "xterm-256color", "NO_COLOR": None}
 
 
-def run(*args: str | Path, env: dict[str, str | None] | None = None):
-    return CliRunner().invoke(cli.main, [str(a) for a in args], env=env)
 
 
-def assert_one_error_line(result, pattern: str) -> None:
-    """Exit 2, nothing on stdout, exactly one `error: …` line on stderr, no traceback."""
-    assert result.exit_code == 2, result.output
-    assert isinstance(result.exception, SystemExit), result.exception
-    assert result.stdout == ""
-    lines = result.stderr.splitlines()
-    assert len(lines) == 1, result.stderr
-    assert re.fullmatch(pattern, lines[0]), lines[0]
-    assert "Traceback" not in result.stderr
 
 
 @pytest.fixture(scope="module")

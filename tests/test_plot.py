@@ -7,11 +7,10 @@ import re
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 from matplotlib.colors import to_rgb
 from PIL import Image
 
-from teamsynth import cli
+from cli_run import run
 from teamsynth.runtime.trace import Trace, read_trace, write_trace
 from teamsynth.runtime.world import Status
 from teamsynth.view import drawing
@@ -23,8 +22,6 @@ DOOR, SCOUTING, CHAIN = (GOLDEN / f"{n}.jsonl" for n in ("door", "scouting", "ch
 DOOR_CELL = 47
 
 
-def run(*args: str | Path):
-    return CliRunner().invoke(cli.main, [str(a) for a in args])
 
 
 def colour_at(image: Image.Image, xy: tuple[int, int]) -> tuple[int, int, int]:

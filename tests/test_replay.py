@@ -13,10 +13,9 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
-from click.testing import CliRunner
 
 from browser import chromium
-from teamsynth import cli
+from cli_run import run
 from teamsynth.runtime.trace import Trace, parse_trace, read_trace
 from teamsynth.view.html import embedded_data, replay_html
 
@@ -26,8 +25,6 @@ DOOR = GOLDEN / "door.jsonl"
 SCOUTING = GOLDEN / "scouting.jsonl"
 
 
-def run(*args: str | Path):
-    return CliRunner().invoke(cli.main, [str(a) for a in args])
 
 
 def first_tick(trace: Trace, kind: str, cell: int | None = None) -> int:
