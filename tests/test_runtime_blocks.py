@@ -330,3 +330,12 @@ def test_an_ignoring_agent_walking_onto_an_avoiding_one_needs_an_operator_not_a_
     result = simulate(s, RunOptions())
     assert result.outcome is Outcome.OPERATOR_NEEDED
     assert "no two agents share a cell" in result.message
+
+
+def test_reading_a_scenario_as_a_trace_says_how_to_make_a_trace(tmp_path):
+    from teamsynth.runtime.trace import TraceError, read_trace
+
+    path = tmp_path / "door.yaml"
+    path.write_text("name: door\n")
+    with pytest.raises(TraceError, match="a scenario, not a trace.*teamsynth simulate"):
+        read_trace(path)

@@ -114,6 +114,12 @@ def write_trace(path: Path, trace: Trace) -> None:
 
 def read_trace(path: str | Path) -> Trace:
     text = read_text(path, TraceError)
+    if Path(path).suffix in (".yaml", ".yml"):
+        raise TraceError(
+            "this is a scenario, not a trace; make a trace with "
+            f"`teamsynth simulate {path} --trace RUN.jsonl`",
+            Location(str(path)),
+        )
     return parse_trace(text, str(path))
 
 
