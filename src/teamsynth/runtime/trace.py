@@ -38,14 +38,14 @@ from teamsynth.scenario.model import (
 EVENT_KINDS = (
     "synthesis",  # agent, objective, verdict, variables, nodes, time_s
     "discovered",  # agent, cell, obstacle (type), from
-    "move_replaced",  # agent, planned, safe (cells), reason
+    "move_replaced",  # agent, planned, safe (cells), obstacle (type), cell
     "help_requested",  # agent, cell, obstacle, action
     "helper_assigned",  # agent (the helper), cell, obstacle, resolution_states, distance
     "objectives_pushed",  # depth, objectives {agent: goal}
     "objectives_popped",  # depth, objectives {agent: goal}
-    "resolved",  # agent, cell, obstacle, outcome (opened | traversable | not traversable)
+    "resolved",  # agent, cell, obstacle, outcome (opened | traversable | not traversable), from
     "inputs_set",  # agent, wait, goal (assignable mode: what the coordination layer set)
-    "goal_reached",  # agent, cell, cycles
+    "goal_reached",  # agent, cell, cycles (patrol cycles done; for visit: targets reached)
     "operator_needed",  # agent, cell, obstacle, objective, reason
     "deadlock",  # ticks
 )
