@@ -14,7 +14,7 @@ GOLDEN = ROOT / "tests" / "golden"
 sys.path.insert(0, str(ROOT / "src"))
 
 from teamsynth.runtime.executor import RunOptions, RunResult, simulate  # noqa: E402
-from teamsynth.runtime.trace import write_trace  # noqa: E402
+from teamsynth.runtime.trace import diff, read_trace, write_trace  # noqa: E402
 from teamsynth.scenario.load import load_scenario  # noqa: E402
 
 
@@ -52,12 +52,16 @@ RUNS = (
 
 
 def main() -> None:
+    """Rewrite the golden traces whose runs changed; the others stay byte for byte, so
+    timings alone never show up in review."""
     for run in RUNS:
         result = run.run()
+        name = run.path.relative_to(ROOT)
+        if run.path.exists() and not diff(read_trace(run.path), result.trace):
+            print(f"{name}: unchanged")
+            continue
         write_trace(run.path, result.trace)
-        print(
-            f"{run.path.relative_to(ROOT)}: {result.outcome.value}, {len(result.trace.ticks)} ticks"
-        )
+        print(f"{name}: written ({result.outcome.value}, {len(result.trace.ticks)} ticks)")
 
 
 if __name__ == "__main__":
