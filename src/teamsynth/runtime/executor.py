@@ -214,7 +214,8 @@ class _Run:
         return True
 
     def completion_message(self) -> str:
-        return f"every agent completed its objective ({self.options.cycles} patrol cycles)"
+        n = self.options.cycles
+        return f"every agent completed its objective ({n} patrol cycle{'s' if n != 1 else ''})"
 
     def goal_label(self, name: str) -> str:
         objective = self.objectives[name]
