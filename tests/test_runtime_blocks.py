@@ -339,3 +339,26 @@ def test_reading_a_scenario_as_a_trace_says_how_to_make_a_trace(tmp_path):
     path.write_text("name: door\n")
     with pytest.raises(TraceError, match="a scenario, not a trace.*teamsynth simulate"):
         read_trace(path)
+
+
+def test_visit_and_stay_agents_finish_too_and_the_trace_says_how_far_a_visit_got():
+    s = scenario(
+        "  scout: {capabilities: [sense], motion: omni, start: 10, visit: [16, 28, 12]}\n"
+        "  walker: {capabilities: [push], motion: heading, start: 28, heading: E,"
+        " patrol: [34, 10]}\n"
+        "  sitter: {capabilities: [], motion: omni, start: 30, stay: 30}\n",
+        "  - {cell: 14, type: door}",
+        "    #########\n    #.......#\n    #...#...#\n    #.......#\n    #########\n",
+    )
+    result = simulate(s, RunOptions(cycles=1))
+    assert result.outcome is Outcome.COMPLETED, result.message
+    check_trace(s, result.trace)
+    visits = [
+        (e["cell"], e["targets"], e["of"])
+        for _, e in events(result.trace, "goal_reached", agent="scout")
+    ]
+    assert visits == [(16, 1, 3), (28, 2, 3), (12, 3, 3)]
+    assert {t.agents["sitter"].cell for t in result.trace.ticks} == {30}
+    assert result.trace.ticks[-1].agents["scout"].goal == "visit [16, 28, 12]: done"
+    ((_, pushed),) = events(result.trace, "objectives_pushed")
+    assert pushed["objectives"]["sitter"] == "stay at 30"

@@ -224,9 +224,16 @@ class _Run:
             target = cells[1] if self.progress[name].scout else cells[0]
             return f"patrol {cells} -> {target}"
         if objective.kind == "stay":
+            if cells:
+                return f"stay at {cells[0]}"
             return f"wait at {cell_of(self.states[name])}"
         if objective.kind == "reach":
             return f"resolve from {cells}"
+        done = self.progress[name].visited
+        if objective.kind == "visit" and objective == self.scenario.agent(name).objective:
+            return (
+                f"visit {cells} -> {cells[done]}" if done < len(cells) else f"visit {cells}: done"
+            )
         return f"{objective.kind} {cells}"
 
     # ---- one agent's turn ------------------------------------------------------------
@@ -405,7 +412,13 @@ class _Run:
         elif objective.kind == "visit" and p.visited < len(objective.cells):
             if cell == objective.cells[p.visited]:
                 p.visited += 1
-                self.note("goal_reached", agent=name, cell=cell, cycles=p.visited)
+                self.note(
+                    "goal_reached",
+                    agent=name,
+                    cell=cell,
+                    targets=p.visited,
+                    of=len(objective.cells),
+                )
 
     # ---- task replanning: resynthesize what changed ------------------------------------
     def avoided(self, agent: Agent) -> tuple[int, ...]:
@@ -451,7 +464,7 @@ class _Run:
     @staticmethod
     def objective_text(objective: Objective) -> str:
         if objective.kind == "stay":
-            return "wait"
+            return f"stay at {objective.cells[0]}" if objective.cells else "wait"
         if objective.kind == "reach":
             return f"reach one of {list(objective.cells)}"
         return f"{objective.kind} {list(objective.cells)}"

@@ -45,7 +45,7 @@ EVENT_KINDS = (
     "objectives_popped",  # depth, objectives {agent: goal}
     "resolved",  # agent, cell, obstacle, outcome (opened | traversable | not traversable), from
     "inputs_set",  # agent, wait, goal (assignable mode: what the coordination layer set)
-    "goal_reached",  # agent, cell, cycles (patrol cycles done; for visit: targets reached)
+    "goal_reached",  # agent, cell, cycles (patrol: cycles done) or targets, of (visit)
     "operator_needed",  # agent, cell, obstacle, objective, reason
     "deadlock",  # ticks
 )

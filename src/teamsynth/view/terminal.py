@@ -21,8 +21,14 @@ def consoles(no_color: bool, quiet: bool) -> tuple[Console, Console]:
     # rich's no_color drops colours but still writes bold/dim escapes; no colour system, none
     system = None if plain else "auto"
     out = Console(no_color=plain, color_system=system, highlight=False, soft_wrap=True)
-    err = Console(stderr=True, no_color=plain, color_system=system, highlight=False, quiet=quiet,
-                  soft_wrap=True)
+    err = Console(
+        stderr=True,
+        no_color=plain,
+        color_system=system,
+        highlight=False,
+        quiet=quiet,
+        soft_wrap=True,
+    )
     return out, err
 
 
@@ -103,9 +109,15 @@ def render_result(console: Console, summary: dict) -> None:
     for key in ("backend", "semantics", "variables", "winning_bdd_nodes", "strategy_nodes"):
         if summary[key] is not None:
             table.add_row(key.replace("_", " "), str(summary[key]))
-    table.add_row("time", f"{summary['realizability_s']:.3f} s realizability"
-                  + (f", {summary['extraction_s']:.3f} s extraction"
-                     if summary["strategy_nodes"] is not None else ""))
+    table.add_row(
+        "time",
+        f"{summary['realizability_s']:.3f} s realizability"
+        + (
+            f", {summary['extraction_s']:.3f} s extraction"
+            if summary["strategy_nodes"] is not None
+            else ""
+        ),
+    )
     for key in ("strategy", "counterstrategy"):
         if summary.get(key):
             table.add_row(key, summary[key])
@@ -170,6 +182,8 @@ def describe_event(e: dict) -> tuple[str, str]:
         goal = "its own objective" if g("goal") is None else f"goal {g('goal')}"
         return who, f"inputs set: {'wait' if g('wait') else 'go'}, {goal}"
     if kind == "goal_reached":
+        if g("targets") is not None:
+            return who, f"reached {g('cell')} (target {g('targets')} of {g('of')})"
         return who, f"reached {g('cell')} (cycles {g('cycles')})"
     if kind == "operator_needed":
         return who, f"operator needed: {g('reason')}"
@@ -214,8 +228,12 @@ def log_line(tick: int, e: dict, width: int = 0) -> Text:
 #: event kinds the plain log leaves out (the summary still counts them)
 LOG_QUIET = frozenset({"synthesis"})
 
-_OUTCOME_STYLE = {"completed": "bold green", "step limit": "bold", "operator needed": "bold red",
-                  "deadlock": "bold red"}
+_OUTCOME_STYLE = {
+    "completed": "bold green",
+    "step limit": "bold",
+    "operator needed": "bold red",
+    "deadlock": "bold red",
+}
 
 
 def run_summary(result) -> dict:
@@ -240,8 +258,9 @@ def render_run_summary(console: Console, scenario: str, summary: dict) -> None:
     table.add_row("message", Text(str(summary.get("message", ""))))
     table.add_row("ticks", str(summary.get("ticks")))
     total, longest = summary.get("synthesis_s", 0.0), summary.get("synthesis_max_s", 0.0)
-    table.add_row("syntheses", f"{summary.get('syntheses')} ({total:.3f} s in all, "
-                  f"longest {longest:.3f} s)")
+    table.add_row(
+        "syntheses", f"{summary.get('syntheses')} ({total:.3f} s in all, longest {longest:.3f} s)"
+    )
     counts = summary.get("events", {})
     table.add_row("events", str(sum(counts.values())))
     for kind, n in counts.items():
