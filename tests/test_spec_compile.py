@@ -23,7 +23,6 @@ from teamsynth.spec import motion as mm
 from teamsynth.spec.compile import (
     CompiledAgent,
     SpecCompileError,
-    agent_spec,
     compile_agent,
 )
 from teamsynth.spec.encoding import automaton_values
@@ -322,8 +321,8 @@ def test_sys_init_is_exactly_the_start_state(agent, start, scout):
 
 def test_structured_text_is_deterministic_and_compiles():
     sc = scenario(ROOMS, digit(0, E, patrol(19, 5)))
-    text = agent_spec(sc, "digit", known_obstacles=(11,))
-    assert text == agent_spec(sc, "digit", known_obstacles=(11,))
+    text = compile_agent(sc, "digit", known_obstacles=(11,)).structured
+    assert text == compile_agent(sc, "digit", known_obstacles=(11,)).structured
     assert "[INPUT]" in text and "cell_digit:0...19" in text and "!(cell_digit' = 11)" in text
     compile_structured(text)
 

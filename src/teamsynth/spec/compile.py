@@ -570,26 +570,3 @@ def _header(scenario: Scenario, agent: Agent, enc: AgentEncoding, objective: Obj
         lines.append("no inputs: other agents are ignored (others: ignore)")
     return tuple(lines)
 
-
-def agent_spec(
-    scenario: Scenario,
-    agent_name: str,
-    objective: Objective | None = None,
-    known_obstacles: Iterable[int | HiddenObstacle] = (),
-    start: State | None = None,
-    scout: bool = False,
-    *,
-    others: Mapping[str, State] | None = None,
-    other_objectives: Mapping[str, Objective] | None = None,
-) -> str:
-    """Structured-slugs text of one agent's spec (see `compile_agent`)."""
-    return compile_agent(
-        scenario,
-        agent_name,
-        objective,
-        known_obstacles,
-        start,
-        scout,
-        others=others,
-        other_objectives=other_objectives,
-    ).structured
