@@ -420,10 +420,7 @@ class _Run:
                     of=len(objective.cells),
                 )
 
-    # ---- task replanning: resynthesize what changed ------------------------------------
-    def avoided(self, agent: Agent) -> tuple[int, ...]:
-        return tuple(c for c in sorted(self.world.obstacles) if self.world.known_blocks(agent, c))
-
+    # ---- what the coordination modes call back ---------------------------------------
     def note(self, kind: str, **fields: object) -> None:
         """An event of this tick."""
         self.events.append(event(kind, **fields))

@@ -108,7 +108,7 @@ class ResynthesisCoordination:
                 current is not None
                 and name not in run.stale
                 and current.objective == objective
-                and tuple(sorted(current.avoided)) == run.avoided(agent)
+                and tuple(sorted(current.avoided)) == run.world.avoided(agent)
             ):
                 continue
             scout = run.progress[name].scout if objective.kind == "patrol" else False

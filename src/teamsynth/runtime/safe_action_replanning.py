@@ -11,8 +11,6 @@ model's order (omni: N, E, S, W; heading: forward, left, right).
 
 from __future__ import annotations
 
-from collections import deque
-
 from teamsynth.runtime.world import World, cell_of
 from teamsynth.scenario.model import Agent
 from teamsynth.spec.compile import State
@@ -26,15 +24,7 @@ def resting(state: State) -> State:
 
 def reachable_cells(world: World, agent: Agent, start: State) -> frozenset[int]:
     """Cells reachable from `start` under the agent's motion model and what is known now."""
-    grid = world.scenario.grid
-    seen = {start}
-    todo = deque(seen)
-    while todo:
-        for nxt in moves(agent.motion, grid, todo.popleft()):
-            if nxt not in seen and not world.known_blocks(agent, cell_of(nxt)):
-                seen.add(nxt)
-                todo.append(nxt)
-    return frozenset(cell_of(s) for s in seen)
+    return frozenset(cell_of(s) for s in world.distances(agent, start))
 
 
 def _preference(world: World, state: State, candidate: State) -> int:

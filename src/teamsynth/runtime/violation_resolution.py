@@ -9,14 +9,12 @@ paper's Algorithm 1 literally, the first candidate in the scenario's order.
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 from teamsynth.runtime.world import Obstacle, World, cell_of
 from teamsynth.scenario.model import Agent
 from teamsynth.spec.compile import State
-from teamsynth.spec.motion import moves
 
 RULES = ("nearest", "first")
 
@@ -30,26 +28,25 @@ class Assignment:
     distance: int | None
 
 
+def _to_cells(world: World, agent: Agent, start: State) -> dict[int, int]:
+    """Fewest moves from `start` into each cell the agent can reach."""
+    best: dict[int, int] = {}
+    for state, d in world.distances(agent, start).items():
+        cell = cell_of(state)
+        best[cell] = min(d, best.get(cell, d))
+    return best
+
+
 def distance(world: World, agent: Agent, start: State, targets: frozenset[int]) -> int | None:
     """Fewest moves from `start` into one of `targets`, avoiding known blocked cells."""
-    grid = world.scenario.grid
-    seen = {start}
-    todo = deque([(start, 0)])
-    while todo:
-        state, d = todo.popleft()
-        if cell_of(state) in targets:
-            return d
-        for nxt in moves(agent.motion, grid, state):
-            if nxt not in seen and not world.known_blocks(agent, cell_of(nxt)):
-                seen.add(nxt)
-                todo.append((nxt, d + 1))
-    return None
+    best = _to_cells(world, agent, start)
+    return min((best[t] for t in targets if t in best), default=None)
 
 
 def nearest(world: World, agent: Agent, start: State, targets: tuple[int, ...]) -> int | None:
     """The target cell the agent reaches in the fewest moves (ties: the lowest cell)."""
-    found = [(distance(world, agent, start, frozenset({t})), t) for t in targets]
-    return min(((d, t) for d, t in found if d is not None), default=(None, None))[1]
+    best = _to_cells(world, agent, start)
+    return min((t for t in targets if t in best), key=lambda t: (best[t], t), default=None)
 
 
 def assign(

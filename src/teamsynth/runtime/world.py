@@ -11,12 +11,13 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 from teamsynth.scenario.model import Agent, HiddenObstacle, Scenario
 from teamsynth.spec.compile import State
-from teamsynth.spec.motion import Pose
+from teamsynth.spec.motion import Pose, moves
 
 
 class Status(enum.Enum):
@@ -76,6 +77,24 @@ class World:
         """What the team knows: a discovered obstacle or a wall keeps `agent` out of `cell`."""
         o = self.blocks(agent, cell)
         return o is not None and o.status is not Status.HIDDEN
+
+    def avoided(self, agent: Agent) -> tuple[int, ...]:
+        """The cells `agent` must keep out of by what the team knows (eq. 1 and eq. 3)."""
+        return tuple(c for c in sorted(self.obstacles) if self.known_blocks(agent, c))
+
+    def distances(self, agent: Agent, start: State) -> dict[State, int]:
+        """Fewest moves from `start` to every motion state the agent can reach under its
+        motion model, keeping out of the cells it knows it cannot occupy."""
+        grid = self.scenario.grid
+        found = {start: 0}
+        todo = deque([start])
+        while todo:
+            state = todo.popleft()
+            for nxt in moves(agent.motion, grid, state):
+                if nxt not in found and not self.known_blocks(agent, cell_of(nxt)):
+                    found[nxt] = found[state] + 1
+                    todo.append(nxt)
+        return found
 
     def known(self) -> tuple[int | HiddenObstacle, ...]:
         """The obstacles the spec compiler is told about: walls as cells (eq. 1), unresolved
