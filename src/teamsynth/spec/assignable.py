@@ -13,8 +13,9 @@ changing the specification. On top of the agent's own spec (`compile_agent`):
 
 Limits (the README says them too): the spec never learns obstacles. A door is no obstacle to
 the agents that can open it and the others are held by `wait` until it is open; but a region
-sensed not traversable stays unknown to a spec synthesized before it, so a run that needs to
-route around it ends with *operator needed*.
+sensed not traversable stays unknown to a spec synthesized before it: the runtime's safe
+action replanning turns the agent away each time its strategy heads there, which is enough
+on the scouting map and not on the chain map (the run ends in a deadlock).
 """
 
 from __future__ import annotations
@@ -88,8 +89,9 @@ def compile_assignable(scenario: Scenario, agent_name: str) -> AssignableAgent:
     ]
     extra_inputs: list[Var] = []
     extra_init: list[Line] = []
-    free = Var(f"free_{a}", 0, FREE_STEPS)
+    free = None
     if enc.motion is Motion.HEADING and enc.heading is not None:
+        free = Var(f"free_{a}", 0, FREE_STEPS)
         facing_free = [
             f"({c.name} = {cell} & {enc.heading.name} = {HEADINGS.index(h)})"
             for cell in grid.free_cells
@@ -134,6 +136,4 @@ def compile_assignable(scenario: Scenario, agent_name: str) -> AssignableAgent:
         sys_liveness=(*gr1.sys_liveness, Line(f"!{assigned.name} | {c.name} = {goal.name}")),
         header=(*gr1.header, "assignable: inputs wait, assigned and goal are set at run time"),
     )
-    return AssignableAgent(
-        dataclasses.replace(compiled, gr1=gr1), wait, assigned, goal, free if extra_inputs else None
-    )
+    return AssignableAgent(dataclasses.replace(compiled, gr1=gr1), wait, assigned, goal, free)
