@@ -475,6 +475,115 @@ def _check_cycles(
     return problems
 
 
+def check_counterstrategy(game: ExplicitGame, win: int, automaton, semantics: object) -> list[str]:
+    """Problems of an environment strategy (teamsynth's counterstrategy automaton), judged by
+    the plays it allows, not by its memory: every node outside W; at a node with successors,
+    one next input that ENV_TRANS allows and, as successors, every legal answer of the system
+    (so the system cannot leave the graph); a node without successors names in "dead_ends" a
+    legal input the system cannot answer; the initial nodes satisfy both init sections and
+    (standard semantics) are every SYS_INIT state for one ENV_INIT input; and every infinite
+    play meets every assumption (no cycle avoiding one) and misses some guarantee (no strongly
+    connected component with an edge of every guarantee inside it).
+    """
+    if tuple(automaton.variables) != game.variables:
+        return [f"automaton variables {automaton.variables} != spec's {game.variables}"]
+    states = [game.state_of(node.state) for node in automaton.nodes]
+    problems = [
+        f"node {v} {game.valuation(s)} is in the system's winning set"
+        for v, s in enumerate(states)
+        if win >> s & 1
+    ]
+    for v in range(len(states)):
+        problems += _env_move_problems(game, automaton, states, v)
+    problems += _env_start_problems(game, automaton, states, semantics)
+    problems += _env_cycle_problems(game, automaton, states)
+    return problems
+
+
+def _answers(game: ExplicitGame, s: int, inputs: int) -> list[int]:
+    """The system's legal next outputs after next inputs `inputs` at state s, ascending."""
+    return [
+        o
+        for o in range(1 << game.n_outputs)
+        if game.sys_trans >> game.transition(s, inputs | o << game.n_inputs) & 1
+    ]
+
+
+def _env_move_problems(game: ExplicitGame, automaton, states: list[int], v: int) -> list[str]:
+    s, succ = states[v], automaton.nodes[v].trans
+    if not succ:
+        picked = automaton.meta.get("dead_ends", {}).get(str(v))
+        if picked is None:
+            return [f"node {v} has no successors and names no dead-end input"]
+        inputs = sum(1 << k for k, b in enumerate(picked) if b)
+        if not game.env_trans >> game.transition(s, inputs) & 1:
+            return [f"node {v}: dead-end input {picked} violates ENV_TRANS"]
+        answers = _answers(game, s, inputs)
+        return [f"node {v}: dead-end input {picked} has answers {answers}"] if answers else []
+    chosen = {game.inputs_of(states[w]) for w in succ}
+    if len(chosen) != 1:
+        return [f"node {v}: successors disagree on the next input {sorted(chosen)}"]
+    (inputs,) = chosen
+    problems = []
+    if not game.env_trans >> game.transition(s, inputs) & 1:
+        problems.append(f"node {v}: next input {inputs:b} violates ENV_TRANS")
+    got = sorted(states[w] >> game.n_inputs for w in succ)
+    if got != _answers(game, s, inputs):
+        problems.append(f"node {v}: successor outputs {got} != legal answers")
+    return problems
+
+
+def _env_start_problems(game: ExplicitGame, automaton, states: list[int], semantics) -> list[str]:
+    init = states[: automaton.initial]
+    if not init:  # only right if the system has no initial state for a losing input
+        if automaton.meta.get("initial_dead_end") and _semantics_name(semantics) == STANDARD:
+            starts = {game.inputs_of(s) for s in members(game.sys_init)}
+            if any(game.inputs_of(s) not in starts for s in members(game.env_init)):
+                return []
+        return ["no initial node"]
+    problems = [
+        f"initial node {v} violates ENV_INIT/SYS_INIT"
+        for v, s in enumerate(init)
+        if not (game.env_init & game.sys_init) >> s & 1
+    ]
+    if _semantics_name(semantics) == STANDARD:
+        chosen = {game.inputs_of(s) for s in init}
+        if len(chosen) != 1:
+            return [*problems, f"initial nodes use several inputs {sorted(chosen)}"]
+        (inputs,) = chosen
+        need = {s for s in members(game.sys_init) if game.inputs_of(s) == inputs}
+        if set(init) != need:
+            problems.append(f"initial nodes are not every SYS_INIT state for inputs {inputs:b}")
+    return problems
+
+
+def _env_cycle_problems(game: ExplicitGame, automaton, states: list[int]) -> list[str]:
+    seen = set(range(automaton.initial or 0))
+    todo = list(seen)
+    while todo:
+        for w in automaton.nodes[todo.pop()].trans:
+            if w not in seen:
+                seen.add(w)
+                todo.append(w)
+    edges = [
+        (v, w, game.transition(states[v], states[w]))
+        for v in sorted(seen)
+        for w in automaton.nodes[v].trans
+    ]
+    problems = []
+    for i, a_live in enumerate(game.env_liveness):
+        avoiding = [(v, w) for v, w, t in edges if not a_live >> t & 1]
+        comp = _scc(len(states), avoiding)
+        if any(comp[v] == comp[w] for v, w in avoiding):
+            problems.append(f"a play can cycle avoiding assumption {i} for ever")
+    comp = _scc(len(states), [(v, w) for v, w, _ in edges])
+    for c in set(comp):
+        inside = [t for v, w, t in edges if comp[v] == c == comp[w]]
+        if inside and all(any(j >> t & 1 for t in inside) for j in game.sys_liveness):
+            problems.append(f"a cycle through component {c} meets every guarantee")
+    return problems
+
+
 def _scc(count: int, edges: list[tuple[int, int]]) -> list[int]:
     """Component number of every node (iterative Tarjan)."""
     succ: list[list[int]] = [[] for _ in range(count)]

@@ -2,21 +2,30 @@
 
 1-3 inputs and 1-3 outputs; 0-2 clauses per section, each mentioning only the variables
 SLUGS allows there; prefix formulas over `! & | ^`, the constants, and now and then a memory
-buffer (`$ 2 a & ? 0 b`). The mix is tuned so that roughly half of the specs are realizable
-(standard semantics), so neither verdict dominates.
+buffer (`$ 2 a & ? 0 b`).
+
+Drawn as they come, about 87% of such specs are pure safety games: dropping their liveness
+sections leaves the winning set as it is, so a bug in the engine's inner fixpoints would go
+unseen. `random_spec` therefore draws a demand per spec (see DEMANDS) and resamples, with the
+explicit oracle as the judge, until the spec meets it. Measured on seeds 0..299 (before: 40
+and 27 of 300): setting both liveness sections to TRUE changes the winning set of 145,
+setting ENV_LIVENESS alone to TRUE changes 129, one or the other 273 (91%); 112 are
+realizable under standard semantics, 131 under robotics semantics. Resampling costs ~3 ms a
+spec (the oracle is fast on 2-6 variables).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import random
+
+from explicit_gr1 import ExplicitGame, build_game, win_fixpoint
+from teamsynth.slugs.slugsin import parse_slugsin
 
 INPUT_NAMES = ("a", "b", "c")
 OUTPUT_NAMES = ("x", "y", "z")
 
-#: per section: weights of 0, 1 and 2 clauses, and the range of formula depths. Measured on
-#: seeds 0..999: 44% realizable (standard), 52% (robotics); liveness changes the winning set
-#: in ~14%, the environment's assumptions in ~10%; ENV_INIT ∧ SYS_INIT is empty in ~12%
-#: (vacuously realizable, with an empty strategy: an edge case worth keeping).
+#: per section: weights of 0, 1 and 2 clauses, and the range of formula depths
 SECTION_SHAPE = {
     "ENV_INIT": ((5, 4, 1), (0, 2)),
     "SYS_INIT": ((4, 4, 2), (0, 2)),
@@ -25,6 +34,16 @@ SECTION_SHAPE = {
     "ENV_LIVENESS": ((3, 4, 3), (0, 2)),
     "SYS_LIVENESS": ((1, 5, 4), (0, 2)),
 }
+
+#: what a spec must show, with the share of specs that must show it: setting both liveness
+#: sections to TRUE changes the winning set; setting ENV_LIVENESS alone to TRUE changes it;
+#: nothing (pure safety games and vacuous specs stay in the mix as edge cases). The first two
+#: almost never hold together in games this small (1 in 3000 draws): an assumption that
+#: matters usually makes its guarantee as easy as no guarantee at all.
+DEMANDS = {"liveness": 45, "assumptions": 45, "none": 10}
+#: candidates drawn per spec at most (a demand is met within ~12 draws on average); the last
+#: candidate is kept if none meets it, so generation always ends
+MAX_DRAWS = 400
 
 
 def allowed_variables(section: str, inputs: list[str], outputs: list[str]) -> list[str]:
@@ -64,7 +83,8 @@ def random_formula(rng: random.Random, names: list[str], depth: int, memory: int
     return f"$ {size} " + " ".join(entries)
 
 
-def random_spec(rng: random.Random) -> str:
+def candidate_spec(rng: random.Random) -> str:
+    """One spec as drawn, without any demand on it."""
     inputs = list(INPUT_NAMES[: rng.randint(1, 3)])
     outputs = list(OUTPUT_NAMES[: rng.randint(1, 3)])
     lines = ["[INPUT]", *inputs, "", "[OUTPUT]", *outputs, ""]
@@ -75,3 +95,48 @@ def random_spec(rng: random.Random) -> str:
         lines.extend(random_formula(rng, names, rng.randint(low, high)) for _ in range(count))
         lines.append("")
     return "\n".join(lines)
+
+
+@dataclasses.dataclass(frozen=True)
+class LivenessEffect:
+    """Whether liveness, and the assumptions alone, change a game's winning set."""
+
+    liveness: bool
+    assumptions: bool
+
+
+def liveness_changes_winning_set(game: ExplicitGame, win: int) -> bool:
+    """Does setting both liveness sections to TRUE (a safety game) change the winning set?"""
+    true = (game.all_transitions,)
+    return win != win_fixpoint(dataclasses.replace(game, env_liveness=true, sys_liveness=true))
+
+
+def assumptions_change_winning_set(game: ExplicitGame, win: int) -> bool:
+    """Does setting ENV_LIVENESS alone to TRUE change the winning set?"""
+    return win != win_fixpoint(dataclasses.replace(game, env_liveness=(game.all_transitions,)))
+
+
+def liveness_effect(game: ExplicitGame) -> LivenessEffect:
+    win = win_fixpoint(game)
+    return LivenessEffect(
+        liveness_changes_winning_set(game, win), assumptions_change_winning_set(game, win)
+    )
+
+
+def _meets(text: str, demand: str) -> bool:
+    if demand == "none":
+        return True
+    game = build_game(parse_slugsin(text))
+    if demand == "liveness":
+        return liveness_changes_winning_set(game, win_fixpoint(game))
+    return assumptions_change_winning_set(game, win_fixpoint(game))
+
+
+def random_spec(rng: random.Random) -> str:
+    """A candidate that meets a demand drawn from DEMANDS (resampled until it does)."""
+    demand = rng.choices(list(DEMANDS), list(DEMANDS.values()))[0]
+    for _ in range(MAX_DRAWS):
+        text = candidate_spec(rng)
+        if _meets(text, demand):
+            break
+    return text

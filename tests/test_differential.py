@@ -1,11 +1,14 @@
 """The built-in BDD engine against the explicit-state oracle on random small specs.
 
-For every seed and both semantics: the same verdict; for realizable specs, the engine's
-winning set equals the oracle's, its explicit strategy passes the oracle's own strategy check
-(every node in the oracle's winning set, legal edges, inputs answered, no losing cycle) and
-the project's verifier; and warm-starting the fixpoints (recycle) never changes a verdict.
-A failure prints the seed, the semantics and the spec text: reproduce with
-`random_spec(random.Random(seed))` from tests/randspec.py.
+For every seed: the engine's winning set equals the oracle's. For both semantics: the same
+verdict; for realizable specs, the engine's explicit strategy passes the oracle's own strategy
+check (every node in the oracle's winning set, legal edges, inputs answered, no losing cycle)
+and the project's verifier; for unrealizable ones, its counterstrategy passes the oracle's
+counterstrategy check (every node outside the winning set, legal inputs, every system answer
+followed, every play meeting the assumptions and missing a guarantee); and warm-starting the
+fixpoints (recycle) never changes a verdict. The specs are liveness-heavy (see randspec), and
+a test below holds the generator to that. A failure prints the seed, the semantics and the
+spec text: reproduce with `random_spec(random.Random(seed))` from tests/randspec.py.
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ from functools import cache
 
 import pytest
 
-from explicit_gr1 import Solution, check_strategy, members, solve
-from randspec import random_spec
+from explicit_gr1 import Solution, check_counterstrategy, check_strategy, members, solve
+from randspec import liveness_effect, random_spec
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
@@ -42,6 +45,7 @@ class EngineRun:
 
     verdict: Verdict
     strategy: Automaton | None
+    counterstrategy: Automaton | None
     #: the engine's winning set as a bitset of oracle states, when the result keeps it
     win: int | None
 
@@ -51,9 +55,24 @@ def engine(seed: int, semantics: Semantics, recycle: bool = True) -> EngineRun:
     from teamsynth.synth.builtin import BuiltinBackend
 
     _, spec, sol = case(seed)
-    options = SynthOptions(semantics=semantics, explicit=recycle, recycle=recycle)
+    options = SynthOptions(
+        semantics=semantics, explicit=recycle, recycle=recycle, counterstrategy=recycle
+    )
     result = BuiltinBackend().solve(spec, options)
-    return EngineRun(result.verdict, result.strategy, engine_winning_set(result, sol))
+    win = engine_winning_set(result, sol)
+    return EngineRun(result.verdict, result.strategy, result.counterstrategy, win)
+
+
+@cache
+def engine_fixpoint_win(seed: int) -> int:
+    """The engine's winning set from its fixpoint alone, for every spec (a SynthResult keeps
+    the winning BDD only when realizable)."""
+    from teamsynth.synth.fixpoint import winning_set
+    from teamsynth.synth.symbolic import build
+
+    _, spec, sol = case(seed)
+    sym = build(spec)
+    return bdd_states(sym.mgr, winning_set(sym).winning, sol)
 
 
 def describe(seed: int, semantics: Semantics, why: str) -> str:
@@ -81,12 +100,26 @@ def engine_winning_set(result: SynthResult, sol: Solution) -> int | None:
     sym = getattr(result.symbolic, "spec", None)
     if iterates is None or sym is None:
         return None
-    mgr, game = sym.mgr, sol.game
+    return bdd_states(sym.mgr, iterates.winning, sol)
+
+
+def bdd_states(mgr, u, sol: Solution) -> int:
+    """The states of a BDD over unprimed variables, as a bitset of oracle states."""
+    game = sol.game
     win = 0
     for s in range(game.n_states):
-        if mgr.let(game.valuation(s), iterates.winning) == mgr.true:
+        if mgr.let(game.valuation(s), u) == mgr.true:
             win |= 1 << s
     return win
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_engine_winning_set_equals_the_oracles(seed):
+    _, _, sol = case(seed)
+    win = engine_fixpoint_win(seed)
+    assert win == sol.win, describe(
+        seed, Semantics.STANDARD, f"engine's winning states {members(win)} != oracle's"
+    )
 
 
 @pytest.mark.parametrize("semantics", SEMANTICS, ids=lambda s: s.value)
@@ -99,6 +132,11 @@ def test_builtin_engine_agrees_with_explicit_oracle(seed, semantics):
         seed, semantics, f"engine says {result.verdict.value}, oracle {want.value}"
     )
     if want is not Verdict.REALIZABLE:
+        assert result.counterstrategy is not None, describe(seed, semantics, "no counterstrategy")
+        problems = check_counterstrategy(sol.game, sol.win, result.counterstrategy, semantics)
+        assert not problems, describe(
+            seed, semantics, "counterstrategy rejected:\n" + "\n".join(problems)
+        )
         return
     if result.win is not None:
         assert result.win == sol.win, describe(
@@ -131,3 +169,16 @@ def test_recycling_fixpoints_keeps_the_verdict(seed, semantics):
     assert warm is cold is expected_verdict(seed, semantics), describe(
         seed, semantics, f"recycle=True: {warm.value}, recycle=False: {cold.value}"
     )
+
+
+def test_liveness_changes_the_winning_set_of_most_specs():
+    """The generator's promise (randspec): without it this file would mostly test safety games."""
+    effects = [liveness_effect(case(seed)[2].game) for seed in SEEDS]
+    either = sum(e.liveness or e.assumptions for e in effects)
+    assumptions = sum(e.assumptions for e in effects)
+    realizable = sum(
+        expected_verdict(seed, Semantics.STANDARD) is Verdict.REALIZABLE for seed in SEEDS
+    )
+    assert either >= 0.8 * len(SEEDS), either
+    assert assumptions >= 0.3 * len(SEEDS), assumptions
+    assert 0.25 * len(SEEDS) <= realizable <= 0.75 * len(SEEDS), realizable

@@ -13,6 +13,7 @@ from explicit_gr1 import (
     STANDARD,
     Solution,
     build_game,
+    check_counterstrategy,
     check_strategy,
     members,
     solve,
@@ -272,3 +273,56 @@ def test_strategy_checker_rejects_unanswered_inputs_and_illegal_edges():
     assert any("have no successor" in p for p in problems), problems
     assert any("violates SYS_TRANS" in p for p in problems), problems
     assert any("not in the winning set" in p for p in problems), problems
+
+
+def _blocked_goal_game():
+    # x' needs a' and the goal is x: keeping a down, the environment wins everywhere
+    return oracle(slugsin("a", "x", sys_trans="| ! x' a'", sys_liveness="x"))
+
+
+def _nodes(*spec: tuple[tuple[int, int], tuple[int, ...]]) -> tuple[AutomatonNode, ...]:
+    return tuple(AutomatonNode(0, state, trans) for state, trans in spec)
+
+
+def test_counterstrategy_checker_accepts_an_environment_that_keeps_the_input_down():
+    sol = _blocked_goal_game()
+    assert sol.win == 0
+    a = Automaton(("a", "x"), _nodes(((0, 0), (0,)), ((0, 1), (0,))), initial=2)
+    assert check_counterstrategy(sol.game, sol.win, a, STANDARD) == []
+    assert check_counterstrategy(sol.game, sol.win, a, ROBOTICS) == []
+
+
+def test_counterstrategy_checker_rejects_a_play_that_reaches_the_goal():
+    sol = _blocked_goal_game()
+    # from (0,0) the environment raises a; the answer x'=1 leads to a play through the goal
+    nodes = _nodes(((0, 0), (1, 2)), ((1, 0), (0,)), ((1, 1), (0,)))
+    problems = check_counterstrategy(sol.game, sol.win, Automaton(("a", "x"), nodes, 1), ROBOTICS)
+    assert any("meets every guarantee" in p for p in problems), problems
+
+
+def test_counterstrategy_checker_rejects_a_system_answer_left_out_and_a_missing_start():
+    sol = _blocked_goal_game()
+    # a' = 1 allows the answers x' = 0 and x' = 1, but only x' = 1 is followed; and under
+    # standard semantics the system may also start in (0,1), which has no node
+    nodes = _nodes(((0, 0), (1,)), ((1, 1), (0,)))
+    problems = check_counterstrategy(sol.game, sol.win, Automaton(("a", "x"), nodes, 1), STANDARD)
+    assert any("!= legal answers" in p for p in problems), problems
+    assert any("not every SYS_INIT state" in p for p in problems), problems
+
+
+def test_counterstrategy_checker_rejects_an_environment_breaking_its_assumption():
+    # the system never sets x; the environment must still raise a infinitely often
+    sol = oracle(slugsin("a", "x", sys_trans="! x'", env_liveness="a", sys_liveness="x"))
+    assert sol.win == 0
+    lazy = Automaton(("a", "x"), _nodes(((0, 0), (0,)), ((0, 1), (0,))), initial=2)
+    problems = check_counterstrategy(sol.game, sol.win, lazy, STANDARD)
+    assert any("avoiding assumption 0" in p for p in problems), problems
+    fair = Automaton(("a", "x"), _nodes(((0, 0), (2,)), ((0, 1), (2,)), ((1, 0), (0,))), 2)
+    assert check_counterstrategy(sol.game, sol.win, fair, STANDARD) == []
+
+
+def test_counterstrategy_checker_rejects_nodes_the_system_wins():
+    sol = _toggle_game()  # the system wins everywhere
+    a = Automaton(("a", "x"), _nodes(((0, 0), (0, 1)), ((0, 1), (0, 1))), initial=2)
+    problems = check_counterstrategy(sol.game, sol.win, a, STANDARD)
+    assert any("in the system's winning set" in p for p in problems), problems
