@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import time
 from pathlib import Path
 from textwrap import dedent
 
@@ -335,6 +334,44 @@ SLUGS_JSON = """{"version": 0,
 """
 
 
+def test_the_verifier_imports_nothing_of_the_engine():
+    # its docstring promises independence: a shared translation would hide a shared bug
+    import ast
+
+    import teamsynth.synth.verify as module
+
+    tree = ast.parse(Path(module.__file__).read_text())
+    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+    imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    engine = {"symbolic", "fixpoint", "strategy", "counterstrategy", "builtin", "choice"}
+    assert not {m for m in imported if m and m.rsplit(".", 1)[-1] in engine}, imported
+
+
+def test_coverage_bdds_follow_xor_and_shared_buffer_entries():
+    # ENV_TRANS allows a' only as the xor of a and x, written through a memory buffer; the
+    # strategy answers only that input, so coverage holds iff the BDD reads the formula right
+    spec = spec_of("""
+        [INPUT]
+        a
+
+        [OUTPUT]
+        x
+
+        [ENV_TRANS]
+        $ 2 ^ a x ! ^ a' ? 0
+
+        [SYS_TRANS]
+        ! x'
+        """)
+    # states (a, x); from (0,0) and (1,0) the only legal next input is a' = a ^ x = a
+    good = automaton("a x", [(0, "00", (0,)), (0, "10", (1,))], initial=2)
+    assert verify(spec, good, STANDARD).ok, messages(verify(spec, good, STANDARD))
+    wrong = automaton("a x", [(0, "00", (1,)), (0, "10", (0,))], initial=2)
+    report = verify(spec, wrong, STANDARD)
+    assert only(report, "ENV_TRANS")
+    assert only(report, "ENV_TRANS coverage")
+
+
 def test_slugs_own_json_is_accepted_with_its_initial_nodes_inferred():
     strategy = automaton_from_json(SLUGS_JSON, "copy.json")
     assert strategy.initial is None
@@ -356,11 +393,10 @@ def test_a_long_ring_needs_no_recursion_and_problems_are_capped():
     ring = [(0, "0", ((i + 1) % n,)) for i in range(n)]
     ring[0] = (0, "1", (1,))
     spec = spec_of("[OUTPUT]\ng\n\n[SYS_LIVENESS]\ng\n")
-    start = time.perf_counter()
+    # (how fast the verifier is on big automata is the bench's business, not a unit test's)
     report = verify(spec, automaton("g", ring, initial=1), STANDARD)
     assert report.ok, messages(report)
     assert report.reachable == n
-    assert time.perf_counter() - start < 30
     starved = [(0, "0", t) for _, _, t in ring]
     problem = only(verify(spec, automaton("g", starved, initial=1), STANDARD), "SYS_LIVENESS 0")
     assert "0 → 1 → 2" in str(problem) and "…" in str(problem)

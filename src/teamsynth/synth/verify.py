@@ -1,7 +1,9 @@
 """The independent strategy verifier: does an explicit automaton win the GR(1) game of a spec?
 
 It checks the automaton's graph directly and shares nothing with the engine but the spec
-reader: no fixpoint, no winning set, no strategy BDD. A strategy wins iff
+reader: no fixpoint, no winning set, no strategy BDD, and not the engine's formula-to-BDD
+translation either (formulas are evaluated here, see `_compile` and `_section_bdd`), so a bug
+there cannot hide itself. A strategy wins iff
 
 1. its variables are the spec's (inputs, then outputs, in declaration order);
 2. every initial node satisfies ENV_INIT ∧ SYS_INIT, and the initial nodes cover what the
@@ -68,7 +70,6 @@ from teamsynth.slugs.formula import Formula
 from teamsynth.slugs.slugsin import Clause, Spec
 from teamsynth.synth import cudd
 from teamsynth.synth.result import Semantics
-from teamsynth.synth.symbolic import formula_to_bdd
 
 #: how many problems of one part (e.g. "SYS_TRANS") are listed; the rest are only counted
 MAX_PER_PART = 20
@@ -230,6 +231,31 @@ class _Columns:
         return np.unpackbits(out, count=self.count).astype(bool)
 
 
+def _section_bdd(mgr: cudd.BDD, program: _Program) -> cudd.Function:
+    """A formula's BDD, built by running its straight-line program (the same one the edges
+    are evaluated with) on BDDs instead of packed bits."""
+    vals: list[cudd.Function | None] = [None] * len(program.steps)
+    for k, (op, a, b, name) in enumerate(program.steps):
+        if op == "var":
+            r = mgr.var(name)
+        elif op == "1":
+            r = mgr.true
+        elif op == "0":
+            r = mgr.false
+        elif op == "!":
+            r = ~vals[a]
+        elif op == "&":
+            r = vals[a] & vals[b]
+        elif op == "|":
+            r = vals[a] | vals[b]
+        else:
+            r = mgr.apply("xor", vals[a], vals[b])  # dd.cudd.Function has no `^`
+        vals[k] = r
+        for s in program.free[k]:
+            vals[s] = None
+    return vals[-1]
+
+
 # ----------------------------------------------------------------------------------------
 
 
@@ -287,7 +313,7 @@ class _Verifier:
         if section not in self._bdds:
             u = self._mgr.true
             for c in self.spec.section(section):
-                u &= formula_to_bdd(self._mgr, c.formula)
+                u &= _section_bdd(self._mgr, _compile(c.formula))
             self._bdds[section] = u
         return self._bdds[section]
 
