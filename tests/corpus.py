@@ -1,12 +1,30 @@
-"""Where ../shared/corpus is (beside the clone), and SLUGS's verdicts for it."""
+"""Where ../shared/corpus is (beside the clone), and SLUGS's verdicts for it.
+
+Tests that read the corpus skip where it is absent (a fresh clone elsewhere), but CI, which
+sets CI=true and always has ../shared, must run them: there `require_corpus` fails instead,
+so CI cannot go green by skipping (as tests/browser.py does for the browser).
+"""
 
 from __future__ import annotations
 
 import csv
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
+import pytest
+
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
+TRANSCRIPTS = CORPUS / "slugs-transcripts"
+
+
+def require_corpus(path: Path = CORPUS) -> None:
+    """Skip the calling test when `path` is absent; under CI=true, fail it."""
+    if path.exists():
+        return
+    if os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true, but {path} is absent: the corpus tests must run here")
+    pytest.skip(f"no {path}")
 
 
 @dataclass(frozen=True)
