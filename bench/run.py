@@ -1,16 +1,19 @@
 """`make bench`: realizability time, explicit-extraction time and peak memory of the built-in
-engine, on the shared corpus (against SLUGS's CPU times in verdicts.tsv) and on a grid family
-generated here (bench/gridgen.py) at growing sizes.
+engine, on the shared corpus (against SLUGS's CPU times) and on a grid family generated here
+(bench/gridgen.py) at growing sizes; then the "scale" part (bench/scale.py): whole runtime
+runs of generated team scenarios and of the case studies, against the issue's targets.
 
-Every measurement runs in a fresh `python bench/worker.py` process; its CPU time and peak RSS
-come from that child's rusage (os.wait4). Each measurement is repeated (`--repeat`; by default
-3 times when the first run took under 5 s, once otherwise) and the median is reported. The
-table goes to the terminal, the rows to bench/results/bench-<date>[-quick].csv (gitignored),
-written after every spec so an interrupted run keeps what it measured.
+Every measurement runs in a fresh process (`bench/worker.py`, `bench/scale_worker.py`, or the
+slugs binary); its CPU time and peak RSS come from that child's rusage (os.wait4). Each
+measurement is repeated (`--repeat`; by default 3 times when the first run took under 5 s,
+once otherwise) and the median is reported. SLUGS's figures are measured in the same run when
+TEAMSYNTH_SLUGS names a slugs binary, else taken from the corpus's verdicts.tsv. Tables go to
+the terminal; the figures to build/bench/bench[-quick].{csv,json}, scale[-quick].csv and a
+picture bench[-quick].png, written after every spec so an interrupted run keeps them.
 
-    .venv/bin/python bench/run.py --quick          # about five minutes
+    .venv/bin/python bench/run.py --quick          # under three minutes
     .venv/bin/python bench/run.py                  # everything; long
-    .venv/bin/python bench/run.py --only 24x24 --repeat 1 --no-grid
+    .venv/bin/python bench/run.py --only 24x24 --repeat 1 --no-grid --no-scale
 """
 
 from __future__ import annotations
@@ -18,15 +21,14 @@ from __future__ import annotations
 import argparse
 import csv
 import datetime as dt
+import json
 import math
 import os
 import re
 import statistics
-import subprocess
 import sys
-import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from rich.console import Console
@@ -35,22 +37,38 @@ from rich.table import Table
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parent
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
-RESULTS = BENCH / "results"
+OUT = ROOT / "build" / "bench"
 WORKER = BENCH / "worker.py"
 
 sys.path.insert(0, str(BENCH))
 import gridgen  # noqa: E402  (bench/ is not a package)
+import scale  # noqa: E402
+import slugs_side  # noqa: E402
+from child import run_child  # noqa: E402
 
 #: a first run shorter than this (wall seconds) is repeated 3 times by default
 FAST_S = 5.0
-#: the target applies to corpus specs SLUGS needs more than this many CPU seconds for
-TARGET_S = 1.0
-#: --quick: corpus specs SLUGS needs more than this for are skipped
-QUICK_SLUGS_MAX_S = 30.0
+#: the issue's targets, (SLUGS needs more than this many CPU seconds, ratio SLUGS/teamsynth
+#: at least this), the first band that applies: 10x above 10 s, 3x from 1 s to 10 s
+TARGET_BANDS = ((10.0, 10.0), (1.0, 3.0))
+TARGET_S = TARGET_BANDS[-1][0]
+#: --quick: a representative few corpus specs (small ones, and the 1-10 s band)
+QUICK_CORPUS = (
+    "firefighting.slugsin",
+    "networks.slugsin",
+    "two_customer_waiter.txt",
+    "fastslow__fastslow_ICRA.slugsin",
+    "cinderella_stepmother_n5c2_6_by_4.slugsin",
+    "specification_debugging_examples__multi_robot_scenario.structuredslugs",
+    "moving_obstacle_8x8_0glitches.slugsin",
+    "moving_obstacle_16x16_4glitches.slugsin",
+    "moving_obstacle_24x24_7glitches.slugsin",
+    "moving_obstacle_24x24_8glitches.slugsin",
+)
 #: --quick: explicit extraction only where SLUGS's own extraction took at most this
 QUICK_EXPLICIT_MAX_S = 2.0
 GRID_SIZES = {"static": [4, 8, 16, 32, 64, 128, 256], "moving": [4, 8, 16, 32, 64]}
-QUICK_GRID_SIZES = {"static": [4, 8, 16, 32, 64], "moving": [4, 8, 16]}
+QUICK_GRID_SIZES = {"static": [4, 8, 16, 32], "moving": [4, 8, 16]}
 #: grids whose explicit strategy is extracted: all sizes (until one times out), or in --quick:
 QUICK_GRID_EXPLICIT_MAX = 8
 STRUCTURED_SUFFIXES = (".structuredslugs", ".structureslugs")  # sic: one SLUGS example
@@ -128,6 +146,19 @@ class Row:
     explicit_skipped: str = ""  # why extraction was not run (CSV)
     explicit_skip_code: str = ""  # the same, in a word (table)
     notes: list[str] = field(default_factory=list)
+    #: SLUGS run side by side in this bench run (TEAMSYNTH_SLUGS), else None
+    slugs_measured: Slugs | None = None
+
+    @property
+    def slugs(self) -> Slugs | None:
+        """SLUGS's figures: measured in this run when they were, else verdicts.tsv's."""
+        return self.slugs_measured or self.case.slugs
+
+    @property
+    def slugs_source(self) -> str:
+        if self.slugs_measured is not None:
+            return "measured"
+        return "verdicts.tsv" if self.case.slugs is not None else ""
 
 
 # --- the corpus ------------------------------------------------------------------------------
@@ -142,9 +173,9 @@ def _seconds(text: str) -> tuple[float | None, bool]:
     return float(text), False
 
 
-def slugs_table(semantics: str) -> dict[str, Slugs]:
+def slugs_table(semantics: str, corpus: Path = CORPUS) -> dict[str, Slugs]:
     """verdicts.tsv rows for `semantics`, by file name (empty when the corpus is absent)."""
-    table = CORPUS / "verdicts.tsv"
+    table = corpus / "verdicts.tsv"
     if not table.exists():
         return {}
     out = {}
@@ -166,21 +197,23 @@ def structured_compiler_available() -> bool:
     return callable(getattr(structured, "compile_structured", None))
 
 
-def corpus_cases(semantics: str, structured_twins: bool, notes: list[str]) -> list[Case]:
+def corpus_cases(
+    semantics: str, structured_twins: bool, notes: list[str], corpus: Path = CORPUS
+) -> list[Case]:
     """Every corpus spec. Structured files with a .slugsin twin (the same spec, compiled by
     SLUGS's own compiler) are left out unless `structured_twins`; they then borrow the twin's
     SLUGS row when they have none of their own."""
-    if not CORPUS.is_dir():
-        notes.append(f"corpus not found at {CORPUS}: corpus part skipped")
+    if not corpus.is_dir():
+        notes.append(f"corpus not found at {corpus}: corpus part skipped")
         return []
-    rows = slugs_table(semantics)
+    rows = slugs_table(semantics, corpus)
     structured = structured_compiler_available()
     if not structured:
         notes.append(
             "teamsynth.slugs.structured.compile_structured missing: structured specs skipped"
         )
     cases = []
-    for path in sorted(CORPUS.glob("*/*")):
+    for path in sorted(corpus.glob("*/*")):
         if path.suffix in SLUGSIN_SUFFIXES:
             kind = "slugsin"
         elif path.suffix in STRUCTURED_SUFFIXES and structured:
@@ -217,42 +250,17 @@ def run_worker(mode: str, case: Case, semantics: str, timeout: float | None) -> 
         cmd += ["--timeout", f"{timeout:g}"]
     # the engine stops itself at `timeout`; the kill is for a single BDD operation that runs on
     hard = None if timeout is None else timeout + max(30.0, 0.25 * timeout)
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
-        start = time.monotonic()
-        proc = subprocess.Popen(cmd, stdout=out, stderr=err, cwd=ROOT)
-        killed = False
-        delay = 0.002
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                break
-            if hard is not None and not killed and time.monotonic() - start > hard:
-                proc.kill()
-                killed = True
-                pid, status, usage = os.wait4(proc.pid, 0)
-                break
-            time.sleep(delay)
-            delay = min(delay * 1.5, 0.2)
-        wall = time.monotonic() - start
-        proc.returncode = os.waitstatus_to_exitcode(status)  # reaped here, not by Popen
-        out.seek(0)
-        err.seek(0)
-        stdout = out.read().decode(errors="replace")
-        stderr = err.read().decode(errors="replace")
-    cpu = usage.ru_utime + usage.ru_stime
-    rss = usage.ru_maxrss / 1024  # KiB on Linux
-    if killed:
-        return Run("timeout", {}, wall, cpu, rss, f"killed after {wall:.0f} s")
-    lines = [line for line in stdout.splitlines() if line.startswith("{")]
-    if proc.returncode != 0 or not lines:
-        tail = " | ".join(stderr.strip().splitlines()[-2:]) or f"exit status {proc.returncode}"
-        return Run("error", {}, wall, cpu, rss, tail)
-    import json
-
+    child = run_child(cmd, hard, cwd=ROOT)
+    cpu, rss = child.cpu_s, child.maxrss_mib
+    if child.killed:
+        return Run("timeout", {}, child.wall_s, cpu, rss, f"killed after {child.wall_s:.0f} s")
+    lines = [line for line in child.stdout.splitlines() if line.startswith("{")]
+    if child.exit_code != 0 or not lines:
+        return Run("error", {}, child.wall_s, cpu, rss, child.tail())
     report = json.loads(lines[-1])
     verdict = report.get("verdict", "error")
     status = {"timeout": "timeout", "error": "error", "backend error": "error"}.get(verdict, "ok")
-    return Run(status, report, wall, cpu, rss, report.get("message", ""))
+    return Run(status, report, child.wall_s, cpu, rss, report.get("message", ""))
 
 
 def _median(values: list[float | int | None]) -> float | None:
@@ -329,7 +337,7 @@ def ratio(slugs_s: float | None, lower: bool, ours: Measure | None) -> tuple[flo
 
 def verdict_check(row: Row) -> str:
     """match, MISMATCH, new (SLUGS unknown) or '' (nothing to compare)."""
-    s, m = row.case.slugs, row.check
+    s, m = row.slugs, row.check
     if m is None or m.verdict not in ("realizable", "unrealizable"):
         return ""
     if s is None:
@@ -339,17 +347,28 @@ def verdict_check(row: Row) -> str:
     return "match" if s.verdict == m.verdict else "MISMATCH"
 
 
+def required_ratio(slugs_s: float) -> float | None:
+    """The ratio SLUGS/teamsynth the issue asks for on a spec SLUGS needs `slugs_s` for."""
+    for above, need in TARGET_BANDS:
+        if slugs_s > above:
+            return need
+    return None
+
+
 def target(row: Row) -> str:
-    """The goal: no slower than SLUGS on every corpus spec it needs more than 1 s for."""
-    s = row.case.slugs
-    if s is None or s.check_s is None or s.check_s <= TARGET_S:
+    """The goal: 3x SLUGS's CPU time on corpus specs it needs 1-10 s for, 10x above."""
+    s = row.slugs
+    if row.case.suite != "corpus" or s is None or s.check_s is None:
+        return ""
+    need = required_ratio(s.check_s)
+    if need is None:
         return ""
     r, rel = ratio(s.check_s, s.check_lower_bound, row.check)
     if r is None:
         return "missed"
-    if rel == ">=":  # SLUGS did not finish: faster than its budget is faster than SLUGS
-        return "met" if r >= 1 else "undecided"
-    return "met" if rel == "=" and r >= 1 else "missed"
+    if rel == ">=":  # SLUGS did not finish: r is only a lower bound
+        return "met" if r >= need else "undecided"
+    return "met" if rel == "=" and r >= need else "missed"
 
 
 # --- output ----------------------------------------------------------------------------------
@@ -362,7 +381,7 @@ CSV_FIELDS = [
     "slugs_check_cpu_s", "check_ratio", "target",
     "explicit_runs", "explicit_status", "extraction_s", "explicit_cpu_s",
     "explicit_child_cpu_s", "explicit_maxrss_mib", "strategy_nodes",
-    "slugs_explicit_cpu_s", "explicit_ratio", "message",
+    "slugs_explicit_cpu_s", "explicit_ratio", "message", "slugs_source",
 ]  # fmt: skip
 
 
@@ -373,7 +392,7 @@ def _num(v: float | int | None, digits: int = 3) -> str:
 
 
 def csv_row(row: Row, semantics: str) -> dict[str, str]:
-    c, s, m, e = row.case, row.case.slugs, row.check, row.explicit
+    c, s, m, e = row.case, row.slugs, row.check, row.explicit
     slugs_check = (
         ""
         if s is None or s.check_s is None
@@ -406,6 +425,7 @@ def csv_row(row: Row, semantics: str) -> dict[str, str]:
         "slugs_explicit_cpu_s": _num(s and s.explicit_s, 2),
         "explicit_ratio": "" if er is None else f"{'' if erel == '=' else erel}{er:.3f}",
         "message": "; ".join(messages),
+        "slugs_source": row.slugs_source,
     }  # fmt: skip
 
 
@@ -469,7 +489,7 @@ def table(rows: list[Row], title: str) -> Table:
         t.add_column(name, justify=justify)  # type: ignore[arg-type]
     last_suite = None
     for row in rows:
-        c, s, m, e = row.case, row.case.slugs, row.check, row.explicit
+        c, s, m, e = row.case, row.slugs, row.check, row.explicit
         if last_suite is not None and c.suite != last_suite:
             t.add_section()
         last_suite = c.suite
@@ -533,26 +553,38 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument(
         "--quick",
         action="store_true",
-        help=f"skip corpus specs SLUGS needs > {QUICK_SLUGS_MAX_S:g} s for, the "
-        "largest grids and the slow extractions; timeout 120 s (fits ~5 min)",
+        help=f"a representative subset: {len(QUICK_CORPUS)} corpus specs, grids up to "
+        f"{max(QUICK_GRID_SIZES['static'])}, the scale part's 25x25 and case studies, "
+        "extraction only where it is fast, timeout 60 s (under 3 min)",
     )
     p.add_argument(
         "--timeout",
         type=float,
         default=None,
-        help="per-measurement budget in wall seconds (default 300; 120 with --quick)",
+        help="per-measurement budget in wall seconds (default 300; 60 with --quick)",
     )
     p.add_argument(
         "--repeat",
         type=int,
         default=None,
-        help=f"runs per measurement (default: 3 if the first took < {FAST_S:g} s, else 1)",
+        help=f"runs per measurement (default: 3 if the first took < {FAST_S:g} s, else 1; "
+        "scale cases: 3)",
     )
     p.add_argument("--semantics", choices=("standard", "robotics"), default="standard")
-    p.add_argument("--only", metavar="REGEX", help="only specs whose name matches")
+    p.add_argument("--only", metavar="REGEX", help="only specs and scale cases whose name matches")
+    p.add_argument("--corpus", type=Path, default=CORPUS, help=f"the corpus (default {CORPUS})")
     p.add_argument("--no-corpus", action="store_true", help="skip the shared corpus")
     p.add_argument("--no-grid", action="store_true", help="skip the generated grid family")
+    p.add_argument("--no-scale", action="store_true", help="skip the scale part")
     p.add_argument("--no-explicit", action="store_true", help="skip explicit extraction")
+    p.add_argument("--no-plot", action="store_true", help="do not draw the picture")
+    p.add_argument(
+        "--slugs",
+        metavar="PATH",
+        default=os.environ.get("TEAMSYNTH_SLUGS") or None,
+        help="run this slugs binary side by side (default $TEAMSYNTH_SLUGS; without either, "
+        "SLUGS's figures come from verdicts.tsv)",
+    )
     p.add_argument(
         "--sizes",
         metavar="N,N,...",
@@ -560,17 +592,23 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         f"{GRID_SIZES['static']}, moving {GRID_SIZES['moving']})",
     )
     p.add_argument(
+        "--scale-limits",
+        type=float,
+        default=1.0,
+        metavar="FACTOR",
+        help="multiply every scale case's wall-time limit by FACTOR",
+    )
+    p.add_argument(
         "--structured-twins",
         action="store_true",
         help="also run structured corpus files that have a .slugsin twin",
     )
-    p.add_argument("--output", type=Path, help="CSV path (default bench/results/bench-<date>.csv)")
-    p.add_argument(
-        "--grid-dir", type=Path, help="where to write the grid specs (default bench/results/grids)"
-    )
+    p.add_argument("--out-dir", type=Path, default=OUT, help=f"where figures go (default {OUT})")
+    p.add_argument("--output", type=Path, help="the specs' CSV (default OUT-DIR/bench.csv)")
+    p.add_argument("--grid-dir", type=Path, help="where the grid specs go (default OUT-DIR/grids)")
     args = p.parse_args(argv)  # fmt: skip
     if args.timeout is None:
-        args.timeout = 120.0 if args.quick else 300.0
+        args.timeout = 60.0 if args.quick else 300.0
     if args.repeat is not None and args.repeat < 1:
         p.error("--repeat must be at least 1")
     return args
@@ -579,25 +617,70 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 def select_cases(args: argparse.Namespace, notes: list[str]) -> list[Case]:
     cases: list[Case] = []
     if not args.no_corpus:
-        for case in corpus_cases(args.semantics, args.structured_twins, notes):
-            s = case.slugs
-            if args.quick and (s is None or s.check_s is None or s.check_s > QUICK_SLUGS_MAX_S):
-                notes.append(
-                    f"--quick: skipped {case.name} (SLUGS "
-                    f"{'unknown' if s is None or s.check_s is None else s.check_s} s)"
-                )
-                continue
-            cases.append(case)
+        found = corpus_cases(args.semantics, args.structured_twins, notes, args.corpus)
+        if args.quick:
+            notes.append(f"--quick: {len(QUICK_CORPUS)} representative corpus specs of "
+                         f"{len(found)}")  # fmt: skip
+            found = [c for c in found if c.name in QUICK_CORPUS]
+        cases += found
     if not args.no_grid:
         families = QUICK_GRID_SIZES if args.quick else GRID_SIZES
         if args.sizes:
             sizes = [int(x) for x in args.sizes.split(",") if x.strip()]
             families = {f: sizes for f in families}
-        cases += grid_cases(args.grid_dir or RESULTS / "grids", families)
+        cases += grid_cases(args.grid_dir or args.out_dir / "grids", families)
     if args.only:
         pattern = re.compile(args.only)
         cases = [c for c in cases if pattern.search(c.name)]
     return cases
+
+
+@dataclass
+class Outputs:
+    """Where this run's figures go; `save` rewrites them all (after every measurement)."""
+
+    csv: Path
+    scale_csv: Path
+    json: Path
+    png: Path
+    meta: dict
+
+    def save(self, rows: list[Row], semantics: str, scale_results: list) -> None:
+        done = [r for r in rows if r.check is not None]
+        write_csv(self.csv, done, semantics)
+        scale.write_csv(self.scale_csv, scale_results)
+        data = {
+            **self.meta,
+            "geometric_mean": geometric_mean(done),
+            "specs": [csv_row(r, semantics) for r in done],
+            "scale": [r.to_json() for r in scale_results],
+        }
+        tmp = self.json.with_suffix(".json.part")
+        tmp.write_text(json.dumps(data, indent=1) + "\n")
+        tmp.replace(self.json)
+
+
+def outputs(args: argparse.Namespace, binary: str | None) -> Outputs:
+    stem = "bench-quick" if args.quick else "bench"
+    d = args.out_dir
+    meta = {
+        "title": f"teamsynth bench{' --quick' if args.quick else ''}, "
+        f"{dt.datetime.now().isoformat(timespec='minutes')}, {args.semantics} semantics",
+        "date": dt.date.today().isoformat(),
+        "quick": args.quick,
+        "semantics": args.semantics,
+        "cpus": os.cpu_count(),
+        "load_average": list(os.getloadavg()),
+        "slugs_source": "measured" if binary else "verdicts.tsv",
+        "slugs_binary": binary,
+    }
+    return Outputs(
+        args.output or d / f"{stem}.csv",
+        d / f"scale{'-quick' if args.quick else ''}.csv",
+        d / f"{stem}.json",
+        d / f"{stem}.png",
+        meta,
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -605,44 +688,85 @@ def main(argv: list[str] | None = None) -> int:
     # a wide table; piped output (make bench > log) would otherwise be cut to 80 columns
     console = Console(width=None if sys.stdout.isatty() else 180)
     err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 160)
+    binary = None
+    if args.slugs:
+        from teamsynth.errors import TeamsynthError
+
+        try:
+            binary = slugs_side.slugs_binary(args.slugs)
+        except TeamsynthError as e:
+            err.print(f"error: {e}", markup=False)
+            return 2
     notes: list[str] = []
     cases = select_cases(args, notes)
-    date = dt.date.today().isoformat()
-    out = args.output or RESULTS / f"bench-{date}{'-quick' if args.quick else ''}.csv"
+    scale_cases = [] if args.no_scale else scale.select(args.quick, args.only)
+    out = outputs(args, binary)
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     err.print(
-        f"[bold]teamsynth bench[/]: {len(cases)} specs, {args.semantics} semantics, "
-        f"timeout {args.timeout:g} s, {os.cpu_count()} CPUs, load average {load}"
+        f"[bold]teamsynth bench[/]: {len(cases)} specs, {len(scale_cases)} scale cases, "
+        f"{args.semantics} semantics, timeout {args.timeout:g} s, {os.cpu_count()} CPUs, "
+        f"load average {load}"
     )
+    console.print(slugs_source_line(binary), markup=False, highlight=False)
     for note in notes:
         err.print(f"[dim]{note}[/]")
     base = run_worker("baseline", Case("-", "-", WORKER, "slugsin"), args.semantics, 60)
     err.print(f"[dim]worker baseline (interpreter + imports): {base.maxrss_mib:.0f} MiB, "
               f"{base.child_cpu_s:.2f} s CPU[/]")  # fmt: skip
     rows: list[Row] = []
+    scale_results: list = []
     started = time.monotonic()
     try:
-        run_all(cases, args, rows, out, err)
+        run_all(cases, args, rows, out, err, binary)
+        run_scale(scale_cases, args, rows, scale_results, out, err)
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: reporting what was measured[/]")
     rows = [r for r in rows if r.check is not None]
-    write_csv(out, rows, args.semantics)
+    out.save(rows, args.semantics, scale_results)
     elapsed = time.monotonic() - started
-    title = (
-        f"teamsynth builtin vs SLUGS — {args.semantics} semantics, CPU seconds "
-        "(× = SLUGS / teamsynth, > 1: teamsynth faster)"
-    )
-    console.print(table(rows, title))
-    summary(console, rows)
-    console.print(f"[dim]{len(rows)} specs in {elapsed / 60:.1f} min; CSV: {out}[/]")
+    if rows:
+        title = (
+            f"teamsynth builtin vs SLUGS — {args.semantics} semantics, CPU seconds "
+            "(× = SLUGS / teamsynth, > 1: teamsynth faster)"
+        )
+        console.print(table(rows, title))
+        summary(console, rows, binary)
+    if scale_results:
+        console.print(scale.table(scale_results, "scale: whole runs (medians of runs)"))
+        for line in scale.summary_lines(scale_results):
+            console.print(line, markup=False, highlight=False)
+    if not args.no_plot:
+        import plot
+
+        plot.draw(out.png, [csv_row(r, args.semantics) for r in rows],
+                  [r.to_json() for r in scale_results], out.meta["title"])  # fmt: skip
+    written = ", ".join(str(p) for p in (out.csv, out.scale_csv, out.json))
+    drawn = "" if args.no_plot else f"; picture: {out.png}"
+    console.print(f"[dim]{len(rows)} specs, {len(scale_results)} scale cases in "
+                  f"{elapsed / 60:.1f} min; figures: {written}{drawn}[/]")  # fmt: skip
     return 1 if any(verdict_check(r) == "MISMATCH" for r in rows) else 0
 
 
+def slugs_source_line(binary: str | None) -> str:
+    if binary:
+        return (f"SLUGS: run side by side in this bench ({binary}), a fresh process per spec, "
+                "CPU time from its rusage: the ratios are measured")  # fmt: skip
+    return ("SLUGS: no binary (TEAMSYNTH_SLUGS unset), so its CPU times are verdicts.tsv's, "
+            "measured earlier on a machine of this kind, not in this run")  # fmt: skip
+
+
 def run_all(
-    cases: list[Case], args: argparse.Namespace, rows: list[Row], out: Path, err: Console
+    cases: list[Case],
+    args: argparse.Namespace,
+    rows: list[Row],
+    out: Outputs,
+    err: Console,
+    binary: str | None = None,
 ) -> None:
-    """Measure every case in turn, appending to `rows` and rewriting the CSV after each."""
+    """Measure every case in turn (and SLUGS beside it when `binary`), appending to `rows`
+    and rewriting the figures after each."""
     stopped: set[str] = set()  # grid families whose extraction timed out at a smaller size
+    compiled = args.out_dir / "slugsin"  # structured specs compiled for SLUGS
     for i, case in enumerate(cases, 1):
         s = case.slugs
         hint = "" if s is None else f"  (SLUGS: {s.verdict}, {s.check_s if s.check_s else '?'} s)"
@@ -650,6 +774,9 @@ def run_all(
         row = Row(case)
         rows.append(row)
         row.check = measure(case, "check", args, err.print)
+        if binary:
+            row.slugs_measured = slugs_beside(binary, case, "check", row.check, args, compiled,
+                                              err.print)  # fmt: skip
         why = explicit_plan(row, args, stopped)
         if why:
             row.explicit_skipped = why
@@ -658,12 +785,69 @@ def run_all(
             row.explicit = measure(case, "explicit", args, err.print)
             if row.explicit.status != "ok" and case.suite == "grid":
                 stopped.add(case.family)
-        if verdict_check(row) == "MISMATCH" and s is not None:
-            err.print(f"[bold red]    verdict MISMATCH: SLUGS says {s.verdict}[/]")
-        write_csv(out, rows, args.semantics)
+            if binary and row.slugs_measured is not None:
+                e = slugs_beside(binary, case, "explicit", row.explicit, args, compiled, err.print)
+                row.slugs_measured = replace(row.slugs_measured, explicit_s=e.check_s)
+        if verdict_check(row) == "MISMATCH" and row.slugs is not None:
+            err.print(f"[bold red]    verdict MISMATCH: SLUGS says {row.slugs.verdict}[/]")
+        out.save(rows, args.semantics, [])
 
 
-def summary(console: Console, rows: list[Row]) -> None:
+def slugs_beside(
+    binary: str,
+    case: Case,
+    mode: str,
+    ours: Measure,
+    args: argparse.Namespace,
+    compiled: Path,
+    say,
+) -> Slugs:
+    """SLUGS on the same spec, as many runs as ours had; its CPU time as `check_s`, a lower
+    bound when it was killed at the budget."""
+    path = slugs_side.slugsin_input(case.kind, case.path, compiled)
+    run = slugs_side.measure_slugs(binary, path, mode, args.semantics, args.timeout,
+                                   max(1, ours.runs))  # fmt: skip
+    say(f"    SLUGS {mode}: {run.verdict}  {run.cpu_s:.2f} s CPU, {run.maxrss_mib:.0f} MiB"
+        + (f"  ({run.message})" if run.message else ""))  # fmt: skip
+    verdict = run.verdict if run.status == "ok" else "unknown"
+    timed_out = run.status == "timeout"
+    cpu = run.cpu_s if run.status in ("ok", "timeout") else None
+    return Slugs(verdict, cpu, timed_out, None)
+
+
+def run_scale(
+    cases: list,
+    args: argparse.Namespace,
+    rows: list[Row],
+    results: list,
+    out: Outputs,
+    err: Console,
+) -> None:
+    """The scale part, one case after another, saving the figures after each."""
+    repeat = args.repeat or 3
+    fast_s = 10.0 if args.quick else None  # --quick: a slow first run is not repeated
+    for i, case in enumerate(cases, 1):
+        limit = case.limit_s * args.scale_limits
+        err.print(f"[bold][{i}/{len(cases)}][/] scale {case.name} (limit {limit:g} s)")
+        results.append(scale.measure_case(case, args.out_dir / "scenarios", repeat,
+                                          args.scale_limits, err.print, fast_s))  # fmt: skip
+        out.save([r for r in rows if r.check is not None], args.semantics, results)
+
+
+def geometric_mean(rows: list[Row]) -> float | None:
+    """Of SLUGS/teamsynth over the specs a target applies to (bounds left out)."""
+    ratios = [
+        ratio(r.slugs.check_s, False, r.check)[0]
+        for r in rows
+        if target(r) and r.slugs and not r.slugs.check_lower_bound
+    ]
+    ratios = [x for x in ratios if x]
+    if not ratios:
+        return None
+    return math.exp(sum(math.log(x) for x in ratios) / len(ratios))
+
+
+def summary(console: Console, rows: list[Row], binary: str | None = None) -> None:
     mismatches = [r.case.name for r in rows if verdict_check(r) == "MISMATCH"]
     graded = [r for r in rows if target(r)]
     missed = [r.case.name for r in graded if target(r) == "missed"]
@@ -672,22 +856,17 @@ def summary(console: Console, rows: list[Row]) -> None:
     else:
         compared = sum(1 for r in rows if verdict_check(r) == "match")
         console.print(f"[green]verdicts: {compared} match SLUGS, no mismatch[/]")
+    source = "measured in this run" if binary else "SLUGS's times from verdicts.tsv"
     if graded:
         mark = "[green]✓ met[/]" if not missed else "[bold red]✗ not met[/]"
         console.print(
-            f"target (no slower than SLUGS on every corpus spec it needs > {TARGET_S:g} s for, "
-            f"by CPU time): {mark}, met on {len(graded) - len(missed)} of {len(graded)}"
+            f"target (CPU time, {source}: ≥ 3× SLUGS on corpus specs it needs 1–10 s for, "
+            f"≥ 10× above 10 s): {mark}, met on {len(graded) - len(missed)} of {len(graded)}"
             + (f"; missed on: {', '.join(missed)}" if missed else "")
         )
-    ratios = [
-        ratio(r.case.slugs.check_s, False, r.check)[0]
-        for r in graded
-        if r.case.slugs and not r.case.slugs.check_lower_bound
-    ]
-    ratios = [x for x in ratios if x]
-    if ratios:
-        geo = math.exp(sum(math.log(x) for x in ratios) / len(ratios))
-        console.print(f"geometric mean SLUGS/teamsynth over those specs: {geo:.2f}")
+    geo = geometric_mean(rows)
+    if geo is not None:
+        console.print(f"geometric mean SLUGS/teamsynth over those specs ({source}): {geo:.2f}")
 
 
 if __name__ == "__main__":
