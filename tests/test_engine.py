@@ -8,8 +8,9 @@ import sys
 import pytest
 
 from backend_contract import BackendContract
-from corpus import CORPUS
+from corpus import CORPUS, require_corpus
 from teamsynth.slugs.automaton import automaton_to_json
+from teamsynth.slugs.load import load_spec
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.fixpoint import cpre, realizable, winning_set
@@ -95,10 +96,8 @@ def test_robotics_semantics_demands_every_initial_state_win() -> None:
 
 
 def test_recycling_gives_the_same_winning_set_and_strategy() -> None:
-    text = (CORPUS / "slugs-examples" / "two_customer_waiter.txt") if CORPUS.exists() else None
-    if text is None:
-        pytest.skip("no corpus")
-    spec = parse_slugsin(text.read_text())
+    require_corpus()
+    spec = parse_slugsin((CORPUS / "slugs-examples" / "two_customer_waiter.txt").read_text())
     plain = BuiltinBackend().solve(spec, SynthOptions(recycle=False))
     warm = BuiltinBackend().solve(spec, SynthOptions(recycle=True))
     assert plain.verdict is warm.verdict is Verdict.REALIZABLE
@@ -144,13 +143,33 @@ def test_strategy_file_is_identical_across_processes() -> None:
     assert '"nodes"' in outputs[0]
 
 
-def test_timeout_gives_a_timeout_verdict() -> None:
-    path = CORPUS / "generated" / "moving_obstacle_16x16_4glitches.slugsin"
-    if not path.exists():
-        pytest.skip("no corpus")
-    result = BuiltinBackend().solve(parse_slugsin(path.read_text()), SynthOptions(timeout=0.05))
-    assert result.verdict is Verdict.TIMEOUT
-    assert "0.05" in result.message
+class StepClock:
+    """A clock that moves one second per reading: a budget of N "seconds" runs out after N
+    checks, whatever the machine's speed (no wall-clock time in unit tests)."""
+
+    def __init__(self) -> None:
+        self.readings = 0
+
+    def __call__(self) -> float:
+        self.readings += 1
+        return float(self.readings)
+
+
+def _solve_within_steps(steps: float | None) -> tuple[Verdict, str, int]:
+    budget = pytest.importorskip("teamsynth.budget", reason="no step-countable budget here")
+    spec = load_spec("examples/corridor.structuredslugs")
+    clock = StepClock()
+    with budget.Budget(steps, clock=clock).active():
+        result = BuiltinBackend().solve(spec, SynthOptions())
+    return result.verdict, result.message, clock.readings
+
+
+def test_a_budget_running_out_midway_gives_a_timeout_verdict_naming_the_limit() -> None:
+    verdict, _, checks = _solve_within_steps(None)
+    assert verdict is Verdict.REALIZABLE and checks > 10  # the loops check as they go
+    verdict, message, _ = _solve_within_steps(checks // 2)
+    assert verdict is Verdict.TIMEOUT
+    assert f"{checks // 2} s" in message
 
 
 def test_extra_sections_are_reported_unsupported() -> None:

@@ -9,7 +9,6 @@ import shlex
 import shutil
 import subprocess
 import sys
-import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -319,10 +318,9 @@ def test_no_counterstrategy_run_for_a_realizable_spec(
 def test_timeout_gives_a_timeout_verdict_naming_the_limit(
     fake_slugs: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    # the fake answers "realizable" after 20 s: a TIMEOUT verdict means slugs was stopped
     monkeypatch.setenv("FAKE_SLUGS_MODE", "sleep:20")
-    start = time.monotonic()
     result = _solve("trivial_loop", fake_slugs, timeout=0.3)
-    assert time.monotonic() - start < 5
     assert result.verdict is Verdict.TIMEOUT
     assert result.verdict.exit_code == 2
     assert "0.3 s" in result.message

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from corpus import require_corpus
 from teamsynth.slugs.automaton import Automaton, AutomatonNode, automaton_from_json
 from teamsynth.slugs.formula import evaluate
 from teamsynth.slugs.slugsin import Spec, parse_slugsin, read_slugsin
@@ -443,6 +444,12 @@ def engine_strategy(path: Path, semantics: Semantics) -> tuple[Spec, Automaton]:
     assert result.verdict is Verdict.REALIZABLE, f"SLUGS finds {path.name} realizable"
     assert result.strategy is not None
     return spec, result.strategy
+
+
+def test_slugs_small_examples_are_found():
+    # the parametrized test below has no cases without the corpus: CI must not pass so
+    require_corpus()
+    assert len(EXAMPLES) >= 10, EXAMPLES
 
 
 @pytest.mark.skipif(not EXAMPLES, reason="../shared/corpus is not here")
