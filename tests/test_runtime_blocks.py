@@ -272,26 +272,30 @@ def test_a_trace_header_carries_the_scenario_it_was_made_from():
     assert again.agents == s.agents
 
 
-def test_a_safe_action_outside_the_winning_set_is_refused():
-    """Digit walking east at 72 faces the wall at 73: stopping there would strand it for
-    good (it restarts only straight ahead), so that state is not winning for its patrol;
-    turning north into 59 is."""
+def _digit_walking_east_at_72(graph: bool):  # noqa: ANN202 - a Synthesis
     from teamsynth.runtime.resynthesis import synthesize
-    from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
     from teamsynth.synth.backend import get_backend
     from teamsynth.synth.result import SynthOptions
 
     s = scenario(DIGIT_AND_QUAD)
-    made = synthesize(
+    return synthesize(
         World.initial(s),
         "digit",
         s.agent("digit").objective,
         Pose(72, Heading.E, True),
         False,
         get_backend("builtin"),
-        SynthOptions(),
+        SynthOptions(graph=graph),
     )
-    c = made.controller
+
+
+def test_a_safe_action_outside_the_winning_set_is_refused():
+    """Digit walking east at 72 faces the wall at 73: stopping there would strand it for
+    good (it restarts only straight ahead), so that state is not winning for its patrol;
+    turning north into 59 is."""
+    from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
+
+    c = _digit_walking_east_at_72(graph=False).controller
     symbolic = SymbolicController(
         "digit", c.objective, c.encoding, Stepper(c.symbolic), c.avoided, c.bits()
     )
@@ -301,6 +305,14 @@ def test_a_safe_action_outside_the_winning_set_is_refused():
     assert turned is not None and turned.state == Pose(59, Heading.N, True)
     # a move the motion model forbids (a reversal) is refused too
     assert symbolic.jumped_to(Pose(71, Heading.W, True), {}) is None
+
+
+def test_the_graph_strategy_refuses_the_same_safe_actions():
+    c = _digit_walking_east_at_72(graph=True).controller
+    assert c.state == Pose(72, Heading.E, True)
+    assert not c.symbolic.admits(c.values(), Pose(72, Heading.E, False))
+    assert c.symbolic.admits(c.values(), Pose(59, Heading.N, True))
+    assert not c.symbolic.admits(c.values(), Pose(71, Heading.W, True))
 
 
 OPEN_ROOM = "    #######\n    #.....#\n    #.....#\n    #.....#\n    #.....#\n    #######\n"

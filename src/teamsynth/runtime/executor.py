@@ -19,7 +19,12 @@ from teamsynth import __version__
 from teamsynth.runtime import environment_characterization as ec
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import Controller, ControllerError
-from teamsynth.runtime.resynthesis import Coordination, ResynthesisCoordination, Synthesis
+from teamsynth.runtime.resynthesis import (
+    Coordination,
+    ResynthesisCoordination,
+    Synthesis,
+    SynthesisRecord,
+)
 from teamsynth.runtime.safe_action_replanning import safe_actions
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
 from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
@@ -30,6 +35,7 @@ from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
 from teamsynth.spec.compile import State
 from teamsynth.spec.motion import Pose
 from teamsynth.synth.backend import get_backend
+from teamsynth.synth.graph import GraphStrategy
 from teamsynth.synth.result import SynthOptions
 
 COORDINATION = ("resynthesis", "assignable")
@@ -80,7 +86,7 @@ class RunResult:
     outcome: Outcome
     message: str
     trace: Trace
-    syntheses: tuple[Synthesis, ...]
+    syntheses: tuple[SynthesisRecord, ...]
 
 
 @dataclass
@@ -133,7 +139,7 @@ class _Run:
         self.stale: set[str] = set()
         self.events: list[dict] = []
         self.ticks: list[Tick] = []
-        self.syntheses: list[Synthesis] = []
+        self.syntheses: list[SynthesisRecord] = []
         self.coordination: Coordination = (
             AssignableCoordination(self.backend)
             if options.coordination == "assignable"
@@ -293,6 +299,8 @@ class _Run:
             return jumped is not None
         if controller.symbolic is None:
             return True
+        if isinstance(controller.symbolic, GraphStrategy):
+            return controller.symbolic.admits(controller.values(), candidate)
         stepper = Stepper(controller.symbolic)
         symbolic = SymbolicController(
             agent.name,
@@ -427,7 +435,7 @@ class _Run:
 
     def synthesized(self, s: Synthesis) -> None:
         """Count a synthesis and note it."""
-        self.syntheses.append(s)
+        self.syntheses.append(s.record())
         self.note(
             "synthesis",
             agent=s.agent,

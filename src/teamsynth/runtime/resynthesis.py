@@ -13,6 +13,7 @@ from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.world import World, cell_of
 from teamsynth.scenario.model import Agent, Objective
 from teamsynth.spec.compile import AgentEncoding, SpecCompileError, State, compile_agent
+from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
 
@@ -23,6 +24,20 @@ class Synthesis:
     objective: Objective
     result: SynthResult
     controller: Controller | None
+    seconds: float
+
+    def record(self) -> SynthesisRecord:
+        return SynthesisRecord(self.agent, self.objective, self.result.verdict, self.seconds)
+
+
+@dataclass(frozen=True)
+class SynthesisRecord:
+    """What a run keeps of a synthesis once it is noted: not the result, whose strategy (a
+    BDD manager, or a graph) would make memory grow with every resynthesis."""
+
+    agent: str
+    objective: Objective
+    verdict: Verdict
     seconds: float
 
 
@@ -51,7 +66,7 @@ def synthesize(
         others=others,
         other_objectives=other_objectives,
     )
-    result = backend.solve(compiled.spec(), options)
+    result = solve_agent(compiled, backend, options)
     controller = None
     if result.verdict is Verdict.REALIZABLE and result.strategy is not None:
         controller = Controller(

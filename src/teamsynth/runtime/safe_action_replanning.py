@@ -24,7 +24,7 @@ def resting(state: State) -> State:
 
 def reachable_cells(world: World, agent: Agent, start: State) -> frozenset[int]:
     """Cells reachable from `start` under the agent's motion model and what is known now."""
-    return frozenset(cell_of(s) for s in world.distances(agent, start))
+    return frozenset(world.cell_distances(agent, start))
 
 
 def _preference(world: World, state: State, candidate: State) -> int:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from teamsynth.runtime.world import Obstacle, World, cell_of
+from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Agent
 from teamsynth.spec.compile import State
 
@@ -28,24 +28,15 @@ class Assignment:
     distance: int | None
 
 
-def _to_cells(world: World, agent: Agent, start: State) -> dict[int, int]:
-    """Fewest moves from `start` into each cell the agent can reach."""
-    best: dict[int, int] = {}
-    for state, d in world.distances(agent, start).items():
-        cell = cell_of(state)
-        best[cell] = min(d, best.get(cell, d))
-    return best
-
-
 def distance(world: World, agent: Agent, start: State, targets: frozenset[int]) -> int | None:
     """Fewest moves from `start` into one of `targets`, avoiding known blocked cells."""
-    best = _to_cells(world, agent, start)
+    best = world.cell_distances(agent, start)
     return min((best[t] for t in targets if t in best), default=None)
 
 
 def nearest(world: World, agent: Agent, start: State, targets: tuple[int, ...]) -> int | None:
     """The target cell the agent reaches in the fewest moves (ties: the lowest cell)."""
-    best = _to_cells(world, agent, start)
+    best = world.cell_distances(agent, start)
     return min((t for t in targets if t in best), key=lambda t: (best[t], t), default=None)
 
 

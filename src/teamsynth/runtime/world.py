@@ -11,13 +11,15 @@ from __future__ import annotations
 
 import dataclasses
 import enum
-from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+import numpy as np
+
+from teamsynth.graphs import distances
 from teamsynth.scenario.model import Agent, HiddenObstacle, Scenario
 from teamsynth.spec.compile import State
-from teamsynth.spec.motion import Pose, moves
+from teamsynth.spec.motion import Pose, motion_graph
 
 
 class Status(enum.Enum):
@@ -82,19 +84,19 @@ class World:
         """The cells `agent` must keep out of by what the team knows (eq. 1 and eq. 3)."""
         return tuple(c for c in sorted(self.obstacles) if self.known_blocks(agent, c))
 
-    def distances(self, agent: Agent, start: State) -> dict[State, int]:
-        """Fewest moves from `start` to every motion state the agent can reach under its
-        motion model, keeping out of the cells it knows it cannot occupy."""
-        grid = self.scenario.grid
-        found = {start: 0}
-        todo = deque([start])
-        while todo:
-            state = todo.popleft()
-            for nxt in moves(agent.motion, grid, state):
-                if nxt not in found and not self.known_blocks(agent, cell_of(nxt)):
-                    found[nxt] = found[state] + 1
-                    todo.append(nxt)
-        return found
+    def cell_distances(self, agent: Agent, start: State) -> dict[int, int]:
+        """Fewest moves from `start` into every cell the agent can reach under its motion
+        model, keeping out of the cells it knows it cannot occupy."""
+        g = motion_graph(self.scenario.grid, agent.motion)
+        blocked = [c for c in self.obstacles if self.known_blocks(agent, c)]
+        sources = np.zeros(g.size, dtype=bool)
+        sources[g.index(start)] = True
+        level = distances(g.ptr, g.succ, sources, allowed=~np.isin(g.cell, blocked))
+        reached = level >= 0
+        nearest = np.full(len(g.free_index), np.iinfo(np.int64).max)
+        np.minimum.at(nearest, g.cell[reached], level[reached])  # the nearest pose per cell
+        cells = np.unique(g.cell[reached])
+        return dict(zip(cells.tolist(), nearest[cells].tolist(), strict=True))
 
     def known(self) -> tuple[int | HiddenObstacle, ...]:
         """The obstacles the spec compiler is told about: walls as cells (eq. 1), unresolved

@@ -78,7 +78,7 @@ from teamsynth.scenario.validate import (
     State,
     cell_of,
     first_unreachable,
-    reachable,
+    reachable_cells,
     start_state,
 )
 from teamsynth.spec.motion import Pose
@@ -503,7 +503,7 @@ class _Reader:
         elif (
             motion is Motion.HEADING
             and i == 0
-            and any(s == targets[0] for s in reachable(grid, Motion.OMNI, [here]))
+            and targets[0] in reachable_cells(grid, Motion.OMNI, [here])
         ):
             hint = " (heading motion never reverses)"
         raise self.fail(

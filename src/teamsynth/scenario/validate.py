@@ -2,21 +2,22 @@
 
 Reachability is on the synthesis-time map: walls block, hidden obstacles do not (they are
 unknown until run time). It searches the motion states the compiled spec has, with the moves
-of `teamsynth.spec.motion` (the one definition of them), from the state the spec starts an
-agent in: omni, its cell; heading, standing at its start heading, so that its first move is
-forward or nothing, and an agent that starts facing a wall never moves.
+of `teamsynth.spec.motion` (the one definition of them; here its motion graph), from the state
+the spec starts an agent in: omni, its cell; heading, standing at its start heading, so that
+its first move is forward or nothing, and an agent that starts facing a wall never moves.
 """
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from teamsynth.errors import Location
+from teamsynth.graphs import distances
 from teamsynth.scenario.model import Grid, Heading, Motion, Scenario
-from teamsynth.spec.motion import Pose
-from teamsynth.spec.motion import moves as motion_moves
+from teamsynth.spec.motion import Pose, motion_graph
 
 #: a motion state: a cell (omni) or a Pose (heading)
 State = int | Pose
@@ -33,16 +34,18 @@ def cell_of(state: State) -> int:
     return state.cell if isinstance(state, Pose) else state
 
 
-def reachable(grid: Grid, motion: Motion, starts: Iterable[State]) -> frozenset[State]:
-    """Every state some path of moves reaches from one of `starts` (the starts included)."""
-    seen = set(starts)
-    todo = deque(seen)
-    while todo:
-        for nxt in motion_moves(motion, grid, todo.popleft()):
-            if nxt not in seen:
-                seen.add(nxt)
-                todo.append(nxt)
-    return frozenset(seen)
+def _reached(grid: Grid, motion: Motion, starts: np.ndarray) -> np.ndarray:
+    """The motion states (a mask over the motion graph's) some path reaches from `starts`."""
+    g = motion_graph(grid, motion)
+    return distances(g.ptr, g.succ, starts) >= 0
+
+
+def reachable_cells(grid: Grid, motion: Motion, starts: Iterable[State]) -> frozenset[int]:
+    """Every cell some path of moves reaches from one of `starts` (theirs included)."""
+    g = motion_graph(grid, motion)
+    mask = np.zeros(g.size, dtype=bool)
+    mask[[g.index(s) for s in starts]] = True
+    return frozenset(g.cell[_reached(grid, motion, mask)].tolist())
 
 
 def first_unreachable(
@@ -51,12 +54,13 @@ def first_unreachable(
     """The index of the first target no path reaches from the states where the previous
     target (or, for the first, `start`) was reached; None when the whole sequence is
     reachable."""
-    states: frozenset[State] = frozenset({start})
+    g = motion_graph(grid, motion)
+    states = np.zeros(g.size, dtype=bool)
+    states[g.index(start)] = True
     for i, target in enumerate(targets):
-        at = frozenset(s for s in reachable(grid, motion, states) if cell_of(s) == target)
-        if not at:
+        states = _reached(grid, motion, states) & (g.cell == target)
+        if not states.any():
             return i
-        states = at
     return None
 
 
@@ -97,9 +101,9 @@ def check_scenario(scenario: Scenario) -> list[ScenarioWarning]:
         states = set(scenario.resolution_states(obstacle))
         able = [a for a in scenario.agents if kind.action in a.capabilities]
         if any(
-            cell_of(s) in states
+            reachable_cells(scenario.grid, a.motion, [start_state(a.motion, a.start, a.heading)])
+            & states
             for a in able
-            for s in reachable(scenario.grid, a.motion, [start_state(a.motion, a.start, a.heading)])
         ):
             continue
         why = (

@@ -136,4 +136,5 @@ def compile_assignable(scenario: Scenario, agent_name: str) -> AssignableAgent:
         sys_liveness=(*gr1.sys_liveness, Line(f"!{assigned.name} | {c.name} = {goal.name}")),
         header=(*gr1.header, "assignable: inputs wait, assigned and goal are set at run time"),
     )
-    return AssignableAgent(dataclasses.replace(compiled, gr1=gr1), wait, assigned, goal, free)
+    extended = dataclasses.replace(compiled, make_gr1=lambda: gr1)
+    return AssignableAgent(extended, wait, assigned, goal, free)

@@ -52,8 +52,9 @@ value carried over).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
 
 from teamsynth.errors import TeamsynthError, check
 from teamsynth.scenario.model import Agent, Grid, HiddenObstacle, Motion, Objective, Scenario
@@ -129,16 +130,25 @@ class AgentEncoding:
 
 @dataclass(frozen=True)
 class CompiledAgent:
-    """One agent's spec: the GR(1) model, its structured-slugs text, and its encoding."""
+    """One agent's spec: its encoding and what it was made from, and the GR(1) model with
+    its structured-slugs text, made when first asked for (a resynthesis solved on the graph,
+    `spec.graph`, never needs the text: on a 64×64 map it is megabytes)."""
 
     scenario: str
     agent: str
     grid: Grid
-    gr1: GR1Spec
+    make_gr1: Callable[[], GR1Spec] = field(repr=False, compare=False)
     encoding: AgentEncoding
     start: State
     #: cells the agent must never enter (eq. 1 and eq. 3)
     avoided: tuple[int, ...]
+    objective: Objective
+    #: the patrol flag's initial value
+    scout: bool = False
+
+    @cached_property
+    def gr1(self) -> GR1Spec:
+        return self.make_gr1()
 
     @property
     def structured(self) -> str:
@@ -358,27 +368,33 @@ def compile_agent(
     here = begin.cell if isinstance(begin, Pose) else begin
     if here in avoided:
         raise SpecCompileError(f"agent '{agent.name}' starts at {here}, on an obstacle it avoids")
-    init_v = {v.name: v for v in enc.outputs}
-    init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
-    if enc.scout is not None:
-        init.append(Line(_is(enc.scout, scout)))
-    o_init, o_trans, o_live = _objective_lines(enc, objective, begin)
-    trans = _motion_lines(enc, scenario)
-    trans += notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
+    # errors in the other agents' placement are the caller's now, not when the text is made
     env = _avoid_lines(scenario, enc, here, crowd, known) if enc.other_cells else _Env()
-    header = _header(scenario, agent, enc, objective)
-    gr1 = GR1Spec(
-        inputs=enc.inputs,
-        outputs=enc.outputs,
-        env_init=env.init,
-        sys_init=tuple(init + o_init),
-        env_trans=env.trans,
-        sys_trans=tuple(trans + list(env.sys_trans) + o_trans),
-        env_liveness=env.liveness,
-        sys_liveness=tuple(o_live),
-        header=header,
+
+    def make_gr1() -> GR1Spec:
+        init_v = {v.name: v for v in enc.outputs}
+        init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
+        if enc.scout is not None:
+            init.append(Line(_is(enc.scout, scout)))
+        o_init, o_trans, o_live = _objective_lines(enc, objective, begin)
+        trans = _motion_lines(enc, scenario)
+        trans += notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
+        return GR1Spec(
+            inputs=enc.inputs,
+            outputs=enc.outputs,
+            env_init=env.init,
+            sys_init=tuple(init + o_init),
+            env_trans=env.trans,
+            sys_trans=tuple(trans + list(env.sys_trans) + o_trans),
+            env_liveness=env.liveness,
+            sys_liveness=tuple(o_live),
+            header=_header(scenario, agent, enc, objective),
+        )
+
+    _objective_lines(enc, objective, begin)  # an unknown objective is an error now
+    return CompiledAgent(
+        scenario.name, agent.name, scenario.grid, make_gr1, enc, begin, avoided, objective, scout
     )
-    return CompiledAgent(scenario.name, agent.name, scenario.grid, gr1, enc, begin, avoided)
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,11 @@ Obstacles are not part of the motion rules: the spec adds them as separate const
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import lru_cache
 from typing import NamedTuple
+
+import numpy as np
 
 from teamsynth.scenario.model import Grid, Heading, Motion
 
@@ -71,3 +75,88 @@ def moves(motion: Motion, grid: Grid, state):  # noqa: ANN001, ANN201 - int or P
     if motion is Motion.OMNI:
         return omni(grid, state)
     return heading(grid, state)
+
+
+@dataclass(frozen=True, eq=False)
+class MotionGraph:
+    """A motion model on a map, once per map: every motion state in `motion.states`'s order
+    (omni: free cell k is state k; heading: Pose(free cell k, heading h, moving m) is state
+    8k + 2h + m), its successors (CSR, by index), and the values of the spec's motion
+    variables in each."""
+
+    motion: Motion
+    #: each cell's position among the free cells, −1 for a wall
+    free_index: np.ndarray
+    ptr: np.ndarray
+    succ: np.ndarray
+    cell: np.ndarray
+    heading: np.ndarray
+    moving: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return len(self.cell)
+
+    def index(self, m: int | Pose) -> int:
+        if isinstance(m, Pose):
+            return int(self.free_index[m.cell]) * 8 + HEADINGS.index(m.heading) * 2 + m.moving
+        return int(self.free_index[m])
+
+    def state(self, i: int) -> int | Pose:
+        if self.motion is Motion.OMNI:
+            return int(self.cell[i])
+        return Pose(int(self.cell[i]), HEADINGS[int(self.heading[i])], bool(self.moving[i]))
+
+
+#: row and column steps of N, E, S, W (HEADINGS' order)
+_STEPS = ((-1, 0), (0, 1), (1, 0), (0, -1))
+
+
+@lru_cache(maxsize=8)
+def motion_graph(grid: Grid, motion: Motion) -> MotionGraph:
+    """`motion.moves` for every state of `grid` at once, in numpy (a 200×200 map has 320,000
+    heading states); cached, since the map never changes in a run."""
+    cells = np.array(grid.free_cells, dtype=np.int64)
+    free_index = np.full(grid.rows * grid.cols, -1, dtype=np.int64)
+    free_index[cells] = np.arange(len(cells))
+    row, col = np.divmod(cells, grid.cols)
+    # neighbour[h][k]: the free cell one step from free cell k towards heading h, or −1
+    neighbour = []
+    for dr, dc in _STEPS:
+        r, c = row + dr, col + dc
+        inside = (r >= 0) & (r < grid.rows) & (c >= 0) & (c < grid.cols)
+        n = np.where(inside, r * grid.cols + c, 0)
+        neighbour.append(np.where(inside & (free_index[n] >= 0), n, -1))
+    k = np.arange(len(cells))
+    if motion is Motion.OMNI:
+        options = [k] + [np.where(n >= 0, free_index[n], -1) for n in neighbour]
+        cell, heading, moving = cells, np.zeros_like(cells), np.zeros_like(cells)
+    else:
+        k = np.repeat(k, 8)
+        heading = np.tile(np.repeat(np.arange(4), 2), len(cells))
+        moving = np.tile(np.arange(2), 4 * len(cells))
+        cell = cells[k]
+        ahead = np.stack(neighbour)
+
+        def walk(h: np.ndarray, allowed: np.ndarray) -> np.ndarray:
+            """The state entered walking to heading h (moving), or −1."""
+            n = ahead[h, k]
+            return np.where(allowed & (n >= 0), free_index[n] * 8 + h * 2 + 1, -1)
+
+        options = [
+            k * 8 + heading * 2,  # stop, or keep standing
+            walk(heading, np.ones_like(moving, dtype=bool)),  # forward, or restart ahead
+            walk((heading + 3) % 4, moving == 1),  # turn left while walking
+            walk((heading + 1) % 4, moving == 1),  # turn right while walking
+        ]
+    table = np.sort(np.stack(options, axis=1), axis=1)
+    present = table >= 0
+    return MotionGraph(
+        motion=motion,
+        free_index=free_index,
+        ptr=np.concatenate(([0], np.cumsum(present.sum(axis=1)))),
+        succ=table[present],
+        cell=cell,
+        heading=heading,
+        moving=moving,
+    )

@@ -10,8 +10,8 @@ from pathlib import Path
 from teamsynth.io import write_atomically
 from teamsynth.scenario.model import Scenario
 from teamsynth.slugs.automaton import automaton_to_json
-from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.spec.compile import compile_agent
+from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions, SynthResult
 
@@ -40,8 +40,9 @@ def synthesize_team(
         compiled = compile_agent(scenario, agent.name)
         structured = compiled.structured
         slugsin = compiled.slugsin()
-        spec = parse_slugsin(slugsin, compiled.source)
-        result = engine.solve(spec, dataclasses.replace(options, progress=progress))
+        result = solve_agent(
+            compiled, engine, dataclasses.replace(options, progress=progress), slugsin
+        )
         base = out_dir / agent.name
         files = [base.with_suffix(".structuredslugs"), base.with_suffix(".slugsin")]
         write_atomically(files[0], structured)

@@ -39,6 +39,9 @@ class SynthOptions:
     counterstrategy: bool = False
     #: warm-start the inner fixpoints from the previous outer iteration (same verdict, fewer steps)
     recycle: bool = True
+    #: solve a spec without inputs by explicit graph search where one is at hand (same
+    #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
+    graph: bool = True
     reorder: bool = True
     timeout: float | None = None
     slugs_path: str | None = None
