@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo install test bench lint specs golden figures clean
+.PHONY: demo install test bench bench-quick lint specs golden figures clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,8 +21,13 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest
 
+## Figures (JSON, CSV, a picture) go to build/bench/; TEAMSYNTH_SLUGS=PATH runs SLUGS beside.
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
+
+## A representative subset of `make bench` in under 3 minutes.
+bench-quick: $(STAMP)
+	$(BIN)/python bench/run.py --quick
 
 ## Regenerate specs/ (checked in) from scenarios/; a test fails while they are stale.
 specs: $(STAMP)

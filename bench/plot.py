@@ -80,7 +80,8 @@ def corpus_panel(ax, specs: list[dict]) -> None:
 
 def scale_panel(ax, scale: list[dict]) -> None:
     """Per scale case, the median and max resynthesis and the slowest first synthesis, with
-    each target as a red bar at its limit; a run killed at its limit is marked 'timeout'."""
+    each target as a dashed bar at its limit in its series' colour, a red cross on a figure
+    that misses it; a run killed at its limit is marked 'timeout'."""
     if not scale:
         ax.text(0.5, 0.5, "no scale part in this run", ha="center", transform=ax.transAxes)
         ax.set_axis_off()
@@ -91,15 +92,19 @@ def scale_panel(ax, scale: list[dict]) -> None:
         points = [(x, v) for x, v in points if v]
         if points:
             ax.plot(*zip(*points, strict=True), marker, color=colour, label=label, markersize=7)
+    colour_of = {metric: colour for metric, _, _, colour in SERIES}
     labelled = False
     for x, r in zip(xs, scale, strict=True):
         for t in r.get("targets", []):
-            if t["metric"] not in {m for m, *_ in SERIES}:
+            if t["metric"] not in colour_of:
                 continue
-            colour = "tab:red" if t["verdict"] == "MISSED" else "tab:gray"
-            ax.plot([x - 0.3, x + 0.3], [t["limit"], t["limit"]], color=colour, linewidth=2,
-                    label=None if labelled else "target (red: missed)")  # fmt: skip
+            ax.plot([x - 0.3, x + 0.3], [t["limit"], t["limit"]], color=colour_of[t["metric"]],
+                    linewidth=2, linestyle="--",
+                    label=None if labelled else "target (its series' colour)")  # fmt: skip
             labelled = True
+            if t["verdict"] == "MISSED" and r.get(t["metric"]):
+                ax.plot([x], [r[t["metric"]]], "x", color="tab:red", markersize=12,
+                        markeredgewidth=2)  # fmt: skip
         if r.get("status") != "ok":
             ax.annotate(r.get("status", ""), (x, 0.9), xycoords=("data", "axes fraction"),
                         ha="center", color="tab:red", fontsize=8)  # fmt: skip

@@ -246,9 +246,10 @@ def _median(values: list) -> float | None:
 
 def judge(target: Target, value: float | None, complete: bool) -> str:
     """met or MISSED by the figure; a figure from a run cut short is only a lower bound, so
-    below the limit it decides nothing."""
+    below the limit it decides nothing, and no figure decides nothing either (the table says
+    why: the run's status and message)."""
     if value is None:
-        return "MISSED" if not complete else "undecided"
+        return "undecided"
     if value >= target.limit:
         return "MISSED"
     return "met" if complete else "undecided"
@@ -282,8 +283,6 @@ def measure_case(
         if figures[k] is not None:
             figures[k] = int(figures[k])
     complete = bool(ok) and len(ok) == len(runs)
-    if not complete and runs[-1].status == "timeout":
-        figures["wall_s"] = None  # over the limit: the whole-run target is missed
     outcomes = {r.outcome for r in chosen}
     result = ScaleResult(
         case,
@@ -375,6 +374,7 @@ def table(results: list[ScaleResult], title: str) -> Table:
     for r in results:
         f = r.figures
         outcome = r.outcome if r.status == "ok" else f"[yellow]{r.status}[/]"
+        wall = _fmt(f["wall_s"]) if r.status == "ok" else f">{_fmt(f['wall_s'])}"
         marks = []
         for target in r.case.targets:
             verdict, value = r.verdicts[target.label]
@@ -383,7 +383,7 @@ def table(results: list[ScaleResult], title: str) -> Table:
             figure = _fmt(value, unit) + (" MiB" if unit == "MiB" and value is not None else "")
             marks.append(f"[{colour}]{verdict}[/] {target.label} ({figure or 'no figure'})")
         t.add_row(
-            r.case.name, outcome, _fmt(f["wall_s"]), _fmt(f["maxrss_mib"], "MiB"),
+            r.case.name, outcome, wall, _fmt(f["maxrss_mib"], "MiB"),
             _fmt(f["syntheses"]), _fmt(f["first_max_s"]), _fmt(f["resynthesis_median_s"]),
             _fmt(f["resynthesis_max_s"]), "\n".join(marks),
         )  # fmt: skip
@@ -397,9 +397,9 @@ def summary_lines(results: list[ScaleResult]) -> list[str]:
         for t in r.case.targets:
             verdict, value = r.verdicts[t.label]
             unit = "MiB" if t.metric == "maxrss_mib" else "s"
-            figure = "no figure" if value is None else (
-                f"{value:.0f} MiB" if unit == "MiB" else f"{value:.3f} s")  # fmt: skip
-            lines.append(f"{verdict:9s} {r.case.name}: {t.label} ({figure})")
+            figure = _fmt(value, unit) + (" MiB" if unit == "MiB" and value is not None else "")
+            why = f", {r.status}: {r.message}" if r.status != "ok" else ""
+            lines.append(f"{verdict:9s} {r.case.name}: {t.label} ({figure or 'no figure'}{why})")
     return lines
 
 

@@ -160,7 +160,7 @@ def test_a_figure_from_a_run_cut_short_is_only_a_lower_bound() -> None:
     assert scale.judge(t, 3.0, complete=True) == "MISSED"
     assert scale.judge(t, 1.0, complete=False) == "undecided"
     assert scale.judge(t, 3.0, complete=False) == "MISSED"
-    assert scale.judge(t, None, complete=False) == "MISSED"
+    assert scale.judge(t, None, complete=False) == "undecided"
 
 
 def test_worker_lines_survive_a_run_that_was_killed() -> None:
@@ -184,7 +184,9 @@ def test_a_run_past_its_limit_is_a_timeout_not_a_failure(tmp_path: Path) -> None
     case = scale.ScaleCase("15x15", (15, 15, 4, 0, False), limit_s=0.2, targets=scale.RESYNTH_25)
     result = scale.measure_case(case, tmp_path, 3, 1.0, lambda _: None)
     assert result.status == "timeout" and result.runs == 1
-    assert result.verdicts["whole run < 5 s"] == ("MISSED", None)
+    # killed at 0.2 s: the whole run took longer, which says nothing about 5 s
+    verdict, wall = result.verdicts["whole run < 5 s"]
+    assert verdict == "undecided" and 0.2 <= wall < 5
     assert (tmp_path / "scale_15x15_4a_rooms_s0.yaml").exists()
 
 
