@@ -63,7 +63,11 @@ class BackendFailure(TeamsynthError):
 
 
 class SynthesisTimeout(TeamsynthError):
-    """The synthesizer did not finish within the time allowed."""
+    """The work did not finish within the time allowed (`--timeout`)."""
+
+
+class MemoryLimitExceeded(TeamsynthError):
+    """The work needed more memory than allowed (`--memory-limit`)."""
 
 
 class UnsupportedSpec(TeamsynthError):
