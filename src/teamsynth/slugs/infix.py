@@ -24,7 +24,7 @@ from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 from lark.lexer import Lexer
 
-from teamsynth.errors import Location, SpecSyntaxError
+from teamsynth.errors import Location, SpecSyntaxError, check
 from teamsynth.slugs import integers
 from teamsynth.slugs.integers import Variable
 
@@ -192,8 +192,37 @@ _BINARY = {"conj": "& {} {}", "disj": "| {} {}", "xor": "^ {} {}", "imp": "| ! {
 
 
 class _Translator:
+    """Tree → prefix text by an explicit stack, so nesting is bounded by memory, not by
+    Python's recursion limit (SLUGS's compiler recurses). Each step either gives its node's
+    value at once or schedules its children and then a `_Combine` of their values; children
+    run left to right, so the first error in the line is the one reported."""
+
     def __init__(self, ctx: Context):
         self.ctx = ctx
+
+    def formula(self, root: Tree | Token, primed: bool) -> str:
+        todo: list[tuple[Callable, Tree | Token, bool] | _Combine] = [(self._formula, root, primed)]
+        values: list = []
+        while todo:
+            item = todo.pop()
+            if isinstance(item, _Combine):
+                args = values[len(values) - item.arity :]
+                del values[len(values) - item.arity :]
+                values.append(item.combine(*args))
+                continue
+            step, node, node_primed = item
+            given = step(node, node_primed, todo)
+            if given is not _LATER:
+                values.append(given)
+        check(len(values) == 1, "a formula line translates to one formula")
+        return values[0]
+
+    @staticmethod
+    def _then(todo: list, combine: Callable, children: list[tuple[Callable, Tree | Token, bool]]):
+        """Schedule `children` (in order), then `combine` of their values."""
+        todo.append(_Combine(len(children), combine))
+        todo.extend(reversed(children))
+        return _LATER
 
     def variable(self, token: Token, primed: bool) -> tuple[Variable, bool]:
         name = str(token)
@@ -225,22 +254,29 @@ class _Translator:
             return Variable(name, owner.kind, (name,))
         return None
 
-    def formula(self, node: Tree | Token, primed: bool) -> str:
+    def _formula(self, node: Tree | Token, primed: bool, todo: list):
+        """The prefix text of a truth-valued node, or _LATER once its children are scheduled."""
         if isinstance(node, Token):  # a bare token cannot be a formula: grammar has aliases
             raise self.ctx.error(f"unexpected {node.value!r}", node.column)
         kind = node.data
         if kind in _BINARY:
             first, steps = _left_spine(node, _BINARY)
-            text = self.formula(first, primed)
-            for step, right in steps:
-                text = _BINARY[step].format(text, self.formula(right, primed))
-            return text
+
+            def chain(text: str, *rights: str) -> str:
+                for (step, _), right in zip(steps, rights, strict=True):
+                    text = _BINARY[step].format(text, right)
+                return text
+
+            parts = [first, *(right for _, right in steps)]
+            return self._then(todo, chain, [(self._formula, p, primed) for p in parts])
         if kind == "not_":
-            return "! " + self.formula(node.children[-1], primed)
+            child = node.children[-1]
+            return self._then(todo, lambda text: "! " + text, [(self._formula, child, primed)])
         if kind == "next_":
             if primed:
                 raise self.ctx.error("next(...) inside next(...) is not allowed", _col(node))
-            return self.formula(node.children[-1], primed=True)
+            todo.append((self._formula, node.children[-1], True))  # its value is the answer
+            return _LATER
         if kind in ("true", "false"):
             return "1" if kind == "true" else "0"
         if kind == "name":
@@ -253,7 +289,15 @@ class _Translator:
                 )
             return var.bits[0] + ("'" if is_primed else "")
         if kind == "cmp":
-            return self.comparison(node, primed)
+            left, op, right = node.children
+
+            def comparison(a: _Linear, b: _Linear) -> str:
+                return integers.compare(
+                    str(op), a.plus + b.minus, b.plus + a.minus, a.constant - b.constant
+                )
+
+            sides = [(self._number, left, primed), (self._number, right, primed)]
+            return self._then(todo, comparison, sides)
         if kind == "temporal":
             op = next(t for t in node.children if isinstance(t, Token))
             raise self.ctx.error(
@@ -272,14 +316,8 @@ class _Translator:
             )
         return "an integer expression is not a truth value; compare it with '=', '<', ..."
 
-    def comparison(self, node: Tree, primed: bool) -> str:
-        left, op, right = node.children
-        a, b = self.number(left, primed), self.number(right, primed)
-        return integers.compare(
-            str(op), a.plus + b.minus, b.plus + a.minus, a.constant - b.constant
-        )
-
-    def number(self, node: Tree | Token, primed: bool) -> _Linear:
+    def _number(self, node: Tree | Token, primed: bool, todo: list):
+        """The _Linear value of an integer-valued node, or _LATER (children scheduled)."""
         if isinstance(node, Token) or node.data in ("true", "false"):
             raise self.ctx.error("a truth value is not a number", _col(node))
         kind = node.data
@@ -296,16 +334,32 @@ class _Translator:
             return _Linear(plus=[[b + tick for b in var.bits]], constant=var.low or 0)
         if kind in ("add", "sub"):
             first, steps = _left_spine(node, ("add", "sub"))
-            value = self.number(first, primed)
-            for step, right in steps:
-                value = value.added(self.number(right, primed), 1 if step == "add" else -1)
-            return value
+
+            def total(value: _Linear, *terms: _Linear) -> _Linear:
+                for (step, _), term in zip(steps, terms, strict=True):
+                    value = value.added(term, 1 if step == "add" else -1)
+                return value
+
+            parts = [first, *(right for _, right in steps)]
+            return self._then(todo, total, [(self._number, p, primed) for p in parts])
         if kind in ("mul", "lsbo"):
             what = "multiplication" if kind == "mul" else "LEASTSIGNIFICANTBITOVERWRITES"
             op = node.children[1]
             raise self.ctx.error(f"{what} is not supported; use '+' and '-'", op.column)
         raise self.ctx.error("a formula is not a number; expected an integer expression",
                              _col(node))  # fmt: skip
+
+
+#: a step's answer when its value comes later, from a _Combine
+_LATER = object()
+
+
+@dataclass(frozen=True)
+class _Combine:
+    """Replace the last `arity` values computed by `combine` of them."""
+
+    arity: int
+    combine: Callable
 
 
 def _left_spine(node: Tree, kinds) -> tuple[Tree | Token, list[tuple[str, Tree | Token]]]:

@@ -10,9 +10,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from teamsynth.budget import current
 from teamsynth.errors import Location, SpecSyntaxError
 from teamsynth.io import read_text
-from teamsynth.slugs.formula import FALSE, TRUE, Formula
+from teamsynth.slugs.formula import BINARY, FALSE, TRUE, UNARY, Formula
 
 #: the eight GR(1) sections, in the order SLUGS writes them
 SECTIONS = (
@@ -105,7 +106,7 @@ class _FormulaParser:
         return SpecSyntaxError(message, Location(self.source, self.line, col))
 
     def parse(self) -> Formula:
-        f = self.formula(None)
+        f = self.formula()
         if self.pos < len(self.tokens):
             tok, col = self.tokens[self.pos]
             raise self.error(f"stray characters after the end of the formula: '{tok}'", col)
@@ -124,28 +125,48 @@ class _FormulaParser:
             raise self.error(f"expected {what}, found '{tok}'", col)
         return int(tok)
 
-    def formula(self, memory: list[Formula] | None) -> Formula:
-        """`memory`: the innermost buffer's entries so far (None outside any buffer)."""
-        # An explicit stack would avoid recursion, but formulas nest only as deep as their
-        # operators chain (SLUGS recurses too); the limit is raised by the caller.
-        tok, col = self.next_token("a formula")
-        if tok in ("&", "|", "^"):
-            left = self.formula(memory)
-            return Formula(tok, (left, self.formula(memory)))
-        if tok == "!":
-            return Formula("!", (self.formula(memory),))
+    def formula(self) -> Formula:
+        """One formula, by an explicit stack of unfinished operators and memory buffers, so
+        that nesting is bounded by memory, not by Python's recursion limit."""
+        unfinished: list[_Unfinished] = []
+        buffers: list[_Unfinished] = []  # the buffers among them, innermost last
+        checks = current()
+        while True:
+            if self.pos % _TOKENS_PER_CHECK == 0:
+                checks.check()
+            tok, col = self.next_token("a formula")
+            if tok in BINARY or tok in UNARY:
+                unfinished.append(_Unfinished(tok, 2 if tok in BINARY else 1))
+                continue
+            if tok == "$":
+                n = self.number("the size of a memory buffer")
+                if n == 0:
+                    raise self.error("a memory buffer '$ 0' holds no formula", col)
+                buffers.append(_Unfinished("$", n))
+                unfinished.append(buffers[-1])
+                continue
+            done = self.leaf(tok, col, buffers[-1].parts if buffers else None)
+            # hand the finished formula up; each operator or buffer it completes finishes too
+            while unfinished:
+                top = unfinished[-1]
+                top.parts.append(done)
+                if len(top.parts) < top.size:
+                    break
+                unfinished.pop()
+                if top.op == "$":
+                    buffers.pop()
+                    done = top.parts[-1]  # a buffer stands for its last entry
+                else:
+                    done = Formula(top.op, tuple(top.parts))
+            else:
+                return done
+
+    def leaf(self, tok: str, col: int, memory: list[Formula] | None) -> Formula:
+        """A constant, a variable or a recall `? i` (of the innermost buffer's `memory`)."""
         if tok == "1":
             return TRUE
         if tok == "0":
             return FALSE
-        if tok == "$":
-            n = self.number("the size of a memory buffer")
-            if n == 0:
-                raise self.error("a memory buffer '$ 0' holds no formula", col)
-            buffer: list[Formula] = []
-            for _ in range(n):
-                buffer.append(self.formula(buffer))
-            return buffer[-1]
         if tok == "?":
             i = self.number("a memory index")
             if memory is None:
@@ -166,18 +187,37 @@ class _FormulaParser:
         return Formula("var", name=tok)
 
 
+#: a line's formula checks the budget every so many tokens (a line may hold a whole spec)
+_TOKENS_PER_CHECK = 4096
+
+
+@dataclass
+class _Unfinished:
+    """An operator (`size` operands) or a memory buffer `$ size` still collecting `parts`."""
+
+    op: str
+    size: int
+    parts: list[Formula] = field(default_factory=list)
+
+
 def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
     """Parse slugsin text. Raises SpecSyntaxError with file:line:col on any problem."""
-    import sys
+    with current().running("parsing the slugsin"):
+        return _parse(text, source)
 
-    sys.setrecursionlimit(max(sys.getrecursionlimit(), 100_000))
+
+def _parse(text: str, source: str) -> Spec:
+    checks = current()
     inputs: list[str] = []
     outputs: list[str] = []
     clauses: dict[str, list[Clause]] = {s: [] for s in FORMULA_SECTIONS}
     extra: dict[str, list[str]] = {}
     section: str | None = None
     pending: list[tuple[str, int, str]] = []  # formulas are parsed once all variables are known
-    for lineno, raw in enumerate(text.splitlines(), start=1):
+    lines = text.splitlines()
+    checks.counting(len(lines), "line")
+    for lineno, raw in enumerate(lines, start=1):
+        checks.advance()
         line = raw.strip()
         if not line or line.startswith("#"):
             continue
@@ -215,7 +255,9 @@ def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
     ins, outs = tuple(inputs), tuple(outputs)
     extra_vars = tuple(v for lines in extra.values() for v in lines)
     declared = set(ins) | set(outs) | set(extra_vars)
+    checks.counting(len(pending), "formula")
     for section, lineno, raw in pending:
+        checks.advance()
         # variables of the extra sections are inputs of SLUGS's other modes: allowed where
         # inputs are, so such specs read (backends then decide whether they can solve them)
         parser = _FormulaParser(
@@ -234,7 +276,9 @@ def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
 
 
 def read_slugsin(path: str | Path) -> Spec:
-    return parse_slugsin(read_text(path, SpecSyntaxError), str(path))
+    with current().running("reading the spec"):
+        text = read_text(path, SpecSyntaxError)
+    return parse_slugsin(text, str(path))
 
 
 def write_slugsin(spec: Spec) -> str:

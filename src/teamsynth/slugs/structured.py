@@ -25,6 +25,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from teamsynth import budget
 from teamsynth.errors import Location, SpecSyntaxError
 from teamsynth.io import read_text
 from teamsynth.slugs import infix, integers
@@ -70,7 +71,9 @@ def _classify(raw: str, number: int) -> _Line:
 def _sections(text: str, source: str) -> dict[str, list[_Line]]:
     lines: dict[str, list[_Line]] = {s: [] for s in SECTIONS}
     current: str | None = None
+    checks = budget.current()
     for number, raw in enumerate(text.splitlines(), start=1):
+        checks.check()
         line = _classify(raw, number)
         content = line.text.strip()
         if line.kind == "content" and _HEADER.match(content):
@@ -209,8 +212,11 @@ def _compile(text: str, source: str) -> _Compiled:
     booleans = {b for v in variables.values() for b in v.bits}
     formulas: dict[str, list[str]] = {s: [] for s in FORMULAS}
     passthrough: list[tuple[str, _Line]] = []
+    checks = budget.current()
+    checks.counting(sum(len(lines[s]) for s in FORMULAS), "line")
     for section in FORMULAS:
         for line in lines[section]:
+            checks.advance()
             if line.kind != "content":
                 formulas[section].append(line.text)
                 continue
@@ -249,8 +255,9 @@ def _check_passthrough(compiled: _Compiled, source: str) -> None:
 
 def compile_structured(text: str, source: str = "<spec>") -> str:
     """The slugsin text of a structured-slugs text; SpecSyntaxError (file:line:col) if bad."""
-    compiled = _compile(text, source)
-    _check_passthrough(compiled, source)
+    with budget.current().running("compiling the structured slugs"):
+        compiled = _compile(text, source)
+        _check_passthrough(compiled, source)
     out: list[str] = []
     for section in DECLARATIONS:
         body = compiled.declared[section]
@@ -264,7 +271,9 @@ def compile_structured(text: str, source: str = "<spec>") -> str:
 
 def read_structured(path: str | Path) -> str:
     """Compile a structured-slugs file; errors name the file."""
-    return compile_structured(read_text(path, SpecSyntaxError), str(path))
+    with budget.current().running("reading the spec"):
+        text = read_text(path, SpecSyntaxError)
+    return compile_structured(text, str(path))
 
 
 def is_structured(text: str) -> bool:
