@@ -5,9 +5,10 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
-from teamsynth import __version__
+from teamsynth import __version__, budget
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
@@ -16,7 +17,7 @@ from teamsynth.synth.deadline import Deadline
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.strategy import extract
-from teamsynth.synth.symbolic import SymbolicSpec, build
+from teamsynth.synth.symbolic import SymbolicSpec, build, memory_guard
 
 
 @dataclass(frozen=True)
@@ -44,8 +45,11 @@ class BuiltinBackend:
                 "use --backend slugs",
             )
         start = time.monotonic()
+        # the caller's budget may have started earlier (a command's covers its parsing)
+        limits = budget.current().within(options.timeout, options.progress)
         try:
-            return self._solve(spec, options, sizes, start, Deadline(options.timeout))
+            with limits.active():
+                return self._solve(spec, options, sizes, start, limits)
         except SynthesisTimeout as e:
             return SynthResult(
                 Verdict.TIMEOUT,
@@ -60,9 +64,22 @@ class BuiltinBackend:
         self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float, deadline: Deadline
     ) -> SynthResult:
         sym = build(spec, reorder=options.reorder)
-        it = winning_set(sym, options.recycle, deadline, options.progress)
-        robotics = options.semantics is Semantics.ROBOTICS
-        ok = realizable(sym, it.winning, robotics)
+        with memory_guard(sym.mgr):
+            return self._decide(sym, spec, options, sizes, start, deadline)
+
+    def _decide(
+        self,
+        sym: SymbolicSpec,
+        spec: Spec,
+        options: SynthOptions,
+        sizes: Sizes,
+        start: float,
+        deadline: Deadline,
+    ) -> SynthResult:
+        with deadline.running("solving"):
+            it = winning_set(sym, options.recycle, deadline, _outer_iterations(deadline))
+            robotics = options.semantics is Semantics.ROBOTICS
+            ok = realizable(sym, it.winning, robotics)
         solved = time.monotonic()
         sizes = dataclasses.replace(sizes, winning_bdd_nodes=cudd.node_count(it.winning))
         log = f"{it.outer_iterations} outer iterations"
@@ -74,9 +91,9 @@ class BuiltinBackend:
             if options.counterstrategy:
                 from teamsynth.synth.counterstrategy import counterstrategy
 
-                if options.progress is not None:
-                    options.progress("counterstrategy")
-                counter = _with_meta(counterstrategy(sym, robotics, deadline), spec, options)
+                with deadline.running("computing the counterstrategy"):
+                    found = counterstrategy(sym, robotics, deadline)
+                counter = _with_meta(found, spec, options)
             return SynthResult(
                 Verdict.UNREALIZABLE,
                 self.name,
@@ -88,9 +105,9 @@ class BuiltinBackend:
             )
         strategy = None
         if options.explicit:
-            if options.progress is not None:
-                options.progress("strategy extraction")
-            strategy = _with_meta(extract(sym, it, deadline), spec, options)
+            with deadline.running("extracting the strategy"):
+                found = extract(sym, it, deadline)
+            strategy = _with_meta(found, spec, options)
             sizes = dataclasses.replace(sizes, strategy_nodes=len(strategy.nodes))
         return SynthResult(
             Verdict.REALIZABLE,
@@ -102,6 +119,16 @@ class BuiltinBackend:
             symbolic=SymbolicStrategy(sym, it),
             log=log,
         )
+
+
+def _outer_iterations(deadline: Deadline) -> Callable[[str], None]:
+    """The fixpoints' progress callback: of their steps, a user can follow the outer one."""
+
+    def note(step: str) -> None:
+        if step.startswith("Z"):
+            deadline.noting(step)
+
+    return note
 
 
 def _with_meta(a: Automaton, spec: Spec, options: SynthOptions) -> Automaton:

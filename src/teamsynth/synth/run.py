@@ -6,6 +6,7 @@ import dataclasses
 from collections.abc import Callable
 from pathlib import Path
 
+from teamsynth.budget import Budget
 from teamsynth.io import write_atomically
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.load import load_spec
@@ -22,10 +23,18 @@ def synthesize_file(
     counterstrategy_path: str | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> tuple[SynthResult, dict]:
-    """Solve `spec_path`; write strategy/counterstrategy where asked. Returns result, summary."""
-    spec = load_spec(spec_path)
-    engine = get_backend(backend)
-    result = engine.solve(spec, dataclasses.replace(options, progress=progress))
+    """Solve `spec_path`; write strategy/counterstrategy where asked. Returns result, summary.
+
+    `options.timeout` counts from this call: reading, compiling and parsing the spec share it
+    with the solve, and a timeout before the solve raises SynthesisTimeout naming the phase.
+    """
+    limits = Budget(options.timeout, progress)
+    with limits.active():
+        spec = load_spec(spec_path)
+        engine = get_backend(backend)
+        # what is left, for a backend that only takes a number (slugs' subprocess)
+        solving = dataclasses.replace(options, timeout=limits.remaining(), progress=progress)
+        result = engine.solve(spec, solving)
     summary = result_summary(result, spec_path)
     if strategy_path and result.strategy is not None:
         write_atomically(Path(strategy_path), automaton_to_json(result.strategy))

@@ -6,20 +6,29 @@ variable directly followed by its primed copy, so that renaming pre <-> post is 
 
 from __future__ import annotations
 
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
+from teamsynth import budget
 from teamsynth.slugs.formula import Formula, fold
-from teamsynth.slugs.slugsin import Clause, Spec
+from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Clause, Spec
 from teamsynth.synth import cudd
 
 
 def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
+    """The BDD of `f`, bottom up without recursion; the budget is checked at every operator
+    (one line may hold a whole spec's worth of them)."""
+    checks = budget.current()
+
     def leaf(g: Formula) -> cudd.Function:
         if g.op == "var":
             return mgr.var(g.name)
         return mgr.true if g.op == "1" else mgr.false
 
     def node(op: str, args: list[cudd.Function]) -> cudd.Function:
+        checks.check()
         if op == "!":
             return ~args[0]
         if op == "&":
@@ -79,26 +88,63 @@ class SymbolicSpec:
 def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
     u = mgr.true
     for c in clauses:
-        u &= formula_to_bdd(mgr, c.formula)
+        u &= _clause(mgr, c)
     return u
 
 
+def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
+    budget.current().advance()
+    return formula_to_bdd(mgr, c.formula)
+
+
 def build(spec: Spec, reorder: bool = True) -> SymbolicSpec:
-    # Reordering from the first BDD on: building the transition relations in declaration
-    # order alone can be 50x slower than the whole solve (cinderella_stepmother: 3.5 s vs 0.1 s)
-    mgr = cudd.new_manager(reorder=reorder)
+    """The spec's BDDs on a new manager, whose memory is capped by what the process's memory
+    limit leaves (so CUDD refuses an allocation before the kernel has to kill us)."""
+    with budget.current().running("building the BDDs"):
+        # Reordering from the first BDD on: building the transition relations in declaration
+        # order alone can be 50x slower than the solve (cinderella_stepmother: 3.5 s vs 0.1 s)
+        mgr = cudd.new_manager(reorder=reorder)
+        ceiling = budget.headroom_bytes()
+        if ceiling is not None:
+            mgr.configure(max_memory=ceiling)
+        with memory_guard(mgr):
+            return _build(spec, mgr)
+
+
+def _build(spec: Spec, mgr: cudd.BDD) -> SymbolicSpec:
+    budget.current().counting(sum(len(spec.section(s)) for s in FORMULA_SECTIONS), "formula")
     for v in spec.inputs + spec.outputs:
         mgr.declare(v, v + "'")
-    sym = SymbolicSpec(
+    return SymbolicSpec(
         spec=spec,
         mgr=mgr,
         env_init=_conjoin(mgr, spec.env_init),
         sys_init=_conjoin(mgr, spec.sys_init),
         env_trans=_conjoin(mgr, spec.env_trans),
         sys_trans=_conjoin(mgr, spec.sys_trans),
-        env_liveness=tuple(formula_to_bdd(mgr, c.formula) for c in spec.env_liveness)
-        or (mgr.true,),
-        sys_liveness=tuple(formula_to_bdd(mgr, c.formula) for c in spec.sys_liveness)
-        or (mgr.true,),
+        env_liveness=tuple(_clause(mgr, c) for c in spec.env_liveness) or (mgr.true,),
+        sys_liveness=tuple(_clause(mgr, c) for c in spec.sys_liveness) or (mgr.true,),
     )
-    return sym
+
+
+@contextmanager
+def memory_guard(mgr: cudd.BDD) -> Iterator[None]:
+    """CUDD answers an allocation over the manager's ceiling with a NULL node, which dd
+    raises as ValueError or RuntimeError (the message varies by operation); at the ceiling
+    that is the memory limit, and is reported as such. Other errors pass unchanged."""
+    try:
+        yield
+    except (ValueError, RuntimeError):
+        if not _at_ceiling(mgr):
+            raise
+        raise budget.memory_exceeded() from None
+
+
+def _at_ceiling(mgr: cudd.BDD) -> bool:
+    if budget.memory_limit_mib() is None:
+        return False
+    with warnings.catch_warnings():  # dd warns that 'mem' is in bytes since 0.5.7: we know
+        warnings.simplefilter("ignore", UserWarning)
+        in_use = mgr.statistics()["mem"]
+    # CUDD refuses the allocation that would cross the ceiling: in use is then close to it
+    return in_use > 0.9 * mgr.configure()["max_memory"]
