@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import atexit
 import functools
+import gc
 import json
 import sys
 from collections.abc import Callable
@@ -12,7 +14,8 @@ from typing import Any
 
 import click
 
-from teamsynth import __version__
+from teamsynth import __version__, budget
+from teamsynth.budget import Budget
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import write_atomically
 from teamsynth.scenario.paths import is_scenario_path
@@ -24,6 +27,11 @@ from teamsynth.view.terminal import (
     render_team,
     result_summary,
 )
+
+# At exit, the interpreter's last collections would scan every object still alive (the parse
+# trees of a 5 MB spec: a second, which a --timeout must not add); frozen, they are skipped,
+# and the operating system takes the memory back anyway.
+atexit.register(gc.freeze)
 
 
 def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
@@ -82,7 +90,11 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 help="The slugs binary (else $TEAMSYNTH_SLUGS, else slugs on PATH).",
             ),
             click.option(
-                "--timeout", type=click.FloatRange(min=0, min_open=True), help="Seconds allowed."
+                "--timeout",
+                type=click.FloatRange(min=0, min_open=True),
+                metavar="S",
+                help="Give up after S seconds (exit 2): for synthesize the whole command, "
+                "reading and parsing included; for simulate each synthesis.",
             ),
             click.option(
                 "--recycle/--no-recycle",
@@ -100,6 +112,19 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
     ):
         command = option(command)
     return semantics_option(command)
+
+
+def memory_option(command: Callable[..., Any]) -> Callable[..., Any]:
+    default = budget.default_memory_limit_mib()
+    here = "" if default is None else f", here {default} MiB"
+    return click.option(
+        "--memory-limit",
+        type=int,
+        default=default,
+        metavar="MIB",
+        help="Stop with one error line (exit 2) once the process holds more than MIB MiB, "
+        f"instead of being killed by the kernel (default: half the physical memory{here}).",
+    )(command)
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -182,12 +207,14 @@ def check(scenario: str) -> None:
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @backend_options
+@memory_option
 @output_options
 @reports_errors
 def synthesize(spec: str, output: str | None, counterstrategy: str | None, check_only: bool,
                as_json: bool,
                backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-               reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
+               reorder: bool, robotics_semantics: bool, memory_limit: int | None, quiet: bool,
+               no_color: bool) -> None:
     """Decide realizability of SPEC and, with -o, write its strategy. For a scenario
     (.yaml), synthesize every agent and write its .structuredslugs, .slugsin and .json into
     the folder -o (default build/<scenario name>).
@@ -196,10 +223,11 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
 
     Example: teamsynth synthesize examples/corridor.structuredslugs -o corridor.json
     """
-    from teamsynth.synth.run import synthesize_file
-
     if check_only and output and not is_scenario_path(spec):
         raise click.UsageError("--check-only builds no strategy to write with -o")
+    if counterstrategy and is_scenario_path(spec):
+        raise click.UsageError("--counterstrategy takes a single spec, not a scenario")
+    _at_least("--memory-limit", memory_limit, 1)
     out, err = consoles(no_color, quiet or as_json)
     options = SynthOptions(
         semantics=Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD,
@@ -210,10 +238,21 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         timeout=timeout,
         slugs_path=slugs_path,
     )
-    if is_scenario_path(spec):
-        if counterstrategy:
-            raise click.UsageError("--counterstrategy takes a single spec, not a scenario")
-        sys.exit(_synthesize_scenario(spec, options, backend, output, as_json, out, err))
+    with budget.memory_limit(memory_limit):
+        if is_scenario_path(spec):
+            code = _synthesize_scenario(spec, options, backend, output, as_json, out, err)
+        else:
+            code = _synthesize_spec(spec, options, backend, output, counterstrategy, as_json,
+                                    out, err)
+    # the result's BDDs were freed on return, Functions before their manager; left in this
+    # frame, SystemExit's traceback keeps them alive and a later cyclic collection may free
+    # the manager first
+    sys.exit(code)
+
+
+def _synthesize_spec(spec, options, backend, output, counterstrategy, as_json, out, err) -> int:
+    from teamsynth.synth.run import synthesize_file
+
     with progress(err, f"synthesizing {Path(spec).name}") as bar:
         result, summary = synthesize_file(
             spec, options, backend, output, counterstrategy, bar.update
@@ -222,20 +261,18 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         click.echo(json.dumps(summary))
     else:
         render_result(out, summary)
-    code = result.verdict.exit_code
-    # free the BDDs now, Functions before their manager; left in this frame, SystemExit's
-    # traceback keeps them alive and a later cyclic collection may free the manager first
-    del result
-    sys.exit(code)
+    return result.verdict.exit_code
 
 
 def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> int:
     from teamsynth.scenario.load import load_scenario
     from teamsynth.spec.team import synthesize_team
 
-    scenario = load_scenario(spec)
-    out_dir = Path(output) if output else Path("build") / scenario.name
-    with progress(err, f"synthesizing {scenario.name}") as bar:
+    with progress(err, "synthesizing") as bar, Budget(options.timeout, bar.update).active():
+        # the timeout counts from here, for the whole team (as for a single spec)
+        scenario = load_scenario(spec)
+        bar.title = f"synthesizing {scenario.name}"
+        out_dir = Path(output) if output else Path("build") / scenario.name
         outcomes = synthesize_team(scenario, out_dir, options, backend, bar.update)
     rows = [
         {"agent": o.agent, **result_summary(o.result, str(o.files[0])),
@@ -361,13 +398,15 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
 @click.option("--json", "as_json", is_flag=True,
               help="Only the end record (outcome, ticks, syntheses, event counts) as JSON.")
 @backend_options
+@memory_option
 @output_options(quiet="The plain event log even on a terminal, not the live view.")
 @reports_errors
 def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, assign: str,
              coordination: str, deadlock_ticks: int, trace_path: str | None,
              waypoints_path: str | None, html_path: str | None, delay: float, as_json: bool,
              backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-             reorder: bool, robotics_semantics: bool, quiet: bool, no_color: bool) -> None:
+             reorder: bool, robotics_semantics: bool, memory_limit: int | None, quiet: bool,
+             no_color: bool) -> None:
     """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
     can resolve them and returns to its tasks, resynthesizing controllers as it goes.
 
@@ -385,9 +424,13 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
 
     options = _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks,
                            backend, slugs_path, timeout, recycle, reorder, robotics_semantics)
+    _at_least("--memory-limit", memory_limit, 1)
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)
-    with _run_view(out, model, quiet, as_json, delay) as on_tick:
+    # no deadline for the run (--timeout bounds each synthesis); the budget names the phase
+    # of a memory error
+    with (budget.memory_limit(memory_limit), Budget().active(),
+          _run_view(out, model, quiet, as_json, delay) as on_tick):
         result = run_scenario(model, options, on_tick)
     if trace_path:
         write_trace(Path(trace_path), result.trace)

@@ -47,7 +47,9 @@ class Progress:
 
     def _text(self) -> str:
         elapsed = time.monotonic() - self.start
-        return f"{self.title} {self.note} ({elapsed:.0f} s)"
+        # the note is the phase in words, e.g. 'parsing the slugsin (formula 120 of 9,000)'
+        doing = f": {self.note}" if self.note else ""
+        return f"{self.title}{doing} ({elapsed:.0f} s)"
 
     def _show(self) -> None:
         with self._lock:
