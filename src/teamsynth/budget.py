@@ -38,7 +38,8 @@ class Budget:
     """A deadline `timeout` seconds from now (None: none), the phase running and its count.
 
     `progress` is called with a short description of the phase (and how far it got) when a
-    phase starts and at most every LOOK_EVERY_S while it runs; `clock` is for tests.
+    phase starts and at most every LOOK_EVERY_S while it runs; `clock` is for tests; `phase`
+    names the work outside any `running` block.
     """
 
     def __init__(
@@ -46,12 +47,13 @@ class Budget:
         timeout: float | None = None,
         progress: Callable[[str], None] | None = None,
         clock: Callable[[], float] = time.monotonic,
+        phase: str = "starting",
     ):
         self.timeout = timeout
         self.progress = progress
         self.clock = clock
         self.at = None if timeout is None else clock() + timeout
-        self.phase = "starting"
+        self.phase = phase
         self.note = ""  # what the phase is at, when it says so itself ("Z iteration 3")
         self._done = 0
         self._total: int | None = None
@@ -121,13 +123,12 @@ class Budget:
     ) -> Budget:
         """A budget for part of this work, ending at the earlier of this one's deadline and
         `timeout` from now; a timeout names whichever limit was reached."""
-        part = Budget(None, progress or self.progress, self.clock)
+        part = Budget(None, progress or self.progress, self.clock, self.doing)
         part.timeout, part.at = self.timeout, self.at
         if timeout is not None:
             mine = self.clock() + timeout
             if part.at is None or mine < part.at:
                 part.timeout, part.at = timeout, mine
-        part.phase = self.doing
         return part
 
     @contextmanager

@@ -429,7 +429,7 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     out, _ = consoles(no_color, as_json)
     # no deadline for the run (--timeout bounds each synthesis); the budget names the phase
     # of a memory error
-    with (budget.memory_limit(memory_limit), Budget().active(),
+    with (budget.memory_limit(memory_limit), Budget(phase="running the scenario").active(),
           _run_view(out, model, quiet, as_json, delay) as on_tick):
         result = run_scenario(model, options, on_tick)
     if trace_path:

@@ -9,11 +9,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from teamsynth import __version__, budget
+from teamsynth.budget import Budget
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd
-from teamsynth.synth.deadline import Deadline
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.strategy import extract
@@ -61,7 +61,7 @@ class BuiltinBackend:
             )
 
     def _solve(
-        self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float, deadline: Deadline
+        self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float, deadline: Budget
     ) -> SynthResult:
         sym = build(spec, reorder=options.reorder)
         with memory_guard(sym.mgr):
@@ -74,7 +74,7 @@ class BuiltinBackend:
         options: SynthOptions,
         sizes: Sizes,
         start: float,
-        deadline: Deadline,
+        deadline: Budget,
     ) -> SynthResult:
         with deadline.running("solving"):
             it = winning_set(sym, options.recycle, deadline, _outer_iterations(deadline))
@@ -121,7 +121,7 @@ class BuiltinBackend:
         )
 
 
-def _outer_iterations(deadline: Deadline) -> Callable[[str], None]:
+def _outer_iterations(deadline: Budget) -> Callable[[str], None]:
     """The fixpoints' progress callback: of their steps, a user can follow the outer one."""
 
     def note(step: str) -> None:

@@ -1,11 +1,24 @@
-"""The solve's limits: a `Budget` (see `teamsynth.budget`), under the name the engine uses.
+"""The solve's limits: a `Budget` (see `teamsynth.budget`), under the name the engines use.
 
-The class lives below `slugs/` because the readers check it too; fixpoints, extraction and
-the counterstrategy share the budget of the solve, which may be the whole command's.
+The class lives below `slugs/` because the readers check it too. A solver that has no
+caller's budget to run under (`budget.current().within(timeout)` is the way to get one)
+makes a Deadline, whose work outside any named phase is called solving.
 """
 
 from __future__ import annotations
 
-from teamsynth.budget import Budget as Deadline
+import time
+from collections.abc import Callable
 
-__all__ = ["Deadline"]
+from teamsynth.budget import Budget
+
+
+class Deadline(Budget):
+    def __init__(
+        self,
+        timeout: float | None,
+        progress: Callable[[str], None] | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        phase: str = "solving",
+    ):
+        super().__init__(timeout, progress, clock, phase)
