@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from corpus import CORPUS, corpus_rows
+from corpus import corpus_rows, require_corpus
 from teamsynth.slugs.load import load_spec
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict
@@ -14,7 +14,11 @@ ROWS = [r for r in corpus_rows() if r.verdict != "unknown"]
 #: strategies small enough to extract and verify in a unit test (SLUGS's explicit time)
 EXTRACTABLE = [r for r in ROWS if r.slugs_explicit_s is not None and r.slugs_explicit_s < 2]
 
-pytestmark = pytest.mark.skipif(not CORPUS.exists(), reason=f"no corpus at {CORPUS}")
+
+@pytest.fixture(autouse=True)
+def _corpus() -> None:
+    """Skip without ../shared/corpus; under CI, which always has it, fail instead."""
+    require_corpus()
 
 
 def _id(row) -> str:
