@@ -26,7 +26,10 @@ SERIES = (
     ("resynthesis_median_s", "median resynthesis", "o", "tab:blue"),
     ("resynthesis_max_s", "max resynthesis", "s", "tab:purple"),
     ("first_max_s", "first synthesis (slowest agent)", "^", "tab:green"),
+    ("synthesis_max_s", "slowest synthesis (where a target is on it)", "v", "tab:olive"),
 )
+#: series drawn only for the cases that have a target on them
+TARGET_ONLY = {"synthesis_max_s"}
 
 
 def _number(text: str) -> tuple[float | None, str]:
@@ -88,7 +91,11 @@ def scale_panel(ax, scale: list[dict]) -> None:
         return
     xs = range(len(scale))
     for metric, label, marker, colour in SERIES:
-        points = [(x, r.get(metric)) for x, r in zip(xs, scale, strict=True)]
+        points = [
+            (x, r.get(metric))
+            for x, r in zip(xs, scale, strict=True)
+            if metric not in TARGET_ONLY or any(t["metric"] == metric for t in r.get("targets", []))
+        ]
         points = [(x, v) for x, v in points if v]
         if points:
             ax.plot(*zip(*points, strict=True), marker, color=colour, label=label, markersize=7)
