@@ -203,3 +203,37 @@ def test_a_run_keeps_no_strategy_once_it_is_replaced():
     gc.collect()
     alive = [o for o in gc.get_objects() if isinstance(o, GraphStrategy | SymbolicStrategy)]
     assert alive == []
+
+
+def _scalegen():  # noqa: ANN202 - the bench's scenario generator, as a module
+    import importlib.util
+    import sys
+
+    path = Path(__file__).resolve().parents[1] / "bench" / "scalegen.py"
+    spec = importlib.util.spec_from_file_location("bench_scalegen", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bench_scalegen"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_strategies_found_by_search_on_a_generated_building_pass_the_verifier():
+    """A 15×15 four-room building, every agent with the hidden obstacles known: each
+    graph strategy is checked against the compiled text by `teamsynth verify`'s checks."""
+    from teamsynth.scenario.load import parse_scenario
+    from teamsynth.synth.result import Semantics
+    from teamsynth.synth.verify import verify
+
+    scenario = parse_scenario(_scalegen().scenario(15, agents=4, seed=1), "scale15.yaml")
+    checked = 0
+    for agent in scenario.agents:
+        for known in ((), scenario.hidden):
+            compiled = compile_agent(scenario, agent.name, known_obstacles=known)
+            result = solve_graph(graph_game(compiled), SynthOptions())
+            if result.strategy is None:
+                continue
+            report = verify(compiled.spec(), result.strategy, Semantics.STANDARD)
+            assert report.ok, report.problems
+            checked += 1
+    assert checked >= len(scenario.agents)

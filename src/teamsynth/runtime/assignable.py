@@ -35,13 +35,19 @@ class AssignableCoordination:
     def start(self, run: Any) -> None:
         options = dataclasses.replace(run.options.synth, explicit=False)
         for agent in run.scenario.agents:
-            spec = compile_assignable(run.scenario, agent.name)
+            # the synthesis time is all the run waits for: compiling, parsing, solving, and
+            # the strategy's move relations (which the first step would otherwise build)
             began = time.monotonic()
+            spec = compile_assignable(run.scenario, agent.name)
             result = run.backend.solve(spec.compiled.spec(), options)
+            stepper = None
+            if result.symbolic is not None:
+                stepper = Stepper(result.symbolic)
+                stepper.moves  # noqa: B018 - built now, inside the timing
             run.synthesized(
                 Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
             )
-            if result.symbolic is None:
+            if stepper is None:
                 raise run.operator_needed(
                     agent.name, f"{agent.name}'s assignable spec is {result.verdict.value}"
                 )
@@ -51,7 +57,7 @@ class AssignableCoordination:
                 agent.name,
                 agent.objective,
                 compiled.encoding,
-                Stepper(result.symbolic),
+                stepper,
                 compiled.avoided,
                 initial_bits(result.symbolic),
             )
