@@ -237,3 +237,19 @@ def test_strategies_found_by_search_on_a_generated_building_pass_the_verifier():
             assert report.ok, report.problems
             checked += 1
     assert checked >= len(scenario.agents)
+
+
+def test_graph_search_keeps_to_the_budget_and_names_its_phase():
+    """A clock that advances a second per look: the search is cut off between two layers."""
+    import itertools
+
+    from teamsynth.budget import Budget
+
+    scenario = load_scenario(str(DOOR))
+    game = graph_game(compile_agent(scenario, "digit"))
+    ticks = itertools.count()
+    with Budget(3, clock=lambda: float(next(ticks))).active():
+        result = solve_graph(game, SynthOptions())
+    assert result.verdict is Verdict.TIMEOUT
+    assert result.message == "timed out after 3 s while solving (graph search)"
+    assert solve_graph(game, SynthOptions()).verdict is Verdict.REALIZABLE

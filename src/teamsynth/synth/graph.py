@@ -23,13 +23,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teamsynth import __version__
+from teamsynth import __version__, budget
+from teamsynth.budget import Budget
 from teamsynth.errors import SynthesisTimeout, check
 from teamsynth.graphs import distances, reverse
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.spec.compile import State
 from teamsynth.spec.graph import GraphGame
-from teamsynth.synth.deadline import Deadline
 from teamsynth.synth.result import Sizes, SynthOptions, SynthResult, Timings, Verdict
 
 
@@ -56,7 +56,7 @@ def _has_successor_in(game: GraphGame, z: np.ndarray) -> np.ndarray:
     return hits[game.ptr[1:]] > hits[game.ptr[:-1]]
 
 
-def winning(game: GraphGame, deadline: Deadline) -> GraphStrategy:
+def winning(game: GraphGame, deadline: Budget) -> GraphStrategy:
     """νZ. ⋀_j μY. EX((J_j ∧ Z) ∨ Y), with the last iteration's layers (see the docstring)."""
     pred = reverse(game.ptr, game.succ)
     z_old = None
@@ -99,7 +99,7 @@ def _next_rank(game: GraphGame, state: int, rank: int) -> int:
     return nxt
 
 
-def extract(strategy: GraphStrategy, deadline: Deadline) -> Automaton:
+def extract(strategy: GraphStrategy, deadline: Budget) -> Automaton:
     """The explicit strategy, as `strategy.extract` builds it from the BDDs."""
     game = strategy.game
     index: dict[tuple[int, int], int] = {}
@@ -138,45 +138,38 @@ def extract(strategy: GraphStrategy, deadline: Deadline) -> Automaton:
 
 def solve_graph(game: GraphGame, options: SynthOptions, text: str | None = None) -> SynthResult:
     """The builtin engine's verdict and strategy for an input-free game; `text` is the spec's
-    slugsin, where one was written, for the automaton's provenance."""
+    slugsin, where one was written, for the automaton's provenance. The caller's budget
+    holds (a command's, or a run's), cut to `options.timeout` from now."""
     start = time.monotonic()
-    deadline = Deadline(options.timeout)
+    limits = budget.current().within(options.timeout, options.progress)
     sizes = Sizes(variables=len(game.variables))
+    log = ""
     try:
-        solved = winning(game, deadline)
-        done = time.monotonic()
-        if not solved.winning[game.initial]:
-            return SynthResult(
-                Verdict.UNREALIZABLE,
-                "builtin",
-                options.semantics,
-                sizes,
-                Timings(done - start),
-                log=f"{solved.outer_iterations} outer iterations (graph)",
-            )
-        strategy = None
-        if options.explicit:
-            strategy = _with_meta(extract(solved, deadline), text, options)
-            sizes = Sizes(sizes.variables, strategy_nodes=len(strategy.nodes))
+        with limits.active():
+            with limits.running("solving (graph search)"):
+                solved = winning(game, limits)
+            log = f"{solved.outer_iterations} outer iterations (graph)"
+            done = time.monotonic()
+            if not solved.winning[game.initial]:
+                return SynthResult(
+                    Verdict.UNREALIZABLE, "builtin", options.semantics, sizes,
+                    Timings(done - start), log=log,
+                )  # fmt: skip
+            strategy = None
+            if options.explicit:
+                with limits.running("extracting the strategy"):
+                    strategy = _with_meta(extract(solved, limits), text, options)
+                sizes = Sizes(sizes.variables, strategy_nodes=len(strategy.nodes))
     except SynthesisTimeout as e:
         return SynthResult(
-            Verdict.TIMEOUT,
-            "builtin",
-            options.semantics,
-            sizes,
-            Timings(time.monotonic() - start),
-            message=e.message,
-        )
+            Verdict.TIMEOUT, "builtin", options.semantics, sizes,
+            Timings(time.monotonic() - start), message=e.message, log=log,
+        )  # fmt: skip
     return SynthResult(
-        Verdict.REALIZABLE,
-        "builtin",
-        options.semantics,
-        sizes,
-        Timings(done - start, time.monotonic() - done),
-        strategy=strategy,
-        symbolic=solved,
-        log=f"{solved.outer_iterations} outer iterations (graph)",
-    )
+        Verdict.REALIZABLE, "builtin", options.semantics, sizes,
+        Timings(done - start, time.monotonic() - done), strategy=strategy, symbolic=solved,
+        log=log,
+    )  # fmt: skip
 
 
 def _with_meta(a: Automaton, text: str | None, options: SynthOptions) -> Automaton:
