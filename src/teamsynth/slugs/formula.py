@@ -17,7 +17,7 @@ BINARY = ("&", "|", "^")
 UNARY = ("!",)
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, slots=True)
 class Formula:
     """`op` is one of '1', '0', 'var', '!', '&', '|', '^'. A 'var' has `name` (primed: `x'`)."""
 

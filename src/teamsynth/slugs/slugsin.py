@@ -14,6 +14,7 @@ from teamsynth.budget import current
 from teamsynth.errors import Location, SpecSyntaxError
 from teamsynth.io import read_text
 from teamsynth.slugs.formula import BINARY, FALSE, TRUE, UNARY, Formula
+from teamsynth.slugs.nogc import cyclic_gc_paused
 
 #: the eight GR(1) sections, in the order SLUGS writes them
 SECTIONS = (
@@ -202,7 +203,7 @@ class _Unfinished:
 
 def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
     """Parse slugsin text. Raises SpecSyntaxError with file:line:col on any problem."""
-    with current().running("parsing the slugsin"):
+    with current().running("parsing the slugsin"), cyclic_gc_paused():
         return _parse(text, source)
 
 

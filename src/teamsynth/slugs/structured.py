@@ -30,6 +30,7 @@ from teamsynth.errors import Location, SpecSyntaxError
 from teamsynth.io import read_text
 from teamsynth.slugs import infix, integers
 from teamsynth.slugs.integers import Variable
+from teamsynth.slugs.nogc import cyclic_gc_paused
 from teamsynth.slugs.slugsin import EXTRA_SECTIONS, parse_slugsin
 
 DECLARATIONS = ("INPUT", "OUTPUT", *EXTRA_SECTIONS)
@@ -255,7 +256,7 @@ def _check_passthrough(compiled: _Compiled, source: str) -> None:
 
 def compile_structured(text: str, source: str = "<spec>") -> str:
     """The slugsin text of a structured-slugs text; SpecSyntaxError (file:line:col) if bad."""
-    with budget.current().running("compiling the structured slugs"):
+    with budget.current().running("compiling the structured slugs"), cyclic_gc_paused():
         compiled = _compile(text, source)
         _check_passthrough(compiled, source)
     out: list[str] = []
