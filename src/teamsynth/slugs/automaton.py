@@ -9,7 +9,7 @@ own files simply find it absent.
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,10 +27,14 @@ class AutomatonNode:
 
 @dataclass(frozen=True)
 class Automaton:
-    """An explicit strategy. `nodes[i]` is node i; `initial` nodes 0..initial-1 (None: unknown)."""
+    """An explicit strategy. `nodes[i]` is node i; `initial` nodes 0..initial-1 (None: unknown).
+
+    `nodes` is a tuple, or for a large extracted strategy a sequence that makes each node
+    when it is read (see synth.exploration.StrategyNodes).
+    """
 
     variables: tuple[str, ...]
-    nodes: tuple[AutomatonNode, ...]
+    nodes: Sequence[AutomatonNode]
     initial: int | None = None
     version: int = 0
     slugs: str = "0.0.1"

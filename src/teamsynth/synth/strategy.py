@@ -16,11 +16,15 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable
 
+import numpy as np
+
 from teamsynth.errors import check
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.synth import cudd
 from teamsynth.synth.choice import decode, sorted_codes
+from teamsynth.synth.exploration import explore, fits
 from teamsynth.synth.fixpoint import WinningIterates
+from teamsynth.synth.successors import BddArrays, Levels
 from teamsynth.synth.symbolic import SymbolicSpec
 
 
@@ -60,14 +64,42 @@ def extract(
     sym: SymbolicSpec,
     it: WinningIterates,
     timeout_check: Callable[[], None] | None = None,
+    bulk: bool = True,
 ) -> Automaton:
-    """The explicit strategy (Mealy automaton) in SLUGS's JSON schema; deterministic."""
-    mgr = sym.mgr
-    pre, post = sym.pre, sym.post
+    """The explicit strategy (Mealy automaton) in SLUGS's JSON schema; deterministic.
+
+    With `bulk` (and states narrow enough for int64 codes), nodes are expanded a batch at
+    a time on arrays (see `exploration`); otherwise one at a time on CUDD. Both give the
+    same automaton, byte for byte.
+    """
     # one move per (state, next input) allowed by ENV_TRANS, computed once per goal
     strategies = [
         least_outputs(sym, strategy & sym.env_trans) for strategy in positional_strategies(sym, it)
     ]
+    initial = sorted_codes(sym.mgr, it.winning & sym.sys_init & sym.env_init, sym.pre)
+    if bulk and fits(len(sym.pre), len(sym.sys_liveness)):
+        levels = Levels.of(sym.mgr, sym.pre)
+        nodes = explore(
+            levels,
+            len(sym.pre),
+            [BddArrays.of(s, levels) for s in strategies],
+            [BddArrays.of(g, levels) for g in sym.sys_liveness],
+            np.array(initial, dtype=np.int64),
+            timeout_check,
+        )
+        return Automaton(variables=sym.pre, nodes=nodes, initial=len(initial))
+    return _extract_one_by_one(sym, strategies, initial, timeout_check)
+
+
+def _extract_one_by_one(
+    sym: SymbolicSpec,
+    strategies: list[cudd.Function],
+    initial: list[int],
+    timeout_check: Callable[[], None] | None,
+) -> Automaton:
+    """`extract`, one node at a time: a cofactor of its rank's moves, then their paths."""
+    mgr = sym.mgr
+    pre, post = sym.pre, sym.post
     goals = sym.sys_liveness
     # many states share the same moves (the cofactor depends on few of their variables):
     # enumerate each distinct BDD once
@@ -93,7 +125,7 @@ def extract(
             todo.append(index[key])
         return index[key]
 
-    for state in sorted_codes(mgr, it.winning & sym.sys_init & sym.env_init, pre):
+    for state in initial:
         node_for(state, 0)
     initial = len(nodes)
     while todo:

@@ -1,0 +1,236 @@
+"""Breadth-first exploration of a strategy's nodes, a batch of nodes at a time (numpy).
+
+The rules are strategy.py's (SLUGS's); this module only changes how much is done at once.
+Nodes are numbered in discovery order and expanded first-in first-out, so the nodes waiting
+to be expanded are always a contiguous range of ids: a batch is such a range, its successor
+lists are computed together (see `successors`), and the new nodes among them are numbered
+in order of first appearance in the concatenated lists, exactly as one-at-a-time
+expansion would number them.
+
+A node is kept as one integer key, state code * goals + rank; transitions are kept as
+int32 ids in a spooled temporary file, so that an automaton of 200 million transitions
+does not have to sit in memory.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import weakref
+from collections.abc import Callable, Iterator, Sequence
+
+import numpy as np
+
+from teamsynth.slugs.automaton import AutomatonNode
+from teamsynth.synth.choice import decode
+from teamsynth.synth.successors import TRUE, BddArrays, Levels, holds, successors
+
+#: states expanded together; bounds the memory of one batch (about 40 rows per transition)
+BATCH = 1 << 14
+#: transitions kept in memory before the store moves to a temporary file
+_SPOOL_BYTES = 64 << 20
+
+
+def fits(width: int, goals: int) -> bool:
+    """Whether node keys (and a batch's (owner, state) pairs) fit in int64."""
+    return (width + max(goals - 1, 1).bit_length() + 16) < 62
+
+
+def explore(
+    levels: Levels,
+    width: int,
+    moves: Sequence[BddArrays],
+    goals: Sequence[BddArrays],
+    initial: np.ndarray,
+    timeout_check: Callable[[], None] | None = None,
+) -> StrategyNodes:
+    """The nodes reachable from `initial` (state codes, ordered) at rank 0."""
+    r = len(goals)
+    index = _Index()
+    index.add(initial * r)
+    store = _TransStore()
+    done = 0
+    while done < len(index):
+        if timeout_check is not None:
+            timeout_check()
+        keys = index.keys[done : min(len(index), done + BATCH)]
+        states, ranks = keys // r, keys % r
+        owner, target = _successor_lists(levels, moves, states, ranks)
+        next_rank = _advanced_ranks(levels, goals, states[owner], ranks[owner], target)
+        store.append(index.ids_of(target * r + next_rank), np.bincount(owner, minlength=len(keys)))
+        done += len(keys)
+    return StrategyNodes(width, r, index.keys[: len(index)].copy(), store)
+
+
+def _successor_lists(
+    levels: Levels, moves: Sequence[BddArrays], states: np.ndarray, ranks: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(node, next state) rows, ordered by node then next state: each rank's own moves."""
+    if len(moves) == 1:
+        return successors(moves[0], levels, states)
+    parts = []
+    for rank, f in enumerate(moves):
+        mine = np.flatnonzero(ranks == rank)
+        if len(mine):
+            owner, target = successors(f, levels, states[mine])
+            parts.append((mine[owner], target))
+    owner = np.concatenate([p[0] for p in parts])
+    target = np.concatenate([p[1] for p in parts])
+    order = np.lexsort((target, owner))
+    return owner[order], target[order]
+
+
+def _advanced_ranks(
+    levels: Levels,
+    goals: Sequence[BddArrays],
+    states: np.ndarray,
+    ranks: np.ndarray,
+    targets: np.ndarray,
+) -> np.ndarray:
+    """Each move's rank after it: advanced past every guarantee the move satisfies, in
+    turn from the current one, stopping when it comes back round to where it started."""
+    r = len(goals)
+    rank = ranks.copy()
+    if r == 1:
+        return rank
+    pending = np.ones(len(rank), dtype=bool)
+    for _ in range(r):
+        for g, goal in enumerate(goals):
+            at = np.flatnonzero(pending & (rank == g))
+            if len(at) == 0:
+                continue
+            met = (
+                np.ones(len(at), dtype=bool)
+                if goal.root == TRUE
+                else holds(goal, levels, states[at], targets[at])
+            )
+            advanced = at[met]
+            rank[advanced] = (g + 1) % r
+            pending[at[~met]] = False
+            pending[advanced] = rank[advanced] != ranks[advanced]
+    return rank
+
+
+class _Index:
+    """Node keys in id order, and the same keys sorted with their ids, for look-ups."""
+
+    def __init__(self) -> None:
+        self.keys = np.zeros(1024, dtype=np.int64)
+        self._count = 0
+        self._sorted = np.zeros(0, dtype=np.int64)
+        self._ids = np.zeros(0, dtype=np.int64)
+
+    def __len__(self) -> int:
+        return self._count
+
+    def add(self, new: np.ndarray) -> None:
+        """Number `new` (distinct keys, none known yet) in their order."""
+        end = self._count + len(new)
+        if end > len(self.keys):
+            self.keys = np.resize(self.keys, max(end, 2 * len(self.keys)))
+        self.keys[self._count : end] = new
+        ids = np.arange(self._count, end)
+        order = np.argsort(new)
+        at = np.searchsorted(self._sorted, new[order])
+        self._sorted = np.insert(self._sorted, at, new[order])
+        self._ids = np.insert(self._ids, at, ids[order])
+        self._count = end
+
+    def ids_of(self, keys: np.ndarray) -> np.ndarray:
+        """The id of every key, numbering the unknown ones in order of first appearance."""
+        unique, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+        at = np.searchsorted(self._sorted, unique)
+        known = at < len(self._sorted)
+        known[known] = self._sorted[at[known]] == unique[known]
+        ids = np.empty(len(unique), dtype=np.int64)
+        ids[known] = self._ids[at[known]]
+        new = np.flatnonzero(~known)
+        new = new[np.argsort(first[new])]
+        ids[new] = np.arange(self._count, self._count + len(new))
+        self.add(unique[new])
+        return ids[inverse]
+
+
+class _TransStore:
+    """Every node's successor ids, appended batch by batch: int32 in a spooled file."""
+
+    def __init__(self) -> None:
+        self.file = tempfile.SpooledTemporaryFile(max_size=_SPOOL_BYTES)
+        # closed (and the file deleted) when the store goes, not by a warning in __del__
+        weakref.finalize(self, self.file.close)
+        self.offsets = [np.zeros(1, dtype=np.int64)]
+        self.total = 0
+
+    def append(self, ids: np.ndarray, counts: np.ndarray) -> None:
+        self.file.write(ids.astype(np.int32).tobytes())
+        self.offsets.append(self.total + np.cumsum(counts))
+        self.total += len(ids)
+
+    def read(self, begin: int, end: int) -> np.ndarray:
+        self.file.seek(4 * begin)
+        return np.frombuffer(self.file.read(4 * (end - begin)), dtype=np.int32)
+
+
+class StrategyNodes(Sequence[AutomatonNode]):
+    """An explored strategy's nodes, made into `AutomatonNode`s when asked for.
+
+    Iterating reads the transitions in large blocks; indexing reads one node's.
+    """
+
+    def __init__(self, width: int, goals: int, keys: np.ndarray, store: _TransStore):
+        self.width = width
+        self.goals = goals
+        self.keys = keys
+        self.offsets = np.concatenate(store.offsets)
+        self._store = store
+
+    @property
+    def transitions(self) -> int:
+        return int(self.offsets[-1])
+
+    def __len__(self) -> int:
+        return len(self.keys)
+
+    def __getitem__(self, i):  # type: ignore[override]
+        if isinstance(i, slice):
+            return tuple(self[j] for j in range(*i.indices(len(self))))
+        if i < 0:
+            i += len(self)
+        if not 0 <= i < len(self):
+            raise IndexError(i)
+        trans = self._store.read(int(self.offsets[i]), int(self.offsets[i + 1]))
+        return self._node(int(self.keys[i]), trans.tolist())
+
+    def __iter__(self) -> Iterator[AutomatonNode]:
+        for _, states, ranks, offsets, trans in self.blocks():
+            for k in range(len(states)):
+                key = states[k] * self.goals + ranks[k]
+                yield self._node(key, trans[offsets[k] - offsets[0] : offsets[k + 1] - offsets[0]])
+
+    def blocks(
+        self, size: int = 1 << 15
+    ) -> Iterator[tuple[int, list[int], list[int], np.ndarray, list[int]]]:
+        """(first id, state codes, ranks, transition offsets (one more), transitions) per
+        block of `size` nodes."""
+        for begin in range(0, len(self), size):
+            end = min(len(self), begin + size)
+            keys = self.keys[begin:end]
+            offsets = self.offsets[begin : end + 1]
+            trans = self._store.read(int(offsets[0]), int(offsets[-1])).tolist()
+            states = (keys // self.goals).tolist()
+            ranks = (keys % self.goals).tolist()
+            yield begin, states, ranks, offsets.tolist(), trans
+
+    def _node(self, key: int, trans: list[int]) -> AutomatonNode:
+        state, rank = divmod(key, self.goals)
+        return AutomatonNode(rank, decode(state, self.width), tuple(trans))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence) or len(other) != len(self):
+            return False
+        return all(a == b for a, b in zip(self, other, strict=True))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __reduce__(self):
+        # pickled (to another process) as the plain tuple it stands for
+        return (tuple, (tuple(self),))

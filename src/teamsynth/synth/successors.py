@@ -1,0 +1,227 @@
+"""A BDD over current and next variables, read for many current states at once with numpy.
+
+Extraction asks, for every state s of a batch, which next states t satisfy a strategy
+relation R(s, t). Asking CUDD one state at a time (a cofactor, then its paths) costs tens
+of microseconds of Python per state; here the BDD is copied once into arrays and the paths
+of all states of a batch are followed level by level, as numpy operations on columns.
+
+States and next states are integer codes over the spec's variables in declaration order,
+the first variable most significant (see `choice.sorted_codes`), so an unprimed variable
+and its primed copy sit at the same bit of a code.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from teamsynth.synth import cudd
+
+#: an edge is 2 * node + complemented; node 0 is CUDD's constant ONE
+TRUE, FALSE = 0, 1
+#: levels read between two merges of paths that have the same future (see `_expand`)
+BAND = 6
+
+
+@dataclass(frozen=True)
+class Levels:
+    """Where each BDD level's variable sits in a code, and whether it is primed."""
+
+    count: int
+    shift: np.ndarray  # per level: the variable's bit in a code
+    primed: np.ndarray  # per level: True for a next-state variable
+
+    @classmethod
+    def of(cls, mgr: cudd.BDD, pre: tuple[str, ...]) -> Levels:
+        width = len(pre)
+        count = 2 * width
+        shift = np.zeros(count, dtype=np.int64)
+        primed = np.zeros(count, dtype=bool)
+        for i, name in enumerate(pre):
+            bit = width - 1 - i
+            for level, is_primed in (
+                (mgr.level_of_var(name), False),
+                (mgr.level_of_var(name + "'"), True),
+            ):
+                shift[level], primed[level] = bit, is_primed
+        return cls(count, shift, primed)
+
+
+@dataclass(frozen=True)
+class BddArrays:
+    """A BDD's nodes as columns: level, else-edge and then-edge per node, and the root edge.
+
+    `reads[n]` has the bits of the current-state variables that node n or a node below it
+    tests: two paths at node n whose states agree on those bits have the same futures.
+    """
+
+    level: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    reads: np.ndarray
+    root: int
+
+    @classmethod
+    def of(cls, u: cudd.Function, levels: Levels) -> BddArrays:
+        index: dict[int, int] = {}
+        level, low, high = [levels.count], [0], [0]  # node 0: the constant, below every level
+
+        def edge(f: cudd.Function) -> int:
+            """The edge to f, numbering f's node (not yet its children) if it is new."""
+            regular = ~f if f.negated else f
+            key = int(regular)
+            if key not in index:
+                if regular.var is None:
+                    index[key] = 0
+                else:
+                    index[key] = len(level)
+                    level.append(regular.level)
+                    low.append(-1)
+                    high.append(-1)
+                    todo.append(regular)
+            return 2 * index[key] + int(f.negated)
+
+        todo: list[cudd.Function] = []
+        root = edge(u)
+        while todo:
+            f = todo.pop()
+            n = index[int(f)]
+            low[n], high[n] = edge(f.low), edge(f.high)
+        level_a, low_a, high_a = np.array(level), np.array(low), np.array(high)
+        reads = np.zeros(len(level), dtype=np.int64)
+        for at in reversed(range(levels.count)):
+            n = np.flatnonzero(level_a == at)
+            own = 0 if levels.primed[at] else 1 << int(levels.shift[at])
+            reads[n] = own | reads[low_a[n] >> 1] | reads[high_a[n] >> 1]
+        return cls(level_a, low_a, high_a, reads, root)
+
+
+def successors(f: BddArrays, levels: Levels, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Every (i, t) with f(states[i], t), as two columns ordered by i, then by t."""
+    owner, value, free = _expand(f, levels, 0, np.full(len(states), f.root), states)
+    owner, target = _with_free_bits(owner, value, free)
+    # owners come out in order; sort each one's targets
+    width = levels.count // 2
+    if len(states) << width < 2**62:
+        key = np.sort((owner << width) | target)
+        return owner, key & ((1 << width) - 1)
+    order = np.lexsort((target, owner))
+    return owner[order], target[order]
+
+
+def holds(f: BddArrays, levels: Levels, states: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """f(states[i], targets[i]) for every i: each pair's one path, followed to a constant."""
+    edge = np.full(len(states), f.root)
+    for level in range(levels.count):
+        node = edge >> 1
+        here = np.flatnonzero(f.level[node] == level)
+        if len(here) == 0:
+            continue
+        codes = targets if levels.primed[level] else states
+        bit = (codes[here] >> levels.shift[level]) & 1
+        n = node[here]
+        edge[here] = np.where(bit == 1, f.high[n], f.low[n]) ^ (edge[here] & 1)
+    return edge == TRUE
+
+
+def _expand(
+    f: BddArrays, levels: Levels, start: int, edges: np.ndarray, states: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each i, the next-state bits at levels >= start on the paths from edges[i] that
+    agree with states[i]: (i, bits, free bits) rows, ordered by i.
+
+    After BAND levels, paths that stand at the same node with the same unread bits of their
+    state have the same continuations: those are computed once, for one representative,
+    and joined back. This is what makes a batch cost less than its states one by one.
+    """
+    stop = min(start + BAND, levels.count)
+    owner, edge, value, free = _follow(f, levels, start, stop, edges, states)
+    if stop == levels.count:
+        return owner, value, free
+    width = levels.count // 2
+    unread = states[owner] & f.reads[edge >> 1]
+    # one representative per (edge, unread bits)
+    if int(edge.max(initial=0)) << width < 2**62:
+        order = np.argsort((edge << width) | unread)
+    else:
+        order = np.lexsort((unread, edge))
+    edge_s, unread_s = edge[order], unread[order]
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = (edge_s[1:] != edge_s[:-1]) | (unread_s[1:] != unread_s[:-1])
+    group = np.empty(len(order), dtype=np.int64)
+    group[order] = np.cumsum(first) - 1
+    sub_owner, sub_value, sub_free = _expand(f, levels, stop, edge_s[first], unread_s[first])
+    # join: every path gets every continuation of its group (sub_owner is ordered)
+    count = np.bincount(sub_owner, minlength=int(first.sum()))
+    begin = np.cumsum(count) - count
+    repeat = count[group]
+    total = int(repeat.sum())
+    offset = np.arange(total) - np.repeat(np.cumsum(repeat) - repeat, repeat)
+    pick = np.repeat(begin[group], repeat) + offset
+    return (
+        np.repeat(owner, repeat),
+        np.repeat(value, repeat) | sub_value[pick],
+        np.repeat(free, repeat) | sub_free[pick],
+    )
+
+
+def _follow(
+    f: BddArrays, levels: Levels, start: int, stop: int, edges: np.ndarray, states: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The paths from edges[i] through levels start..stop-1: (i, edge reached, next-state
+    bits set, next-state bits left free) rows, ordered by i.
+
+    A next-state variable that a path skips is free: recorded, not yet expanded, since
+    most such paths die further down at a current-state variable.
+    """
+    owner = np.arange(len(edges))
+    edge = edges.copy()
+    value = np.zeros(len(edges), dtype=np.int64)
+    free = np.zeros(len(edges), dtype=np.int64)
+    for level in range(start, stop):
+        node = edge >> 1
+        at = np.flatnonzero(f.level[node] == level)
+        if levels.primed[level]:
+            free[np.flatnonzero(f.level[node] > level)] |= 1 << int(levels.shift[level])
+        if len(at) == 0:
+            continue
+        n = node[at]
+        neg = edge[at] & 1
+        if not levels.primed[level]:
+            # a current-state variable: the state's bit picks the branch
+            bit = (states[owner[at]] >> levels.shift[level]) & 1
+            edge[at] = np.where(bit == 1, f.high[n], f.low[n]) ^ neg
+        else:
+            # a next-state variable: both values, each down its branch; interleaved, so
+            # that owners stay in order
+            edge[at] = f.low[n] ^ neg
+            split = np.zeros(len(edge), dtype=np.int64)
+            split[at] = 1
+            rows = np.repeat(np.arange(len(edge)), 1 + split)
+            second = np.zeros(len(rows), dtype=bool)
+            second[(np.cumsum(1 + split) - 1)[at]] = True
+            owner, edge, value, free = owner[rows], edge[rows], value[rows], free[rows]
+            edge[second] = f.high[n] ^ neg
+            value[second] |= 1 << int(levels.shift[level])
+        alive = edge != FALSE
+        if not alive.all():
+            owner, edge, value, free = owner[alive], edge[alive], value[alive], free[alive]
+    return owner, edge, value, free
+
+
+def _with_free_bits(
+    owner: np.ndarray, value: np.ndarray, free: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Every row once per valuation of its free bits (owners stay in order)."""
+    bits = int(np.bitwise_or.reduce(free)) if len(free) else 0
+    while bits:
+        bit = bits & -bits
+        bits ^= bit
+        has = ((free & bit) != 0).astype(np.int64)
+        rows = np.repeat(np.arange(len(owner)), 1 + has)
+        second = np.zeros(len(rows), dtype=bool)
+        second[(np.cumsum(1 + has) - 1)[has == 1]] = True
+        owner, value, free = owner[rows], value[rows], free[rows]
+        value[second] |= bit
+    return owner, value
