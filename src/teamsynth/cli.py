@@ -19,6 +19,7 @@ from teamsynth.budget import Budget
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import write_atomically
 from teamsynth.scenario.paths import is_scenario_path
+from teamsynth.slugs.nogc import cyclic_gc_paused
 from teamsynth.synth.result import Semantics, SynthOptions
 from teamsynth.view.terminal import (
     consoles,
@@ -238,7 +239,9 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         timeout=timeout,
         slugs_path=slugs_path,
     )
-    with budget.memory_limit(memory_limit):
+    # one command, one heap: the readers' millions of acyclic nodes are never worth a cyclic
+    # collection (after a 20 MB parse, its first pass costs 4 s that a --timeout would miss)
+    with budget.memory_limit(memory_limit), cyclic_gc_paused():
         if is_scenario_path(spec):
             code = _synthesize_scenario(spec, options, backend, output, as_json, out, err)
         else:
