@@ -237,6 +237,19 @@ def test_without_a_memory_limit_bdd_managers_get_no_ceiling():
         assert budget.headroom_bytes() is None
 
 
+def test_memory_error_inside_an_active_budget_is_one_error_naming_the_phase():
+    with pytest.raises(MemoryLimitExceeded) as e, budget.watching_memory(None):
+        with Budget(phase="building the BDDs").active():
+            raise MemoryError
+    assert e.value.message == "out of memory while building the BDDs"
+
+
+def test_simulate_over_the_memory_limit_stops_with_one_line():
+    door = Path(__file__).resolve().parents[1] / "scenarios" / "door.yaml"
+    result = run("simulate", door, "--memory-limit", "1", "-q")
+    assert_one_error_line(result, r"error: memory limit of 1 MiB reached while [a-z].*")
+
+
 def test_memory_limit_undoes_the_address_space_backstop_afterwards():
     import resource
 

@@ -177,6 +177,16 @@ def resident_mib() -> float:
         return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def _address_space_mib() -> float:
+    """The process's virtual size now (Linux), else 0."""
+    try:
+        with open("/proc/self/statm", "rb") as f:
+            pages = int(f.read().split()[0])
+        return pages * os.sysconf("SC_PAGE_SIZE") / _MIB
+    except (OSError, ValueError, IndexError):
+        return 0.0
+
+
 def physical_mib() -> int | None:
     try:
         return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") // _MIB
@@ -226,10 +236,11 @@ def memory_limit(mib: int | None) -> Iterator[None]:
             yield
             return
         soft, hard = resource.getrlimit(resource.RLIMIT_AS)
-        backstop = (2 * mib + _ADDRESS_SPACE_SLACK_MIB) * _MIB
-        lowered = backstop < soft or soft == resource.RLIM_INFINITY
+        # above what is mapped already, so that only growth can reach it
+        backstop = int((_address_space_mib() + 2 * mib + _ADDRESS_SPACE_SLACK_MIB) * _MIB)
         if hard != resource.RLIM_INFINITY:
             backstop = min(backstop, hard)
+        lowered = soft == resource.RLIM_INFINITY or backstop < soft
         if lowered:
             resource.setrlimit(resource.RLIMIT_AS, (backstop, hard))
         try:
