@@ -9,13 +9,13 @@ own files simply find it absent.
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 from teamsynth.errors import AutomatonFormatError, Location
-from teamsynth.io import read_text
+from teamsynth.io import read_text, write_atomically
 
 
 @dataclass(frozen=True)
@@ -46,19 +46,83 @@ class Automaton:
 
 def automaton_to_json(a: Automaton) -> str:
     """Deterministic JSON text: same automaton, same bytes."""
+    return "".join(automaton_json_chunks(a))
+
+
+def write_automaton(path: str | Path, a: Automaton) -> None:
+    """`automaton_to_json` written to `path` block by block (atomically), never whole in
+    memory: a large strategy's text runs to gigabytes."""
+    write_atomically(Path(path), automaton_json_chunks(a))
+
+
+def automaton_json_chunks(a: Automaton) -> Iterator[str]:
+    """`automaton_to_json`'s text in pieces: the header, then blocks of node lines."""
     meta = dict(a.meta)
     if a.initial is not None:
         meta["initial_nodes"] = a.initial
     doc: dict[str, Any] = {"version": a.version, "slugs": a.slugs, "variables": list(a.variables)}
     if meta:
         doc["teamsynth"] = meta
-    lines = [json.dumps(doc, sort_keys=False)[:-1] + ', "nodes": {']
-    for i, n in enumerate(a.nodes):
-        sep = "," if i + 1 < len(a.nodes) else ""
-        body = json.dumps({"rank": n.rank, "state": list(n.state), "trans": list(n.trans)})
-        lines.append(f'  "{i}": {body}{sep}')
-    lines.append("}}")
-    return "\n".join(lines) + "\n"
+    yield json.dumps(doc, sort_keys=False)[:-1] + ', "nodes": {\n'
+    last = len(a.nodes) - 1
+    if isinstance(a.nodes, NodeBlocks):
+        lines = _block_lines(a.nodes, len(a.variables), last)
+    else:
+        lines = (
+            f'  "{i}": '
+            + json.dumps({"rank": n.rank, "state": list(n.state), "trans": list(n.trans)})
+            + ("," if i < last else "")
+            for i, n in enumerate(a.nodes)
+        )
+    block: list[str] = []
+    for line in lines:
+        block.append(line)
+        if len(block) == 4096:
+            yield "\n".join(block) + "\n"
+            block = []
+    yield "".join(line + "\n" for line in block) + "}}\n"
+
+
+@runtime_checkable
+class NodeBlocks(Protocol):
+    """Nodes that can be read in blocks of plain columns (what a large strategy keeps):
+    (first id, state codes (first variable most significant), ranks, transition offsets
+    (one more than nodes, absolute), transitions)."""
+
+    def blocks(self) -> Iterator[tuple[int, list[int], list[int], list[int], list[int]]]: ...
+
+
+def _block_lines(nodes: NodeBlocks, width: int, last: int) -> Iterator[str]:
+    """The node lines json.dumps would write, formatted straight from the columns."""
+    states_text = _StateText(width)
+    for first, states, ranks, offsets, trans in nodes.blocks():
+        base = offsets[0]
+        texts = list(map(str, trans))
+        for k, (state, rank) in enumerate(zip(states, ranks, strict=True)):
+            i = first + k
+            succ = ", ".join(texts[offsets[k] - base : offsets[k + 1] - base])
+            sep = "," if i < last else ""
+            yield (
+                f'  "{i}": {{"rank": {rank}, "state": [{states_text(state)}], '
+                f'"trans": [{succ}]}}{sep}'
+            )
+
+
+class _StateText:
+    """A state code as JSON's "0, 1, ..." list body, one table look-up per byte."""
+
+    def __init__(self, width: int):
+        self.width = width
+        self.table = [", ".join(format(v, "08b")) for v in range(256)]
+        head = width % 8
+        self.head_shift = width - head
+        self.head = [", ".join(format(v, f"0{head}b")) for v in range(1 << head)] if head else []
+
+    def __call__(self, code: int) -> str:
+        parts = [self.head[code >> self.head_shift]] if self.head else []
+        for shift in range(self.head_shift - 8, -1, -8):
+            parts.append(self.table[(code >> shift) & 0xFF])
+        return ", ".join(parts)
 
 
 def _is_int(v: object) -> bool:

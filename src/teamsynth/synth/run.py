@@ -4,11 +4,9 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from pathlib import Path
 
 from teamsynth.budget import Budget
-from teamsynth.io import write_atomically
-from teamsynth.slugs.automaton import automaton_to_json
+from teamsynth.slugs.automaton import write_automaton
 from teamsynth.slugs.load import load_spec
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
@@ -37,10 +35,10 @@ def synthesize_file(
         result = engine.solve(spec, solving)
     summary = result_summary(result, spec_path)
     if strategy_path and result.strategy is not None:
-        write_atomically(Path(strategy_path), automaton_to_json(result.strategy))
+        write_automaton(strategy_path, result.strategy)
         summary["strategy"] = strategy_path
     if counterstrategy_path and result.counterstrategy is not None:
-        write_atomically(Path(counterstrategy_path), automaton_to_json(result.counterstrategy))
+        write_automaton(counterstrategy_path, result.counterstrategy)
         summary["counterstrategy"] = counterstrategy_path
     if result.verdict is Verdict.REALIZABLE and counterstrategy_path:
         summary["message"] = "realizable: no counterstrategy to write"
