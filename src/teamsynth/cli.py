@@ -52,6 +52,22 @@ def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
     return wrapper
 
 
+def without_cyclic_gc(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The cyclic collector paused for a one-shot command, outside `reports_errors`.
+
+    A spec's millions of acyclic nodes are never worth a collection: the first pass after a
+    20 MB parse costs 4 s that a --timeout would miss. Outside the error handler, so that a
+    timeout's traceback (holding the whole parse) is dropped before collection resumes.
+    """
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        with cyclic_gc_paused():
+            return command(*args, **kwargs)
+
+    return wrapper
+
+
 def output_options(
     command: Callable[..., Any] | None = None, *, quiet: str = "No progress on stderr."
 ) -> Callable[..., Any]:
@@ -210,6 +226,7 @@ def check(scenario: str) -> None:
 @backend_options
 @memory_option
 @output_options
+@without_cyclic_gc
 @reports_errors
 def synthesize(spec: str, output: str | None, counterstrategy: str | None, check_only: bool,
                as_json: bool,
@@ -239,9 +256,7 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         timeout=timeout,
         slugs_path=slugs_path,
     )
-    # one command, one heap: the readers' millions of acyclic nodes are never worth a cyclic
-    # collection (after a 20 MB parse, its first pass costs 4 s that a --timeout would miss)
-    with budget.memory_limit(memory_limit), cyclic_gc_paused():
+    with budget.memory_limit(memory_limit):
         if is_scenario_path(spec):
             code = _synthesize_scenario(spec, options, backend, output, as_json, out, err)
         else:
