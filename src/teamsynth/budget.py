@@ -85,7 +85,7 @@ class Budget:
             self.phase, self.note, self._done, self._total, self._unit = saved
 
     def noting(self, note: str) -> None:
-        """Say where the phase is at (shown after its name); checked at the next check."""
+        """Say where the phase is at, shown after its name ("Z iteration 3")."""
         self.note = note
 
     def counting(self, total: int, unit: str) -> None:
