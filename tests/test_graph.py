@@ -253,3 +253,28 @@ def test_graph_search_keeps_to_the_budget_and_names_its_phase():
     assert result.verdict is Verdict.TIMEOUT
     assert result.message == "timed out after 3 s while solving (graph search)"
     assert solve_graph(game, SynthOptions()).verdict is Verdict.REALIZABLE
+
+
+def test_synthesize_scenario_reports_all_the_time_an_agent_took(tmp_path):
+    """The table's time covers compiling the texts and writing the files, not the solve
+    alone (which graph search makes the smallest part)."""
+    import json
+
+    from cli_run import run
+
+    result = run("synthesize", DOOR, "-o", tmp_path / "door", "--json")
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)["agents"]
+    assert [r["agent"] for r in rows] == ["quad", "digit"]
+    for row in rows:
+        assert row["seconds"] >= row["realizability_s"] + row["extraction_s"]
+        assert all(Path(f).exists() for f in row["files"])
+
+
+def test_no_graph_gives_the_same_strategy_files(tmp_path):
+    from cli_run import run
+
+    assert run("synthesize", DOOR, "-o", tmp_path / "on", "-q").exit_code == 0
+    assert run("synthesize", DOOR, "-o", tmp_path / "off", "-q", "--no-graph").exit_code == 0
+    for name in ("quad.json", "digit.json", "digit.slugsin"):
+        assert (tmp_path / "on" / name).read_bytes() == (tmp_path / "off" / name).read_bytes()

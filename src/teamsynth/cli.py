@@ -125,6 +125,13 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 show_default=True,
                 help="CUDD's dynamic variable reordering during the fixpoints (builtin).",
             ),
+            click.option(
+                "--graph/--no-graph",
+                default=True,
+                show_default=True,
+                help="Solve a scenario agent without inputs (others: ignore) by graph search "
+                "on its states instead of BDD fixpoints: the same strategy (builtin).",
+            ),
         ]
     ):
         command = option(command)
@@ -231,8 +238,8 @@ def check(scenario: str) -> None:
 def synthesize(spec: str, output: str | None, counterstrategy: str | None, check_only: bool,
                as_json: bool,
                backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-               reorder: bool, robotics_semantics: bool, memory_limit: int | None, quiet: bool,
-               no_color: bool) -> None:
+               reorder: bool, graph: bool, robotics_semantics: bool, memory_limit: int | None,
+               quiet: bool, no_color: bool) -> None:
     """Decide realizability of SPEC and, with -o, write its strategy. For a scenario
     (.yaml), synthesize every agent and write its .structuredslugs, .slugsin and .json into
     the folder -o (default build/<scenario name>).
@@ -253,6 +260,7 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         counterstrategy=counterstrategy is not None,
         recycle=recycle,
         reorder=reorder,
+        graph=graph,
         timeout=timeout,
         slugs_path=slugs_path,
     )
@@ -294,7 +302,7 @@ def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> i
         outcomes = synthesize_team(scenario, out_dir, options, backend, bar.update)
     rows = [
         {"agent": o.agent, **result_summary(o.result, str(o.files[0])),
-         "files": [str(f) for f in o.files]}
+         "seconds": round(o.seconds, 4), "files": [str(f) for f in o.files]}
         for o in outcomes
     ]
     if as_json:
@@ -355,7 +363,7 @@ def _stdout_is_terminal() -> bool:
 
 
 def _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks, backend,
-                 slugs_path, timeout, recycle, reorder, robotics_semantics):
+                 slugs_path, timeout, recycle, reorder, graph, robotics_semantics):
     from teamsynth.runtime.executor import RunOptions
 
     for option, value, minimum in (("--cycles", cycles, 1), ("--steps", steps, 0),
@@ -364,7 +372,7 @@ def _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ti
         _at_least(option, value, minimum)
     synth = SynthOptions(
         semantics=Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD,
-        recycle=recycle, reorder=reorder, timeout=timeout, slugs_path=slugs_path,
+        recycle=recycle, reorder=reorder, graph=graph, timeout=timeout, slugs_path=slugs_path,
     )
     return RunOptions(cycles=cycles, steps=steps, sensing_range=sensing_range, assign=assign,
                       coordination=coordination, deadlock_ticks=deadlock_ticks, backend=backend,
@@ -423,8 +431,8 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
              coordination: str, deadlock_ticks: int, trace_path: str | None,
              waypoints_path: str | None, html_path: str | None, delay: float, as_json: bool,
              backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-             reorder: bool, robotics_semantics: bool, memory_limit: int | None, quiet: bool,
-             no_color: bool) -> None:
+             reorder: bool, graph: bool, robotics_semantics: bool, memory_limit: int | None,
+             quiet: bool, no_color: bool) -> None:
     """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
     can resolve them and returns to its tasks, resynthesizing controllers as it goes.
 
@@ -441,7 +449,8 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     from teamsynth.view.terminal import render_run_summary, run_summary
 
     options = _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks,
-                           backend, slugs_path, timeout, recycle, reorder, robotics_semantics)
+                           backend, slugs_path, timeout, recycle, reorder, graph,
+                           robotics_semantics)
     _at_least("--memory-limit", memory_limit, 1)
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)

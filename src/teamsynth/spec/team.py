@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +23,8 @@ class AgentOutcome:
     result: SynthResult
     #: the files written for this agent: structured slugs, slugsin and (if realizable) JSON
     files: tuple[Path, ...]
+    #: all the agent took: compiling its texts, solving, writing its files (wall seconds)
+    seconds: float = 0.0
 
 
 def synthesize_team(
@@ -37,6 +40,7 @@ def synthesize_team(
     for agent in scenario.agents:
         if progress is not None:
             progress(agent.name)
+        began = time.monotonic()
         compiled = compile_agent(scenario, agent.name)
         structured = compiled.structured
         slugsin = compiled.slugsin()
@@ -50,7 +54,7 @@ def synthesize_team(
         if result.strategy is not None:
             files.append(base.with_suffix(".json"))
             write_atomically(files[2], automaton_to_json(result.strategy))
-        outcomes.append(AgentOutcome(agent.name, result, tuple(files)))
+        outcomes.append(AgentOutcome(agent.name, result, tuple(files), time.monotonic() - began))
     return tuple(outcomes)
 
 

@@ -129,7 +129,8 @@ def render_result(console: Console, summary: dict) -> None:
 
 
 def render_team(console: Console, scenario: str, rows: list[dict], out_dir) -> None:
-    """One line per agent: verdict, sizes and time; then where the files went."""
+    """One line per agent: verdict, sizes and all the time it took (compiling the texts,
+    solving, writing); then where the files went."""
     table = Table(title=f"scenario {scenario}", title_justify="left")
     for name in ("agent", "verdict", "variables", "strategy nodes", "time (s)"):
         table.add_column(name, justify="left" if name in ("agent", "verdict") else "right")
@@ -140,7 +141,7 @@ def render_team(console: Console, scenario: str, rows: list[dict], out_dir) -> N
             f"[{_STYLE.get(verdict, 'bold yellow')}]{verdict.value}[/]",
             str(row["variables"]),
             "" if row["strategy_nodes"] is None else str(row["strategy_nodes"]),
-            f"{row['realizability_s'] + row['extraction_s']:.3f}",
+            f"{row['seconds']:.3f}",
         )
     console.print(table)
     console.print(f"files in {out_dir}/")
