@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
+import numpy as np
+
 from teamsynth.errors import AutomatonFormatError, Location
 from teamsynth.io import read_text, write_atomically
 
@@ -85,44 +87,62 @@ def automaton_json_chunks(a: Automaton) -> Iterator[str]:
 
 @runtime_checkable
 class NodeBlocks(Protocol):
-    """Nodes that can be read in blocks of plain columns (what a large strategy keeps):
-    (first id, state codes (first variable most significant), ranks, transition offsets
-    (one more than nodes, absolute), transitions)."""
+    """Nodes that can be read in blocks of columns (what a large strategy keeps): (first
+    id, state codes (int64 array, first variable most significant), ranks, transition
+    offsets (one more than nodes, absolute), transitions (integer array))."""
 
-    def blocks(self) -> Iterator[tuple[int, list[int], list[int], list[int], list[int]]]: ...
+    def blocks(self) -> Iterator[tuple[int, np.ndarray, list[int], list[int], np.ndarray]]: ...
 
 
 def _block_lines(nodes: NodeBlocks, width: int, last: int) -> Iterator[str]:
-    """The node lines json.dumps would write, formatted straight from the columns."""
-    states_text = _StateText(width)
+    """The node lines json.dumps would write, formatted straight from the columns: each
+    block's states and transitions become two long strings, and a line takes slices."""
+    state_len = max(3 * width - 2, 0)
     for first, states, ranks, offsets, trans in nodes.blocks():
+        state_text = _states_text(states, width)
+        trans_text, ends = _ids_text(trans.astype(np.int64))
         base = offsets[0]
-        texts = list(map(str, trans))
-        for k, (state, rank) in enumerate(zip(states, ranks, strict=True)):
+        for k, rank in enumerate(ranks):
             i = first + k
-            succ = ", ".join(texts[offsets[k] - base : offsets[k + 1] - base])
+            begin, end = ends[offsets[k] - base], ends[offsets[k + 1] - base] - 2
+            succ = trans_text[begin:end] if end > begin else ""
             sep = "," if i < last else ""
-            yield (
-                f'  "{i}": {{"rank": {rank}, "state": [{states_text(state)}], '
-                f'"trans": [{succ}]}}{sep}'
-            )
+            state = state_text[k * state_len : (k + 1) * state_len]
+            yield f'  "{i}": {{"rank": {rank}, "state": [{state}], "trans": [{succ}]}}{sep}'
 
 
-class _StateText:
-    """A state code as JSON's "0, 1, ..." list body, one table look-up per byte."""
+def _ids_text(ids: np.ndarray) -> tuple[str, list[int]]:
+    """`", ".join(map(str, ids))` (ids >= 0) and where each id starts in it (one more
+    entry: the length plus 2), written on arrays: every id right-aligned in a fixed-width
+    row followed by ", ", then the leading zeros dropped."""
+    digits = np.searchsorted(_POWERS_OF_TEN, ids, side="right") + 1
+    starts = np.concatenate(([0], np.cumsum(digits + 2)))
+    width = int(digits.max(initial=1))
+    chars = np.empty((len(ids), width + 2), dtype=np.uint8)
+    chars[:, width] = ord(",")
+    chars[:, width + 1] = ord(" ")
+    rest = ids.copy()
+    for column in reversed(range(width)):
+        chars[:, column] = ord("0") + rest % 10
+        rest //= 10
+    keep = np.ones((len(ids), width + 2), dtype=bool)
+    keep[:, :width] = np.arange(width) >= (width - digits)[:, None]
+    return chars[keep][:-2].tobytes().decode("ascii"), starts.tolist()
 
-    def __init__(self, width: int):
-        self.width = width
-        self.table = [", ".join(format(v, "08b")) for v in range(256)]
-        head = width % 8
-        self.head_shift = width - head
-        self.head = [", ".join(format(v, f"0{head}b")) for v in range(1 << head)] if head else []
 
-    def __call__(self, code: int) -> str:
-        parts = [self.head[code >> self.head_shift]] if self.head else []
-        for shift in range(self.head_shift - 8, -1, -8):
-            parts.append(self.table[(code >> shift) & 0xFF])
-        return ", ".join(parts)
+_POWERS_OF_TEN = np.array([10**k for k in range(1, 19)], dtype=np.int64)
+
+
+def _states_text(codes: np.ndarray, width: int) -> str:
+    """Every code's "0, 1, ..." list body (first variable from the most significant bit),
+    concatenated: 3 * width - 2 characters each."""
+    if width == 0:
+        return ""
+    chars = np.full((len(codes), 3 * width), ord(" "), dtype=np.uint8)
+    chars[:, 1::3] = ord(",")
+    for j in range(width):
+        chars[:, 3 * j] = ord("0") + ((codes >> (width - 1 - j)) & 1)
+    return chars[:, : 3 * width - 2].tobytes().decode("ascii")
 
 
 def _is_int(v: object) -> bool:

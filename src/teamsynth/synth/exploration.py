@@ -202,23 +202,23 @@ class StrategyNodes(Sequence[AutomatonNode]):
 
     def __iter__(self) -> Iterator[AutomatonNode]:
         for _, states, ranks, offsets, trans in self.blocks():
-            for k in range(len(states)):
-                key = states[k] * self.goals + ranks[k]
-                yield self._node(key, trans[offsets[k] - offsets[0] : offsets[k + 1] - offsets[0]])
+            ids = trans.tolist()
+            begin = offsets[0]
+            for k, (state, rank) in enumerate(zip(states.tolist(), ranks, strict=True)):
+                succ = ids[offsets[k] - begin : offsets[k + 1] - begin]
+                yield AutomatonNode(rank, decode(state, self.width), tuple(succ))
 
     def blocks(
         self, size: int = 1 << 15
-    ) -> Iterator[tuple[int, list[int], list[int], np.ndarray, list[int]]]:
+    ) -> Iterator[tuple[int, np.ndarray, list[int], list[int], np.ndarray]]:
         """(first id, state codes, ranks, transition offsets (one more), transitions) per
         block of `size` nodes."""
         for begin in range(0, len(self), size):
             end = min(len(self), begin + size)
             keys = self.keys[begin:end]
             offsets = self.offsets[begin : end + 1]
-            trans = self._store.read(int(offsets[0]), int(offsets[-1])).tolist()
-            states = (keys // self.goals).tolist()
-            ranks = (keys % self.goals).tolist()
-            yield begin, states, ranks, offsets.tolist(), trans
+            trans = self._store.read(int(offsets[0]), int(offsets[-1]))
+            yield begin, keys // self.goals, (keys % self.goals).tolist(), offsets.tolist(), trans
 
     def _node(self, key: int, trans: list[int]) -> AutomatonNode:
         state, rank = divmod(key, self.goals)

@@ -31,6 +31,10 @@ class Levels:
     count: int
     shift: np.ndarray  # per level: the variable's bit in a code
     primed: np.ndarray  # per level: True for a next-state variable
+    #: gaps[a + 1, b]: the bits of the next-state variables at levels strictly between a
+    #: and b (a = -1: above the first level; b = count: the constants' level), which a path
+    #: from a node at level a to one at level b leaves free
+    gaps: np.ndarray
 
     @classmethod
     def of(cls, mgr: cudd.BDD, pre: tuple[str, ...]) -> Levels:
@@ -45,7 +49,12 @@ class Levels:
                 (mgr.level_of_var(name + "'"), True),
             ):
                 shift[level], primed[level] = bit, is_primed
-        return cls(count, shift, primed)
+        gaps = np.zeros((count + 1, count + 1), dtype=np.int64)
+        for a in range(-1, count):
+            for b in range(a + 2, count + 1):
+                below = 1 << int(shift[b - 1]) if primed[b - 1] else 0
+                gaps[a + 1, b] = gaps[a + 1, b - 1] | below
+        return cls(count, shift, primed, gaps)
 
 
 @dataclass(frozen=True)
@@ -100,12 +109,12 @@ class BddArrays:
 def successors(f: BddArrays, levels: Levels, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Every (i, t) with f(states[i], t), as two columns ordered by i, then by t."""
     owner, value, free = _expand(f, levels, 0, np.full(len(states), f.root), states)
+    free |= levels.gaps[0, f.level[f.root >> 1]]
     owner, target = _with_free_bits(owner, value, free)
-    # owners come out in order; sort each one's targets
     width = levels.count // 2
     if len(states) << width < 2**62:
         key = np.sort((owner << width) | target)
-        return owner, key & ((1 << width) - 1)
+        return key >> width, key & ((1 << width) - 1)
     order = np.lexsort((target, owner))
     return owner[order], target[order]
 
@@ -129,7 +138,7 @@ def _expand(
     f: BddArrays, levels: Levels, start: int, edges: np.ndarray, states: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For each i, the next-state bits at levels >= start on the paths from edges[i] that
-    agree with states[i]: (i, bits, free bits) rows, ordered by i.
+    agree with states[i]: (i, bits, free bits) rows, in no particular order.
 
     After BAND levels, paths that stand at the same node with the same unread bits of their
     state have the same continuations: those are computed once, for one representative,
@@ -152,13 +161,14 @@ def _expand(
     group = np.empty(len(order), dtype=np.int64)
     group[order] = np.cumsum(first) - 1
     sub_owner, sub_value, sub_free = _expand(f, levels, stop, edge_s[first], unread_s[first])
-    # join: every path gets every continuation of its group (sub_owner is ordered)
+    # join: every path gets every continuation of its group
+    by_group = np.argsort(sub_owner)
     count = np.bincount(sub_owner, minlength=int(first.sum()))
     begin = np.cumsum(count) - count
     repeat = count[group]
     total = int(repeat.sum())
     offset = np.arange(total) - np.repeat(np.cumsum(repeat) - repeat, repeat)
-    pick = np.repeat(begin[group], repeat) + offset
+    pick = by_group[np.repeat(begin[group], repeat) + offset]
     return (
         np.repeat(owner, repeat),
         np.repeat(value, repeat) | sub_value[pick],
@@ -170,10 +180,10 @@ def _follow(
     f: BddArrays, levels: Levels, start: int, stop: int, edges: np.ndarray, states: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The paths from edges[i] through levels start..stop-1: (i, edge reached, next-state
-    bits set, next-state bits left free) rows, ordered by i.
+    bits set, next-state bits left free) rows, in no particular order.
 
-    A next-state variable that a path skips is free: recorded, not yet expanded, since
-    most such paths die further down at a current-state variable.
+    A next-state variable that a path skips is free: recorded from the levels of the two
+    nodes around the gap, and expanded only at the end (most paths die further down).
     """
     owner = np.arange(len(edges))
     edge = edges.copy()
@@ -182,28 +192,28 @@ def _follow(
     for level in range(start, stop):
         node = edge >> 1
         at = np.flatnonzero(f.level[node] == level)
-        if levels.primed[level]:
-            free[np.flatnonzero(f.level[node] > level)] |= 1 << int(levels.shift[level])
         if len(at) == 0:
             continue
         n = node[at]
         neg = edge[at] & 1
+        gaps = levels.gaps[level + 1]
         if not levels.primed[level]:
             # a current-state variable: the state's bit picks the branch
             bit = (states[owner[at]] >> levels.shift[level]) & 1
-            edge[at] = np.where(bit == 1, f.high[n], f.low[n]) ^ neg
+            child = np.where(bit == 1, f.high[n], f.low[n]) ^ neg
+            edge[at] = child
+            free[at] |= gaps[f.level[child >> 1]]
         else:
-            # a next-state variable: both values, each down its branch; interleaved, so
-            # that owners stay in order
-            edge[at] = f.low[n] ^ neg
-            split = np.zeros(len(edge), dtype=np.int64)
-            split[at] = 1
-            rows = np.repeat(np.arange(len(edge)), 1 + split)
-            second = np.zeros(len(rows), dtype=bool)
-            second[(np.cumsum(1 + split) - 1)[at]] = True
-            owner, edge, value, free = owner[rows], edge[rows], value[rows], free[rows]
-            edge[second] = f.high[n] ^ neg
-            value[second] |= 1 << int(levels.shift[level])
+            # a next-state variable: both values, each down its branch (the high one as
+            # a new row)
+            low, high = f.low[n] ^ neg, f.high[n] ^ neg
+            high_free = free[at] | gaps[f.level[high >> 1]]
+            edge[at] = low
+            free[at] |= gaps[f.level[low >> 1]]
+            owner = np.concatenate((owner, owner[at]))
+            value = np.concatenate((value, value[at] | (1 << int(levels.shift[level]))))
+            free = np.concatenate((free, high_free))
+            edge = np.concatenate((edge, high))
         alive = edge != FALSE
         if not alive.all():
             owner, edge, value, free = owner[alive], edge[alive], value[alive], free[alive]
