@@ -15,6 +15,7 @@ from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
+from teamsynth.synth.order import adopt_if_smaller, static_order
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.strategy import extract
 from teamsynth.synth.symbolic import SymbolicSpec, build, memory_guard
@@ -63,7 +64,11 @@ class BuiltinBackend:
     def _solve(
         self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float, deadline: Budget
     ) -> SynthResult:
-        sym = build(spec, reorder=options.reorder)
+        order = static_order(spec) if options.static_order else None
+        # with reordering on, the static order must first prove itself (order.KEEP)
+        sym = build(spec, reorder=options.reorder, order=None if options.reorder else order)
+        if order is not None and options.reorder:
+            adopt_if_smaller(sym, order)
         with memory_guard(sym.mgr):
             return self._decide(sym, spec, options, sizes, start, deadline)
 
@@ -77,11 +82,20 @@ class BuiltinBackend:
         deadline: Budget,
     ) -> SynthResult:
         with deadline.running("solving"):
-            it = winning_set(sym, options.recycle, deadline, _outer_iterations(deadline))
             robotics = options.semantics is Semantics.ROBOTICS
+            it = winning_set(
+                sym,
+                options.recycle,
+                deadline,
+                _outer_iterations(deadline),
+                early=options.early_fixpoints,
+                per_goal=options.z_per_goal,
+                lost=_lost(sym, robotics) if options.stop_when_lost else None,
+            )
             ok = realizable(sym, it.winning, robotics)
         solved = time.monotonic()
-        sizes = dataclasses.replace(sizes, winning_bdd_nodes=cudd.node_count(it.winning))
+        if it.complete:  # else `winning` only bounds the winning set: no size to report
+            sizes = dataclasses.replace(sizes, winning_bdd_nodes=cudd.node_count(it.winning))
         log = f"{it.outer_iterations} outer iterations"
         # Reordering pays during the fixpoints; extraction only cofactors, where a reorder
         # between steps costs more than it saves (SLUGS turns it off there too).
@@ -119,6 +133,11 @@ class BuiltinBackend:
             symbolic=SymbolicStrategy(sym, it),
             log=log,
         )
+
+
+def _lost(sym: SymbolicSpec, robotics: bool) -> Callable[[cudd.Function], bool]:
+    """Whether the initial condition already fails on an iterate (which bounds W from above)."""
+    return lambda z: not realizable(sym, z, robotics)
 
 
 def _outer_iterations(deadline: Budget) -> Callable[[str], None]:

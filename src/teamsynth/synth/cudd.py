@@ -28,8 +28,22 @@ def and_exists(u: cudd.Function, v: cudd.Function, qvars: set[str]) -> cudd.Func
     return cudd.and_exists(u, v, qvars)
 
 
+def set_order(mgr: cudd.BDD, order: list[str]) -> None:
+    """Put the variables at the levels of `order` (top first), e.g. right after declaring."""
+    mgr.reorder({v: level for level, v in enumerate(order)})
+
+
 def set_reordering(mgr: cudd.BDD, on: bool) -> None:
     mgr.configure(reordering=on)
+
+
+def reordering(mgr: cudd.BDD) -> bool:
+    return bool(mgr.configure()["reordering"])
+
+
+def shared_size(fs: list[cudd.Function]) -> int:
+    """Nodes of several BDDs together, shared nodes counted once."""
+    return cudd.count_nodes(fs)
 
 
 def node_count(u: cudd.Function) -> int:

@@ -15,6 +15,7 @@ what strategy extraction needs; they come back in `WinningIterates`.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -31,12 +32,15 @@ class WinningIterates:
     `layers[j]` lists the transition sets `(J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')` (SYS_TRANS not yet
     conjoined) at
     the innermost fixpoint, for every Y-iteration and assumption i, in the order computed:
-    earlier layers lead closer to J_j. `outer_iterations` counts Z-iterations.
+    earlier layers lead closer to J_j. `outer_iterations` counts Z-iterations. `complete` is
+    False when the outer loop stopped because the initial states were lost (`lost`): then
+    `winning` only contains the winning set, and the layers are of no use.
     """
 
     winning: cudd.Function
     layers: tuple[tuple[cudd.Function, ...], ...]
     outer_iterations: int
+    complete: bool = True
 
 
 class _Budget:
@@ -69,19 +73,30 @@ def _innermost(
     assumption: cudd.Function,
     start: cudd.Function,
     budget: _Budget,
+    early: bool,
+    prime: Callable[[cudd.Function], cudd.Function],
 ) -> tuple[cudd.Function, cudd.Function]:
     """νX. CPre(towards_goal ∨ (¬A_i ∧ X')), from `start` ⊇ the answer; returns X and its target.
 
     The target (transitions that make progress or stay in X) is returned without SYS_TRANS
     conjoined: the strategy needs it only for the last Z-iteration, and conjoins it then.
+    With `early`, a target equal to the last one ends the loop: X = CPre(target) is then
+    already known, which saves the CPre that would only confirm it (the whole loop when
+    A_i = TRUE, the target then not depending on X at all).
     """
     x_old = None
     x = start
-    target = sym.mgr.false
+    target = None
+    leave = ~assumption
     while x != x_old:
         budget.tick("X")
         x_old = x
-        target = towards_goal | (sym.prime(x) & ~assumption)
+        target_old = target
+        # with A_i = TRUE nothing is left to stay in X by: no need to prime X
+        stay = leave if early and leave == sym.mgr.false else prime(x) & leave
+        target = towards_goal | stay
+        if early and target == target_old:
+            break
         x = cpre(sym, target)
     return x, target
 
@@ -92,22 +107,33 @@ def _middle(
     z: cudd.Function,
     warm: dict[tuple[int, int], cudd.Function],
     budget: _Budget,
+    early: bool,
+    prime: Callable[[cudd.Function], cudd.Function],
 ) -> tuple[cudd.Function, list[cudd.Function], dict[tuple[int, int], cudd.Function]]:
-    """μY. ⋁_i νX. CPre((J ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')); also the strategy layers for J."""
+    """μY. ⋁_i νX. CPre((J ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')); also the strategy layers for J.
+
+    With `early`, the loop ends as soon as `towards_goal` repeats (Y's growth fell inside
+    J ∧ Z'): every X, and so Y, would come out as they are. The plain loop's last round would
+    only repeat the previous round's layers, which add nothing to a strategy (see strategy).
+    """
     mgr = sym.mgr
-    reach_goal = goal & sym.prime(z)
+    reach_goal = goal & prime(z)
     y_old = None
     y = mgr.false
+    towards_goal = None
     layers: list[cudd.Function] = []
     found: dict[tuple[int, int], cudd.Function] = {}
     k = 0
     while y != y_old:
         budget.tick("Y")
         y_old = y
-        towards_goal = reach_goal | sym.prime(y_old)
-        y = y_old
+        towards_old = towards_goal
+        towards_goal = reach_goal | prime(y_old)
+        if early and towards_goal == towards_old:
+            break
         for i, assumption in enumerate(sym.env_liveness):
-            x, paths = _innermost(sym, towards_goal, assumption, warm.get((k, i), mgr.true), budget)
+            start = warm.get((k, i), mgr.true)
+            x, paths = _innermost(sym, towards_goal, assumption, start, budget, early, prime)
             found[(k, i)] = x
             layers.append(paths)
             y = y | x
@@ -120,15 +146,26 @@ def winning_set(
     recycle: bool = True,
     deadline: Deadline | None = None,
     progress: Callable[[str], None] | None = None,
+    *,
+    early: bool = True,
+    per_goal: bool = True,
+    lost: Callable[[cudd.Function], bool] | None = None,
 ) -> WinningIterates:
     """νZ. ⋀_j μY. ⋁_i νX. CPre((J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')), with its strategy layers.
 
     With `recycle`, each X-fixpoint starts from its value in the previous Z-iteration instead
     of TRUE: Z only shrinks, so by monotonicity that value contains the new greatest fixpoint
-    and the iteration reaches the same set in fewer steps.
+    and the iteration reaches the same set in fewer steps. With `per_goal`, Z shrinks after
+    each guarantee instead of after all of them: Z ∧ Y_j(Z) still contains W (W ⊆ Y_j(W) ⊆
+    Y_j(Z)), and a round that changes nothing has seen every j at Z = W, so the last round's
+    layers are the plain loop's. `early` shortens the inner loops (see `_innermost`). With
+    `lost`, the loop stops once lost(Z) holds (the iterates only shrink towards W, so W is
+    lost too): the verdict is then known, the iterates are not (`complete` is False).
     """
     budget = _Budget(deadline, progress)
     mgr = sym.mgr
+    # the same sets come back to be primed (Y of one round is often Z of the next)
+    prime = functools.lru_cache(maxsize=2)(sym.prime) if early else sym.prime
     warm: list[dict[tuple[int, int], cudd.Function]] = [{} for _ in sym.sys_liveness]
     z_old = None
     z = mgr.true
@@ -138,14 +175,16 @@ def winning_set(
         budget.tick(f"Z iteration {rounds + 1}")
         z_old = z
         layers = []
-        z = mgr.true
         for j, goal in enumerate(sym.sys_liveness):
-            y, goal_layers, found = _middle(sym, goal, z_old, warm[j], budget)
+            at = z if per_goal else z_old
+            y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
             if recycle:
                 warm[j] = found
             layers.append(goal_layers)
             z = z & y
         rounds += 1
+        if lost is not None and z != z_old and lost(z):
+            return WinningIterates(z, tuple(tuple(g) for g in layers), rounds, complete=False)
     check(z == z_old, "Z reached its fixpoint")
     return WinningIterates(z, tuple(tuple(g) for g in layers), rounds)
 

@@ -39,10 +39,20 @@ class SynthOptions:
     counterstrategy: bool = False
     #: warm-start the inner fixpoints from the previous outer iteration (same verdict, fewer steps)
     recycle: bool = True
+    #: end an inner fixpoint as soon as its target repeats, skip priming X when A_i = TRUE and
+    #: reuse the primed copy of a set (same iterates, one CPre fewer per loop)
+    early_fixpoints: bool = True
+    #: shrink Z after each guarantee rather than after all of them (same W, fewer rounds)
+    z_per_goal: bool = True
+    #: stop the outer loop once the initial states are lost (same verdict; no winning set)
+    stop_when_lost: bool = True
     #: solve a spec without inputs by explicit graph search where one is at hand (same
     #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
     graph: bool = True
     reorder: bool = True
+    #: use the variable order read off the formulas (integers compared with each other
+    #: interleaved, see synth/order.py), without dynamic reordering, where it proves smaller
+    static_order: bool = True
     timeout: float | None = None
     slugs_path: str | None = None
     #: called now and then with a short note of what the backend is doing (for progress bars)

@@ -97,9 +97,10 @@ def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
     return formula_to_bdd(mgr, c.formula)
 
 
-def build(spec: Spec, reorder: bool = True) -> SymbolicSpec:
+def build(spec: Spec, reorder: bool = True, order: list[str] | None = None) -> SymbolicSpec:
     """The spec's BDDs on a new manager, whose memory is capped by what the process's memory
-    limit leaves (so CUDD refuses an allocation before the kernel has to kill us)."""
+    limit leaves (so CUDD refuses an allocation before the kernel has to kill us). `order`
+    (every variable and its primed copy, top first) replaces declaration order as the first."""
     with budget.current().running("building the BDDs"):
         # Reordering from the first BDD on: building the transition relations in declaration
         # order alone can be 50x slower than the solve (cinderella_stepmother: 3.5 s vs 0.1 s)
@@ -108,13 +109,15 @@ def build(spec: Spec, reorder: bool = True) -> SymbolicSpec:
         if ceiling is not None:
             mgr.configure(max_memory=ceiling)
         with memory_guard(mgr):
-            return _build(spec, mgr)
+            return _build(spec, mgr, order)
 
 
-def _build(spec: Spec, mgr: cudd.BDD) -> SymbolicSpec:
+def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> SymbolicSpec:
     budget.current().counting(sum(len(spec.section(s)) for s in FORMULA_SECTIONS), "formula")
     for v in spec.inputs + spec.outputs:
         mgr.declare(v, v + "'")
+    if order is not None:
+        cudd.set_order(mgr, order)
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,

@@ -1,0 +1,143 @@
+"""A static variable order read off the formulas, so that CUDD starts near a good order.
+
+Dynamic reordering finds good orders but pays for it on every growth of the BDDs (on the
+moving-obstacle specs, 40% of the solve). The orders it settles on share a shape this module
+builds directly: the bits of integers that are compared with each other interleaved, most
+significant first, each variable next to its primed copy, and unrelated groups apart.
+
+Units are integers (SLUGS's bits `x@0.MIN.MAX`, `x@1`, ... share the name before `@`) and
+Boolean variables. Two units are *entangled* where a sub-formula mixes them in both of its
+operands (a comparison's carry chain does; `a = a' & b = b'` does not). Strongly entangled
+units form blocks; units in no block go on top, then the blocks, each with the bits of its
+equally wide integers interleaved.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable, Iterator
+
+from teamsynth.slugs.formula import Formula, fold
+from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec
+from teamsynth.synth import cudd
+from teamsynth.synth.symbolic import SymbolicSpec
+
+#: sub-formulas over more units than this say nothing about which units belong together
+MAX_UNITS = 4
+#: units are interleaved when their entanglement is at least 1/STRONG of the strongest
+#: either has (a stray comparison of x with y does not make x and y one block)
+STRONG = 4
+
+
+def unit_of(name: str) -> str:
+    """The integer or Boolean a (possibly primed) variable is a bit of."""
+    return name.rstrip("'").split("@", 1)[0]
+
+
+def _bit_index(name: str) -> int:
+    _, _, rest = name.partition("@")
+    return int(rest.split(".", 1)[0]) if rest else 0
+
+
+def entanglement(formulas: Iterable[Formula]) -> Counter[frozenset[str]]:
+    """How often each pair of units is mixed in both operands of one sub-formula."""
+    weight: Counter[frozenset[str]] = Counter()
+
+    def leaf(g: Formula) -> frozenset[str]:
+        return frozenset((unit_of(g.name),)) if g.op == "var" and g.name else frozenset()
+
+    def node(op: str, args: list[frozenset[str]]) -> frozenset[str]:
+        both = frozenset.union(*args)
+        if len(args) == 2 and len(both) <= MAX_UNITS:
+            shared = args[0] & args[1]
+            for p in shared:
+                for q in both - {p}:
+                    weight[frozenset((p, q))] += 1
+        return both
+
+    for f in formulas:
+        fold(f, leaf, node)
+    return weight
+
+
+def static_order(spec: Spec) -> list[str]:
+    """Every variable and its primed copy, top level first."""
+    declared = list(spec.inputs + spec.outputs)
+    units: list[str] = list(dict.fromkeys(unit_of(v) for v in declared))
+    bits = {u: sorted((v for v in declared if unit_of(v) == u), key=_bit_index) for u in units}
+    blocks = entangled_blocks(units, entanglement(spec_formulas(spec)))
+    # units entangled with nothing (flags, counters) mostly gate conditions on the blocks:
+    # tested first, they spare the blocks' BDDs from carrying those conditions along
+    loose = [b for b in blocks if len(b) == 1]
+    tied = [b for b in blocks if len(b) > 1]
+    order: list[str] = []
+    for block in loose + tied:
+        # only integers of one width are compared bit for bit; a narrower one (a step added
+        # to a position) goes below them, in a run of its own
+        widths = dict.fromkeys(len(bits[u]) for u in block)
+        for width in widths:
+            order += _interleaved([bits[u] for u in block if len(bits[u]) == width])
+    return order
+
+
+def spec_formulas(spec: Spec) -> Iterator[Formula]:
+    return (c.formula for s in FORMULA_SECTIONS for c in spec.section(s))
+
+
+def entangled_blocks(units: list[str], weight: Counter[frozenset[str]]) -> list[list[str]]:
+    """Units joined by strong entanglement (transitively), each block in declaration order,
+    blocks in the order of their first unit."""
+    strongest: Counter[str] = Counter()
+    for pair, w in weight.items():
+        for u in pair:
+            strongest[u] = max(strongest[u], w)
+    block_of = {u: i for i, u in enumerate(units)}
+    for pair, w in weight.items():
+        p, q = sorted(pair, key=units.index)
+        if STRONG * w >= max(strongest[p], strongest[q]):
+            old, new = block_of[q], block_of[p]
+            for u, b in block_of.items():
+                if b == old:
+                    block_of[u] = new
+    blocks: dict[int, list[str]] = {}
+    for u in units:
+        blocks.setdefault(block_of[u], []).append(u)
+    return sorted(blocks.values(), key=lambda b: units.index(b[0]))
+
+
+def _interleaved(groups: list[list[str]]) -> list[str]:
+    """The most significant bit of every unit in the run, then the next, ...; each bit above
+    its primed copy (a comparison is decided by its highest differing bit: tested first, it
+    leaves the BDD nothing to carry)."""
+    out: list[str] = []
+    for i in reversed(range(max((len(g) for g in groups), default=0))):
+        for g in groups:
+            if i < len(g):
+                out += [g[i], g[i] + "'"]
+    return out
+
+
+#: the static order is kept (and dynamic reordering switched off) when the transition
+#: relations under it take at most KEEP times the nodes they take in the order CUDD built
+#: them in: on the moving-obstacle specs it is 0.4-0.85, where the fixpoints then run 2-4x
+#: faster; on specs it does not fit (EvasionOnGrid 4.6, Belief_Evasion 7, Cinderella 26)
+#: dynamic reordering keeps the solve from blowing up
+KEEP = 1.0
+
+
+def adopt_if_smaller(sym: SymbolicSpec, order: list[str]) -> bool:
+    """Switch `sym` to `order` without dynamic reordering if its transition relations are
+    no larger under it (see KEEP); else leave the built order and reordering as they were.
+    Returns whether `order` was adopted."""
+    mgr = sym.mgr
+    relations = [sym.env_trans, sym.sys_trans]
+    reordering = cudd.reordering(mgr)
+    cudd.set_reordering(mgr, False)
+    built = dict(mgr.var_levels)
+    built_size = cudd.shared_size(relations)
+    cudd.set_order(mgr, order)
+    if cudd.shared_size(relations) <= KEEP * built_size:
+        return True
+    mgr.reorder(built)
+    cudd.set_reordering(mgr, reordering)
+    return False

@@ -1,0 +1,142 @@
+"""Every speed heuristic of the engine computes what the plain fixpoint computes.
+
+The plain fixpoint is `winning_set` with every heuristic off; each heuristic alone, and all of
+them together, must give the same winning set on the registry's specs and on random specs
+(tests/randspec.py), the same verdict under both semantics, and byte-identical strategies.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+
+import pytest
+
+from randspec import random_spec
+from registry import EXAMPLES
+from teamsynth.slugs.automaton import automaton_to_json
+from teamsynth.slugs.slugsin import Spec, parse_slugsin
+from teamsynth.synth import fixpoint
+from teamsynth.synth.builtin import BuiltinBackend
+from teamsynth.synth.fixpoint import realizable, winning_set
+from teamsynth.synth.order import adopt_if_smaller, entanglement, static_order
+from teamsynth.synth.result import Semantics, SynthOptions
+from teamsynth.synth.symbolic import build
+
+PLAIN = dict(recycle=False, early=False, per_goal=False)
+#: each heuristic of `winning_set` alone, then all of them
+HEURISTICS = {
+    "recycle": dict(PLAIN, recycle=True),
+    "early": dict(PLAIN, early=True),
+    "per_goal": dict(PLAIN, per_goal=True),
+    "all": dict(recycle=True, early=True, per_goal=True),
+}
+#: the SynthOptions switches of the same heuristics, plus those outside `winning_set`
+OPTION_NAMES = ("recycle", "early_fixpoints", "z_per_goal", "stop_when_lost", "static_order")
+ALL_OFF = SynthOptions(**{name: False for name in OPTION_NAMES})
+
+RANDOM_SEEDS = range(80)
+
+
+def specs() -> list[tuple[str, Spec]]:
+    registry = [(f"registry:{e.name}", e.spec()) for e in EXAMPLES]
+    rand = [
+        (f"random:{seed}", parse_slugsin(random_spec(random.Random(seed)), f"<random {seed}>"))
+        for seed in RANDOM_SEEDS
+    ]
+    return registry + rand
+
+
+SPECS = specs()
+
+
+@pytest.mark.parametrize(("name", "spec"), SPECS, ids=[n for n, _ in SPECS])
+def test_each_heuristic_gives_the_plain_winning_set(name: str, spec: Spec) -> None:
+    sym = build(spec)
+    plain = winning_set(sym, **PLAIN).winning
+    for heuristic, kwargs in HEURISTICS.items():
+        got = winning_set(sym, **kwargs).winning
+        assert got == plain, f"{heuristic} on {name}:\n{spec.text}"
+
+
+@pytest.mark.parametrize(("name", "spec"), SPECS, ids=[n for n, _ in SPECS])
+def test_the_static_order_gives_the_same_winning_set(name: str, spec: Spec) -> None:
+    plain = build(spec, order=None)
+    ordered = build(spec, order=static_order(spec))
+    got = winning_set(ordered).winning
+    assert plain.mgr.copy(got, ordered.mgr) == got  # same manager round trip is a no-op
+    assert ordered.mgr.copy(got, plain.mgr) == winning_set(plain, **PLAIN).winning, spec.text
+
+
+@pytest.mark.parametrize("semantics", tuple(Semantics))
+@pytest.mark.parametrize(("name", "spec"), SPECS, ids=[n for n, _ in SPECS])
+def test_stopping_when_lost_keeps_the_verdict(name: str, spec: Spec, semantics) -> None:
+    sym = build(spec)
+    robotics = semantics is Semantics.ROBOTICS
+    full = winning_set(sym)
+    early = winning_set(sym, lost=lambda z: not realizable(sym, z, robotics))
+    verdict = realizable(sym, full.winning, robotics)
+    assert realizable(sym, early.winning, robotics) == verdict, f"{name}:\n{spec.text}"
+    # an early stop happens only on a lost game, and a complete run is the full one
+    assert early.complete or not verdict
+    if early.complete:
+        assert early.winning == full.winning
+
+
+@pytest.mark.parametrize("semantics", tuple(Semantics))
+@pytest.mark.parametrize(("name", "spec"), SPECS[:40], ids=[n for n, _ in SPECS[:40]])
+def test_strategies_are_byte_identical_with_every_heuristic_off(name, spec, semantics) -> None:
+    on = BuiltinBackend().solve(spec, SynthOptions(semantics=semantics, graph=False))
+    off = BuiltinBackend().solve(spec, dataclasses.replace(ALL_OFF, semantics=semantics))
+    assert on.verdict is off.verdict, f"{name}:\n{spec.text}"
+    if on.strategy is not None:
+        assert off.strategy is not None
+        assert automaton_to_json(on.strategy) == automaton_to_json(off.strategy), name
+
+
+def test_early_detection_spends_one_cpre_per_round_on_a_safety_game(monkeypatch) -> None:
+    # A counter the system must keep below 3 while the environment may bump it: no liveness,
+    # so each X and Y loop ends after one CPre instead of confirming with a second.
+    spec = parse_slugsin(
+        "[INPUT]\na\n[OUTPUT]\nx\ny\n[SYS_TRANS]\n| ! a' x'\n| ! & x y y'\n! & y x'\n"
+    )
+    sym = build(spec)
+    calls = []
+    real = fixpoint.cpre
+    monkeypatch.setattr(fixpoint, "cpre", lambda s, t: calls.append(1) or real(s, t))
+    plain = winning_set(sym, **PLAIN)
+    plain_calls, calls[:] = len(calls), []
+    fast = winning_set(sym)
+    assert fast.winning == plain.winning
+    assert len(calls) == fast.outer_iterations < plain_calls
+
+
+def test_entangled_integers_are_interleaved_below_the_flags_high_bits_first() -> None:
+    # a and b are compared bit by bit (each bit's test mixes both); `flag` only gates them
+    spec = parse_slugsin(
+        "[INPUT]\na@0.0.3\na@1\nb@0.0.3\nb@1\nflag\n[OUTPUT]\nx\n"
+        "[ENV_TRANS]\n| flag' & ^ a@0.0.3' b@0.0.3' ^ a@1' b@1'\n"
+        "[SYS_TRANS]\n| & | a@0.0.3 b@0.0.3 | a@1 b@1 x'\n"
+    )
+    assert entanglement(c.formula for c in spec.sys_trans)[frozenset(("a", "b"))] > 0
+    assert static_order(spec) == [
+        "flag", "flag'", "x", "x'",
+        "a@1", "a@1'", "b@1", "b@1'", "a@0.0.3", "a@0.0.3'", "b@0.0.3", "b@0.0.3'",
+    ]  # fmt: skip
+
+
+def test_the_static_order_is_adopted_only_where_the_relations_are_no_larger() -> None:
+    # a chain a0 = a1' ... whose built order (declaration) is already perfect, against an
+    # order that puts every variable far from its partner
+    spec = parse_slugsin(
+        "[INPUT]\na\nb\nc\nd\n[OUTPUT]\nx\n[ENV_TRANS]\n& ! ^ a' b & ! ^ b' c ! ^ c' d\n"
+    )
+    sym = build(spec)
+    before = dict(sym.mgr.var_levels)
+    bad = ["a", "c", "x", "b'", "d'", "b", "d", "a'", "c'", "x'"]
+    assert not adopt_if_smaller(sym, bad)
+    assert dict(sym.mgr.var_levels) == before
+    good = static_order(spec)
+    assert adopt_if_smaller(sym, good)
+    assert [v for v, _ in sorted(sym.mgr.var_levels.items(), key=lambda t: t[1])] == good
+    assert not sym.mgr.configure()["reordering"]
