@@ -6,7 +6,28 @@ must never meet, so every BDD here is created through the SymbolicSpec that owns
 
 from __future__ import annotations
 
-from dd import cudd
+import sys
+from types import ModuleType
+
+
+def _import_without_networkx() -> ModuleType:
+    """dd.cudd, without the networkx import dd tries first: dd draws BDDs as graphs with it,
+    which teamsynth never asks for, and importing it costs 0.1 s of CPU, a fifth of what a
+    small synthesis takes from the command line. dd falls back cleanly on an ImportError,
+    which a None entry in sys.modules produces; the entry is removed again at once, so any
+    later `import networkx` works as usual."""
+    blocked = "networkx" not in sys.modules
+    if blocked:
+        sys.modules["networkx"] = None  # type: ignore[assignment]
+    try:
+        from dd import cudd
+    finally:
+        if blocked:
+            del sys.modules["networkx"]
+    return cudd
+
+
+cudd = _import_without_networkx()
 
 BDD = cudd.BDD
 Function = cudd.Function

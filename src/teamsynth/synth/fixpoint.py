@@ -158,7 +158,8 @@ def winning_set(
     and the iteration reaches the same set in fewer steps. With `per_goal`, Z shrinks after
     each guarantee instead of after all of them: Z ∧ Y_j(Z) still contains W (W ⊆ Y_j(W) ⊆
     Y_j(Z)), and a round that changes nothing has seen every j at Z = W, so the last round's
-    layers are the plain loop's. `early` shortens the inner loops (see `_innermost`). With
+    layers are the plain loop's; a guarantee whose Z has not changed since it was last
+    solved is not solved again. `early` shortens the inner loops (see `_innermost`). With
     `lost`, the loop stops once lost(Z) holds (the iterates only shrink towards W, so W is
     lost too): the verdict is then known, the iterates are not (`complete` is False).
     """
@@ -167,6 +168,8 @@ def winning_set(
     # the same sets come back to be primed (Y of one round is often Z of the next)
     prime = functools.lru_cache(maxsize=2)(sym.prime) if early else sym.prime
     warm: list[dict[tuple[int, int], cudd.Function]] = [{} for _ in sym.sys_liveness]
+    solved: list[tuple[cudd.Function, cudd.Function, list[cudd.Function]] | None]
+    solved = [None] * len(sym.sys_liveness)  # per guarantee: the Z it was solved at, Y, layers
     z_old = None
     z = mgr.true
     layers: list[list[cudd.Function]] = []
@@ -177,9 +180,13 @@ def winning_set(
         layers = []
         for j, goal in enumerate(sym.sys_liveness):
             at = z if per_goal else z_old
-            y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
-            if recycle:
-                warm[j] = found
+            if per_goal and solved[j] is not None and solved[j][0] == at:
+                _, y, goal_layers = solved[j]  # the same Z as last time: the same Y and layers
+            else:
+                y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
+                if recycle:
+                    warm[j] = found
+                solved[j] = (at, y, goal_layers)
             layers.append(goal_layers)
             z = z & y
         rounds += 1
