@@ -121,10 +121,11 @@ def _ids_text(ids: np.ndarray) -> tuple[str, list[int]]:
     chars = np.empty((len(ids), width + 2), dtype=np.uint8)
     chars[:, width] = ord(",")
     chars[:, width + 1] = ord(" ")
-    rest = ids.copy()
+    rest = ids.astype(np.uint64 if width > 9 else np.uint32)  # narrow division is faster
+    ten = rest.dtype.type(10)
     for column in reversed(range(width)):
-        chars[:, column] = ord("0") + rest % 10
-        rest //= 10
+        rest, digit = np.divmod(rest, ten)
+        chars[:, column] = ord("0") + digit
     keep = np.ones((len(ids), width + 2), dtype=bool)
     keep[:, :width] = np.arange(width) >= (width - digits)[:, None]
     return chars[keep][:-2].tobytes().decode("ascii"), starts.tolist()

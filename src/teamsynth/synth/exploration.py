@@ -137,7 +137,7 @@ class _Index:
 
     def ids_of(self, keys: np.ndarray) -> np.ndarray:
         """The id of every key, numbering the unknown ones in order of first appearance."""
-        unique, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+        unique, first, inverse = _first_appearances(keys)
         at = np.searchsorted(self._sorted, unique)
         known = at < len(self._sorted)
         known[known] = self._sorted[at[known]] == unique[known]
@@ -148,6 +148,22 @@ class _Index:
         ids[new] = np.arange(self._count, self._count + len(new))
         self.add(unique[new])
         return ids[inverse]
+
+
+def _first_appearances(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """np.unique(keys, return_index=True, return_inverse=True), by one sort of (key,
+    position) packed in an int64 where they fit (np.unique's stable argsort is ~10x slower)."""
+    spare = 63 - int(keys.max(initial=0)).bit_length()
+    if len(keys) == 0 or len(keys).bit_length() > spare:
+        return np.unique(keys, return_index=True, return_inverse=True)
+    shift = len(keys).bit_length()
+    packed = np.sort((keys << shift) | np.arange(len(keys)))
+    sorted_keys, position = packed >> shift, packed & ((1 << shift) - 1)
+    starts = np.ones(len(keys), dtype=bool)
+    starts[1:] = sorted_keys[1:] != sorted_keys[:-1]
+    inverse = np.empty(len(keys), dtype=np.int64)
+    inverse[position] = np.cumsum(starts) - 1
+    return sorted_keys[starts], position[starts], inverse
 
 
 class _TransStore:

@@ -161,8 +161,9 @@ def _expand(
     group = np.empty(len(order), dtype=np.int64)
     group[order] = np.cumsum(first) - 1
     sub_owner, sub_value, sub_free = _expand(f, levels, stop, edge_s[first], unread_s[first])
-    # join: every path gets every continuation of its group
-    by_group = np.argsort(sub_owner)
+    # join: every path gets every continuation of its group (sub_owner comes as a few
+    # sorted runs, which a stable sort merges fast)
+    by_group = np.argsort(sub_owner, kind="stable")
     count = np.bincount(sub_owner, minlength=int(first.sum()))
     begin = np.cumsum(count) - count
     repeat = count[group]
@@ -185,10 +186,10 @@ def _follow(
     A next-state variable that a path skips is free: recorded from the levels of the two
     nodes around the gap, and expanded only at the end (most paths die further down).
     """
-    owner = np.arange(len(edges))
-    edge = edges.copy()
-    value = np.zeros(len(edges), dtype=np.int64)
-    free = np.zeros(len(edges), dtype=np.int64)
+    owner = np.flatnonzero(edges != FALSE)
+    edge = edges[owner]
+    value = np.zeros(len(owner), dtype=np.int64)
+    free = np.zeros(len(owner), dtype=np.int64)
     for level in range(start, stop):
         node = edge >> 1
         at = np.flatnonzero(f.level[node] == level)
