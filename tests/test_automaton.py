@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -15,6 +17,7 @@ from teamsynth.slugs.automaton import (
     automaton_from_json,
     automaton_to_json,
     read_automaton,
+    write_automaton,
 )
 
 #: an automaton exactly as SLUGS 0.0.1 prints it with --explicitStrategy --jsonOutput
@@ -288,3 +291,63 @@ def test_text_that_is_not_json_is_an_error_at_its_line_and_column():
 )
 def test_a_file_of_the_wrong_shape_says_what_was_expected(text, message):
     assert str(broken(text)) == f"s.json: {message}"
+
+
+# --- the column writer (large strategies) ---------------------------------------------------
+
+
+class ColumnNodes(tuple):
+    """Nodes that also offer `blocks`, as synth.exploration.StrategyNodes does, in blocks
+    of `size` so that lines cross block boundaries."""
+
+    size = 2
+
+    def blocks(self):
+        width = len(self[0].state) if self else 0
+        for first in range(0, len(self), self.size):
+            part = self[first : first + self.size]
+            codes = [int("".join(map(str, n.state)) or "0", 2) for n in part]
+            offsets = [0]
+            for n in part:
+                offsets.append(offsets[-1] + len(n.trans))
+            base = sum(len(n.trans) for n in self[:first])
+            trans = np.array([t for n in part for t in n.trans], dtype=np.int64)
+            assert all(len(n.state) == width for n in part)
+            yield (
+                first,
+                np.array(codes, dtype=np.int64),
+                [n.rank for n in part],
+                [base + o for o in offsets],
+                trans,
+            )
+
+
+@st.composite
+def wide_automata(draw) -> Automaton:
+    """Widths around the writer's byte tables, ids of every digit count up to 12."""
+    width = draw(st.sampled_from((0, 1, 7, 8, 9, 16, 23)))
+    count = draw(st.integers(min_value=0, max_value=7))
+    ids = st.integers(min_value=0, max_value=10**12) | st.integers(min_value=0, max_value=12)
+    nodes = tuple(
+        AutomatonNode(
+            rank=draw(st.integers(min_value=0, max_value=12)),
+            state=tuple(draw(st.lists(st.sampled_from((0, 1)), min_size=width, max_size=width))),
+            trans=tuple(draw(st.lists(ids, max_size=5))),
+        )
+        for _ in range(count)
+    )
+    return Automaton(variables=tuple(f"v{i}" for i in range(width)), nodes=nodes, initial=1)
+
+
+@settings(max_examples=150, deadline=None)
+@given(wide_automata(), st.integers(min_value=1, max_value=4))
+def test_columns_are_written_as_json_dumps_writes_each_node(a, size):
+    ColumnNodes.size = size
+    columns = dataclasses.replace(a, nodes=ColumnNodes(a.nodes))
+    assert automaton_to_json(columns) == automaton_to_json(a)
+
+
+def test_write_automaton_streams_the_same_bytes(tmp_path):
+    a = small_automaton()
+    write_automaton(tmp_path / "a.json", dataclasses.replace(a, nodes=ColumnNodes(a.nodes)))
+    assert (tmp_path / "a.json").read_text() == automaton_to_json(a)
