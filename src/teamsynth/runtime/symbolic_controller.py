@@ -21,22 +21,24 @@ from teamsynth.spec.encoding import decode, encode
 from teamsynth.synth import cudd
 from teamsynth.synth.builtin import SymbolicStrategy
 from teamsynth.synth.choice import least_valuation
-from teamsynth.synth.strategy import least_outputs, positional_strategies
+from teamsynth.synth.strategy import positional_strategies
 
 
 @dataclass(eq=False)
 class Stepper:
-    """The per-goal deterministic move relations of one strategy, computed once."""
+    """The per-goal move relations of one strategy (its first layers' moves), computed once.
+
+    Not narrowed to the least outputs as extraction's are (`strategy.least_outputs`, which
+    takes longer than the solve on an assignable spec): a step cofactors the relation on the
+    state and the inputs and then takes the least outputs left (`least_valuation`), which is
+    the same choice."""
 
     strategy: SymbolicStrategy
 
     @cached_property
     def moves(self) -> tuple[cudd.Function, ...]:
         sym = self.strategy.spec
-        return tuple(
-            least_outputs(sym, s & sym.env_trans)
-            for s in positional_strategies(sym, self.strategy.iterates)
-        )
+        return tuple(s & sym.env_trans for s in positional_strategies(sym, self.strategy.iterates))
 
     def holds(self, u: cudd.Function, bits: Mapping[str, bool]) -> bool:
         return self.strategy.spec.mgr.let(dict(bits), u) == self.strategy.spec.mgr.true
