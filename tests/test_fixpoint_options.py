@@ -125,18 +125,25 @@ def test_entangled_integers_are_interleaved_below_the_flags_high_bits_first() ->
     ]  # fmt: skip
 
 
-def test_the_static_order_is_adopted_only_where_the_relations_are_no_larger() -> None:
-    # a chain a0 = a1' ... whose built order (declaration) is already perfect, against an
-    # order that puts every variable far from its partner
+def test_the_static_order_is_adopted_only_where_the_relations_stay_small() -> None:
+    # p_i' = q_i for i = 1..3: small with each p_i' next to q_i, exponential with the p's
+    # (declaration order) above the q's
     spec = parse_slugsin(
-        "[INPUT]\na\nb\nc\nd\n[OUTPUT]\nx\n[ENV_TRANS]\n& ! ^ a' b & ! ^ b' c ! ^ c' d\n"
+        "[INPUT]\np1\np2\np3\nq1\nq2\nq3\n[OUTPUT]\nx\n[ENV_TRANS]\n"
+        "& ! ^ p1' q1 & ! ^ p2' q2 ! ^ p3' q3\n"
     )
-    sym = build(spec)
-    before = dict(sym.mgr.var_levels)
-    bad = ["a", "c", "x", "b'", "d'", "b", "d", "a'", "c'", "x'"]
-    assert not adopt_if_smaller(sym, bad)
-    assert dict(sym.mgr.var_levels) == before
-    good = static_order(spec)
-    assert adopt_if_smaller(sym, good)
-    assert [v for v, _ in sorted(sym.mgr.var_levels.items(), key=lambda t: t[1])] == good
+    declared = [v + p for v in spec.inputs + spec.outputs for p in ("", "'")]
+    paired = ["p1", "q1", "p1'", "q1'", "p2", "q2", "p2'", "q2'", "p3", "q3", "p3'", "q3'"]
+    paired += ["x", "x'"]
+
+    def levels(sym) -> list[str]:
+        return [v for v, _ in sorted(sym.mgr.var_levels.items(), key=lambda t: t[1])]
+
+    sym = build(spec, order=paired)
+    assert not adopt_if_smaller(sym, declared)
+    assert levels(sym) == paired
+    assert sym.mgr.configure()["reordering"]  # left as it was
+    sym = build(spec, order=declared)
+    assert adopt_if_smaller(sym, paired)
+    assert levels(sym) == paired
     assert not sym.mgr.configure()["reordering"]

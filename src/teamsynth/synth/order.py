@@ -119,15 +119,15 @@ def _interleaved(groups: list[list[str]]) -> list[str]:
 
 #: the static order is kept (and dynamic reordering switched off) when the transition
 #: relations under it take at most KEEP times the nodes they take in the order CUDD built
-#: them in: on the moving-obstacle specs it is 0.4-0.85, where the fixpoints then run 2-4x
-#: faster; on specs it does not fit (EvasionOnGrid 4.6, Belief_Evasion 7, Cinderella 26)
-#: dynamic reordering keeps the solve from blowing up
-KEEP = 1.0
+#: them in: on the moving-obstacle specs that ratio is 0.4-1.3, and the fixpoints then run
+#: 2-4x faster; on specs the static order does not fit (EvasionOnGrid 4.6, Belief_Evasion 7,
+#: Cinderella 26) CUDD's own order and dynamic reordering stay
+KEEP = 1.5
 
 
 def adopt_if_smaller(sym: SymbolicSpec, order: list[str]) -> bool:
     """Switch `sym` to `order` without dynamic reordering if its transition relations are
-    no larger under it (see KEEP); else leave the built order and reordering as they were.
+    at most KEEP times larger under it; else leave the built order and reordering as they were.
     Returns whether `order` was adopted."""
     mgr = sym.mgr
     relations = [sym.env_trans, sym.sys_trans]
