@@ -66,16 +66,17 @@ def automaton_json_chunks(a: Automaton) -> Iterator[str]:
     if meta:
         doc["teamsynth"] = meta
     yield json.dumps(doc, sort_keys=False)[:-1] + ', "nodes": {\n'
-    last = len(a.nodes) - 1
     if isinstance(a.nodes, NodeBlocks):
-        lines = _block_lines(a.nodes, len(a.variables), last)
-    else:
-        lines = (
-            f'  "{i}": '
-            + json.dumps({"rank": n.rank, "state": list(n.state), "trans": list(n.trans)})
-            + ("," if i < last else "")
-            for i, n in enumerate(a.nodes)
-        )
+        yield from _block_texts(a.nodes, len(a.variables))
+        yield "}}\n"
+        return
+    last = len(a.nodes) - 1
+    lines = (
+        f'  "{i}": '
+        + json.dumps({"rank": n.rank, "state": list(n.state), "trans": list(n.trans)})
+        + ("," if i < last else "")
+        for i, n in enumerate(a.nodes)
+    )
     block: list[str] = []
     for line in lines:
         block.append(line)
@@ -87,48 +88,63 @@ def automaton_json_chunks(a: Automaton) -> Iterator[str]:
 
 @runtime_checkable
 class NodeBlocks(Protocol):
-    """Nodes that can be read in blocks of columns (what a large strategy keeps): (first
-    id, state codes (int64 array, first variable most significant), ranks, transition
-    offsets (one more than nodes, absolute), transitions (integer array))."""
+    """Nodes (a sequence) that can also be read in blocks of columns, as a large strategy
+    keeps them: (first id, state codes (int64 array, first variable most significant),
+    ranks, transition offsets (one more than nodes, absolute), transitions (int array))."""
 
     def blocks(self) -> Iterator[tuple[int, np.ndarray, list[int], list[int], np.ndarray]]: ...
 
 
-def _block_lines(nodes: NodeBlocks, width: int, last: int) -> Iterator[str]:
-    """The node lines json.dumps would write, formatted straight from the columns: each
-    block's states and transitions become two long strings, and a line takes slices."""
-    state_len = max(3 * width - 2, 0)
+def _block_texts(nodes: NodeBlocks, width: int) -> Iterator[str]:
+    """The node lines json.dumps would write, a block at a time, formatted straight from
+    the columns: a block's states and transitions become two long strings, and each line
+    takes slices of them."""
+    step = max(3 * width - 2, 0)
+    count = len(nodes)  # type: ignore[arg-type]
     for first, states, ranks, offsets, trans in nodes.blocks():
         state_text = _states_text(states, width)
         trans_text, ends = _ids_text(trans.astype(np.int64))
-        base = offsets[0]
-        for k, rank in enumerate(ranks):
-            i = first + k
-            begin, end = ends[offsets[k] - base], ends[offsets[k + 1] - base] - 2
-            succ = trans_text[begin:end] if end > begin else ""
-            sep = "," if i < last else ""
-            state = state_text[k * state_len : (k + 1) * state_len]
-            yield f'  "{i}": {{"rank": {rank}, "state": [{state}], "trans": [{succ}]}}{sep}'
+        at = np.asarray(offsets) - offsets[0]
+        starts = np.asarray(ends)[at]
+        begins, stops = starts[:-1].tolist(), np.maximum(starts[1:] - 2, starts[:-1]).tolist()
+        lines = [
+            f'  "{i}": {{"rank": {rank}, "state": [{state_text[s : s + step]}], '
+            f'"trans": [{trans_text[b:e]}]}},'
+            for i, rank, s, b, e in zip(
+                range(first, first + len(ranks)),
+                ranks,
+                range(0, step * len(ranks), step) if step else [0] * len(ranks),
+                begins,
+                stops,
+                strict=True,
+            )
+        ]
+        if first + len(lines) == count:
+            lines[-1] = lines[-1][:-1]  # no comma after the last node
+        yield "\n".join(lines) + "\n" if lines else ""
 
 
 def _ids_text(ids: np.ndarray) -> tuple[str, list[int]]:
     """`", ".join(map(str, ids))` (ids >= 0) and where each id starts in it (one more
     entry: the length plus 2), written on arrays: every id right-aligned in a fixed-width
-    row followed by ", ", then the leading zeros dropped."""
+    column followed by ", ", then the leading zeros dropped. Columns run along the ids
+    (one contiguous row of bytes per digit place), which is what makes it fast."""
     digits = np.searchsorted(_POWERS_OF_TEN, ids, side="right") + 1
     starts = np.concatenate(([0], np.cumsum(digits + 2)))
     width = int(digits.max(initial=1))
-    chars = np.empty((len(ids), width + 2), dtype=np.uint8)
-    chars[:, width] = ord(",")
-    chars[:, width + 1] = ord(" ")
+    chars = np.empty((width + 2, len(ids)), dtype=np.uint8)
+    chars[width] = ord(",")
+    chars[width + 1] = ord(" ")
     rest = ids.astype(np.uint64 if width > 9 else np.uint32)  # narrow division is faster
     ten = rest.dtype.type(10)
-    for column in reversed(range(width)):
+    for place in reversed(range(width)):
         rest, digit = np.divmod(rest, ten)
-        chars[:, column] = ord("0") + digit
-    keep = np.ones((len(ids), width + 2), dtype=bool)
-    keep[:, :width] = np.arange(width) >= (width - digits)[:, None]
-    return chars[keep][:-2].tobytes().decode("ascii"), starts.tolist()
+        np.add(digit, ord("0"), out=chars[place], casting="unsafe")
+    keep = np.ones((width + 2, len(ids)), dtype=bool)
+    leading = width - digits
+    for place in range(width):
+        np.greater_equal(place, leading, out=keep[place])
+    return chars.T[keep.T][:-2].tobytes().decode("ascii"), starts.tolist()
 
 
 _POWERS_OF_TEN = np.array([10**k for k in range(1, 19)], dtype=np.int64)

@@ -190,12 +190,12 @@ def _follow(
     edge = edges[owner]
     value = np.zeros(len(owner), dtype=np.int64)
     free = np.zeros(len(owner), dtype=np.int64)
+    at_level = f.level[edge >> 1]  # kept up to date for the rows that move
     for level in range(start, stop):
-        node = edge >> 1
-        at = np.flatnonzero(f.level[node] == level)
+        at = np.flatnonzero(at_level == level)
         if len(at) == 0:
             continue
-        n = node[at]
+        n = edge[at] >> 1
         neg = edge[at] & 1
         gaps = levels.gaps[level + 1]
         if not levels.primed[level]:
@@ -203,36 +203,44 @@ def _follow(
             bit = (states[owner[at]] >> levels.shift[level]) & 1
             child = np.where(bit == 1, f.high[n], f.low[n]) ^ neg
             edge[at] = child
-            free[at] |= gaps[f.level[child >> 1]]
+            at_level[at] = below = f.level[child >> 1]
+            free[at] |= gaps[below]
         else:
             # a next-state variable: both values, each down its branch (the high one as
             # a new row)
             low, high = f.low[n] ^ neg, f.high[n] ^ neg
-            high_free = free[at] | gaps[f.level[high >> 1]]
+            low_level, high_level = f.level[low >> 1], f.level[high >> 1]
+            high_free = free[at] | gaps[high_level]
             edge[at] = low
-            free[at] |= gaps[f.level[low >> 1]]
+            at_level[at] = low_level
+            free[at] |= gaps[low_level]
             owner = np.concatenate((owner, owner[at]))
             value = np.concatenate((value, value[at] | (1 << int(levels.shift[level]))))
             free = np.concatenate((free, high_free))
             edge = np.concatenate((edge, high))
+            at_level = np.concatenate((at_level, high_level))
         alive = edge != FALSE
         if not alive.all():
             owner, edge, value, free = owner[alive], edge[alive], value[alive], free[alive]
+            at_level = at_level[alive]
     return owner, edge, value, free
 
 
 def _with_free_bits(
     owner: np.ndarray, value: np.ndarray, free: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Every row once per valuation of its free bits (owners stay in order)."""
-    bits = int(np.bitwise_or.reduce(free)) if len(free) else 0
+    """Every row once per valuation of its free bits (in no particular order)."""
+    fixed = free == 0
+    if fixed.all():
+        return owner, value
+    done_owner, done_value = [owner[fixed]], [value[fixed]]
+    owner, value, free = owner[~fixed], value[~fixed], free[~fixed]
+    bits = int(np.bitwise_or.reduce(free))
     while bits:
         bit = bits & -bits
         bits ^= bit
-        has = ((free & bit) != 0).astype(np.int64)
-        rows = np.repeat(np.arange(len(owner)), 1 + has)
-        second = np.zeros(len(rows), dtype=bool)
-        second[(np.cumsum(1 + has) - 1)[has == 1]] = True
-        owner, value, free = owner[rows], value[rows], free[rows]
-        value[second] |= bit
-    return owner, value
+        has = (free & bit) != 0
+        owner = np.concatenate((owner, owner[has]))
+        value = np.concatenate((value, value[has] | bit))
+        free = np.concatenate((free, free[has]))
+    return np.concatenate(done_owner + [owner]), np.concatenate(done_value + [value])
