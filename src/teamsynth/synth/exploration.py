@@ -225,7 +225,7 @@ class StrategyNodes(Sequence[AutomatonNode]):
                 yield AutomatonNode(rank, decode(state, self.width), tuple(succ))
 
     def blocks(
-        self, size: int = 1 << 15
+        self, size: int = 1 << 11
     ) -> Iterator[tuple[int, np.ndarray, list[int], list[int], np.ndarray]]:
         """(first id, state codes, ranks, transition offsets (one more), transitions) per
         block of `size` nodes."""
