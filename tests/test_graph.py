@@ -197,12 +197,17 @@ def test_a_run_is_the_same_with_graph_search_on_or_off():
 
 def test_a_run_keeps_no_strategy_once_it_is_replaced():
     """Memory stays flat across resyntheses: the run's records hold no result."""
+
+    def strategies() -> set[int]:
+        gc.collect()
+        return {id(o) for o in gc.get_objects() if isinstance(o, GraphStrategy | SymbolicStrategy)}
+
     scenario = load_scenario(str(DOOR))
-    result = simulate(scenario, RunOptions(cycles=1))
-    assert len(result.syntheses) > len(scenario.agents)
-    gc.collect()
-    alive = [o for o in gc.get_objects() if isinstance(o, GraphStrategy | SymbolicStrategy)]
-    assert alive == []
+    before = strategies()  # other tests' may still be alive
+    for synth in (SynthOptions(), SynthOptions(graph=False)):
+        result = simulate(scenario, RunOptions(cycles=1, synth=synth))
+        assert len(result.syntheses) > len(scenario.agents)
+        assert strategies() - before == set()
 
 
 def _scalegen():  # noqa: ANN202 - the bench's scenario generator, as a module
