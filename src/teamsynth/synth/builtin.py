@@ -136,8 +136,10 @@ class BuiltinBackend:
 
 
 def _lost(sym: SymbolicSpec, robotics: bool) -> Callable[[cudd.Function], bool]:
-    """Whether the initial condition already fails on an iterate (which bounds W from above)."""
-    return lambda z: not realizable(sym, z, robotics)
+    """Whether the initial condition already fails on an iterate (which bounds W from above).
+    Only ENV_INIT's states matter to it, and Z cut down to them first is a much smaller BDD
+    to quantify (ENV_INIT mentions inputs only, so the cut commutes with ∃ out)."""
+    return lambda z: not realizable(sym, z & sym.env_init, robotics)
 
 
 def _outer_iterations(deadline: Budget) -> Callable[[str], None]:
