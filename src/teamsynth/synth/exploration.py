@@ -15,11 +15,13 @@ does not have to sit in memory.
 from __future__ import annotations
 
 import tempfile
+import threading
 import weakref
 from collections.abc import Callable, Iterator, Sequence
 
 import numpy as np
 
+from teamsynth.errors import check
 from teamsynth.slugs.automaton import AutomatonNode
 from teamsynth.synth.choice import decode
 from teamsynth.synth.successors import TRUE, BddArrays, Levels, holds, successors
@@ -173,17 +175,20 @@ class _TransStore:
         self.file = tempfile.SpooledTemporaryFile(max_size=_SPOOL_BYTES)
         # closed (and the file deleted) when the store goes, not by a warning in __del__
         weakref.finalize(self, self.file.close)
+        self.lock = threading.Lock()
         self.offsets = [np.zeros(1, dtype=np.int64)]
         self.total = 0
 
     def append(self, ids: np.ndarray, counts: np.ndarray) -> None:
+        check(len(ids) == 0 or int(ids.max()) < 2**31, "node ids fit in int32")
         self.file.write(ids.astype(np.int32).tobytes())
         self.offsets.append(self.total + np.cumsum(counts))
         self.total += len(ids)
 
     def read(self, begin: int, end: int) -> np.ndarray:
-        self.file.seek(4 * begin)
-        return np.frombuffer(self.file.read(4 * (end - begin)), dtype=np.int32)
+        with self.lock:  # a seek then a read: one reader at a time
+            self.file.seek(4 * begin)
+            return np.frombuffer(self.file.read(4 * (end - begin)), dtype=np.int32)
 
 
 class StrategyNodes(Sequence[AutomatonNode]):

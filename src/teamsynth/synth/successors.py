@@ -26,9 +26,14 @@ BAND = 6
 
 @dataclass(frozen=True)
 class Levels:
-    """Where each BDD level's variable sits in a code, and whether it is primed."""
+    """Where each BDD level's variable sits in a code, and whether it is primed.
 
-    count: int
+    Levels of variables that are neither (none in a SymbolicSpec's manager) count as
+    current-state levels no node of ours sits at.
+    """
+
+    width: int  # variables in a code
+    count: int  # levels
     shift: np.ndarray  # per level: the variable's bit in a code
     primed: np.ndarray  # per level: True for a next-state variable
     #: gaps[a + 1, b]: the bits of the next-state variables at levels strictly between a
@@ -39,7 +44,7 @@ class Levels:
     @classmethod
     def of(cls, mgr: cudd.BDD, pre: tuple[str, ...]) -> Levels:
         width = len(pre)
-        count = 2 * width
+        count = len(mgr.vars)
         shift = np.zeros(count, dtype=np.int64)
         primed = np.zeros(count, dtype=bool)
         for i, name in enumerate(pre):
@@ -54,7 +59,7 @@ class Levels:
             for b in range(a + 2, count + 1):
                 below = 1 << int(shift[b - 1]) if primed[b - 1] else 0
                 gaps[a + 1, b] = gaps[a + 1, b - 1] | below
-        return cls(count, shift, primed, gaps)
+        return cls(width, count, shift, primed, gaps)
 
 
 @dataclass(frozen=True)
@@ -111,7 +116,7 @@ def successors(f: BddArrays, levels: Levels, states: np.ndarray) -> tuple[np.nda
     owner, value, free = _expand(f, levels, 0, np.full(len(states), f.root), states)
     free |= levels.gaps[0, f.level[f.root >> 1]]
     owner, target = _with_free_bits(owner, value, free)
-    width = levels.count // 2
+    width = levels.width
     if len(states) << width < 2**62:
         key = np.sort((owner << width) | target)
         return key >> width, key & ((1 << width) - 1)
@@ -148,7 +153,7 @@ def _expand(
     owner, edge, value, free = _follow(f, levels, start, stop, edges, states)
     if stop == levels.count:
         return owner, value, free
-    width = levels.count // 2
+    width = levels.width
     unread = states[owner] & f.reads[edge >> 1]
     # one representative per (edge, unread bits)
     if int(edge.max(initial=0)) << width < 2**62:
