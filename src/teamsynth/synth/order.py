@@ -128,16 +128,17 @@ KEEP = 1.5
 def adopt_if_smaller(sym: SymbolicSpec, order: list[str]) -> bool:
     """Switch `sym` to `order` without dynamic reordering if its transition relations are
     at most KEEP times larger under it; else leave the built order and reordering as they were.
-    Returns whether `order` was adopted."""
-    mgr = sym.mgr
+    Returns whether `order` was adopted. The relations are sized under `order` on a scratch
+    manager: shuffling `sym`'s own to find out, and back, cost Belief_Evasion 0.8 s (a copy
+    0.2 s) and left CUDD's reordering on a different, slower course."""
     relations = [sym.env_trans, sym.sys_trans]
-    reordering = cudd.reordering(mgr)
-    cudd.set_reordering(mgr, False)
-    built = dict(mgr.var_levels)
-    built_size = cudd.shared_size(relations)
-    cudd.set_order(mgr, order)
-    if cudd.shared_size(relations) <= KEEP * built_size:
-        return True
-    mgr.reorder(built)
-    cudd.set_reordering(mgr, reordering)
-    return False
+    scratch = cudd.new_manager(reorder=False)
+    for v in sym.pre:
+        scratch.declare(v, v + "'")
+    cudd.set_order(scratch, order)
+    size = cudd.shared_size([sym.mgr.copy(r, scratch) for r in relations])
+    if size > KEEP * cudd.shared_size(relations):
+        return False
+    cudd.set_reordering(sym.mgr, False)
+    cudd.set_order(sym.mgr, order)
+    return True
