@@ -126,6 +126,14 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 help="CUDD's dynamic variable reordering during the fixpoints (builtin).",
             ),
             click.option(
+                "--static-order/--no-static-order",
+                default=True,
+                show_default=True,
+                help="Start from a variable order read off the formulas (integers compared "
+                "with each other interleaved) and keep it, without reordering, where it "
+                "makes the transition relations no bigger than 1.5x CUDD's (builtin).",
+            ),
+            click.option(
                 "--graph/--no-graph",
                 default=True,
                 show_default=True,
@@ -238,8 +246,8 @@ def check(scenario: str) -> None:
 def synthesize(spec: str, output: str | None, counterstrategy: str | None, check_only: bool,
                as_json: bool,
                backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-               reorder: bool, graph: bool, robotics_semantics: bool, memory_limit: int | None,
-               quiet: bool, no_color: bool) -> None:
+               reorder: bool, static_order: bool, graph: bool, robotics_semantics: bool,
+               memory_limit: int | None, quiet: bool, no_color: bool) -> None:
     """Decide realizability of SPEC and, with -o, write its strategy. For a scenario
     (.yaml), synthesize every agent and write its .structuredslugs, .slugsin and .json into
     the folder -o (default build/<scenario name>).
@@ -260,6 +268,7 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         counterstrategy=counterstrategy is not None,
         recycle=recycle,
         reorder=reorder,
+        static_order=static_order,
         graph=graph,
         timeout=timeout,
         slugs_path=slugs_path,
@@ -363,7 +372,8 @@ def _stdout_is_terminal() -> bool:
 
 
 def _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks, backend,
-                 slugs_path, timeout, recycle, reorder, graph, robotics_semantics):
+                 slugs_path, timeout, recycle, reorder, static_order, graph,
+                 robotics_semantics):
     from teamsynth.runtime.executor import RunOptions
 
     for option, value, minimum in (("--cycles", cycles, 1), ("--steps", steps, 0),
@@ -372,7 +382,8 @@ def _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ti
         _at_least(option, value, minimum)
     synth = SynthOptions(
         semantics=Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD,
-        recycle=recycle, reorder=reorder, graph=graph, timeout=timeout, slugs_path=slugs_path,
+        recycle=recycle, reorder=reorder, static_order=static_order, graph=graph,
+        timeout=timeout, slugs_path=slugs_path,
     )
     return RunOptions(cycles=cycles, steps=steps, sensing_range=sensing_range, assign=assign,
                       coordination=coordination, deadlock_ticks=deadlock_ticks, backend=backend,
@@ -431,8 +442,8 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
              coordination: str, deadlock_ticks: int, trace_path: str | None,
              waypoints_path: str | None, html_path: str | None, delay: float, as_json: bool,
              backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-             reorder: bool, graph: bool, robotics_semantics: bool, memory_limit: int | None,
-             quiet: bool, no_color: bool) -> None:
+             reorder: bool, static_order: bool, graph: bool, robotics_semantics: bool,
+             memory_limit: int | None, quiet: bool, no_color: bool) -> None:
     """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
     can resolve them and returns to its tasks, resynthesizing controllers as it goes.
 
@@ -449,8 +460,8 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     from teamsynth.view.terminal import render_run_summary, run_summary
 
     options = _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks,
-                           backend, slugs_path, timeout, recycle, reorder, graph,
-                           robotics_semantics)
+                           backend, slugs_path, timeout, recycle, reorder, static_order,
+                           graph, robotics_semantics)
     _at_least("--memory-limit", memory_limit, 1)
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)
