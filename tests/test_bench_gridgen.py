@@ -2,22 +2,14 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
 
+from bench_modules import bench_module
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import SynthOptions, Verdict
 
-_PATH = Path(__file__).resolve().parents[1] / "bench" / "gridgen.py"
-_SPEC = importlib.util.spec_from_file_location("bench_gridgen", _PATH)
-assert _SPEC is not None and _SPEC.loader is not None
-gridgen = importlib.util.module_from_spec(_SPEC)
-sys.modules["bench_gridgen"] = gridgen
-_SPEC.loader.exec_module(gridgen)
+gridgen = bench_module("gridgen")
 
 
 @pytest.mark.parametrize("n", [3, 4, 5, 8, 16])

@@ -2,24 +2,18 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from collections import deque
 from pathlib import Path
 
 import pytest
 
+from bench_modules import bench_module
 from cli_run import run
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import Motion, ResolveAt
 
-_PATH = Path(__file__).resolve().parents[1] / "bench" / "scalegen.py"
-_SPEC = importlib.util.spec_from_file_location("bench_scalegen", _PATH)
-assert _SPEC is not None and _SPEC.loader is not None
-scalegen = importlib.util.module_from_spec(_SPEC)
-sys.modules["bench_scalegen"] = scalegen
-_SPEC.loader.exec_module(scalegen)
+scalegen = bench_module("scalegen")
 
 SHAPES = [(7, 13, 4, 0), (15, 15, 4, 0), (15, 15, 4, 1), (25, 25, 4, 3), (40, 40, 5, 2)]
 

@@ -9,16 +9,13 @@ automaton byte for byte.
 
 from __future__ import annotations
 
-import importlib.util
 import pickle
 import random
-import sys
-from functools import cache
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from bench_modules import bench_module
 from randspec import random_spec
 from teamsynth.slugs.automaton import Automaton, automaton_to_json
 from teamsynth.slugs.slugsin import parse_slugsin
@@ -28,17 +25,9 @@ from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
 from teamsynth.synth.strategy import extract, least_outputs, positional_strategies
 from teamsynth.synth.symbolic import SymbolicSpec, build
 
-_GRIDGEN = Path(__file__).resolve().parents[1] / "bench" / "gridgen.py"
 
-
-@cache
 def gridgen():
-    spec = importlib.util.spec_from_file_location("bench_gridgen", _GRIDGEN)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("bench_gridgen", module)
-    spec.loader.exec_module(module)
-    return module
+    return bench_module("gridgen")
 
 
 def solved(text: str) -> tuple[SymbolicSpec, WinningIterates] | None:

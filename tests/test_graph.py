@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from bench_modules import bench_module
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.executor import RunOptions, simulate
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
@@ -210,19 +211,6 @@ def test_a_run_keeps_no_strategy_once_it_is_replaced():
         assert strategies() - before == set()
 
 
-def _scalegen():  # noqa: ANN202 - the bench's scenario generator, as a module
-    import importlib.util
-    import sys
-
-    path = Path(__file__).resolve().parents[1] / "bench" / "scalegen.py"
-    spec = importlib.util.spec_from_file_location("bench_scalegen", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["bench_scalegen"] = module
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_strategies_found_by_search_on_a_generated_building_pass_the_verifier():
     """A 15×15 four-room building, every agent with the hidden obstacles known: each
     graph strategy is checked against the compiled text by `teamsynth verify`'s checks."""
@@ -230,7 +218,8 @@ def test_strategies_found_by_search_on_a_generated_building_pass_the_verifier():
     from teamsynth.synth.result import Semantics
     from teamsynth.synth.verify import verify
 
-    scenario = parse_scenario(_scalegen().scenario(15, agents=4, seed=1), "scale15.yaml")
+    text = bench_module("scalegen").scenario(15, agents=4, seed=1)
+    scenario = parse_scenario(text, "scale15.yaml")
     checked = 0
     for agent in scenario.agents:
         for known in ((), scenario.hidden):
