@@ -9,7 +9,8 @@ spec. Prints one JSON object on stdout:
   figures in verdicts.tsv are for the compiled file, so this is reported apart);
 - `parse_cpu_s`: CPU seconds of parsing the slugsin text;
 - `solve_cpu_s`: CPU seconds inside `BuiltinBackend().solve` (plus writing the automaton's
-  JSON text, in `explicit` mode, as SLUGS's `--explicitStrategy --jsonOutput` does);
+  JSON text, in `explicit` mode, as SLUGS's `--explicitStrategy --jsonOutput` does; block
+  by block, as `synthesize -o` writes it);
 - `realizability_s`, `extraction_s`: the result's own wall-clock timings;
 - sizes: `variables`, `winning_bdd_nodes`, `strategy_nodes`, `json_bytes`.
 
@@ -28,7 +29,7 @@ from pathlib import Path
 
 def measure(mode: str, kind: str, path: Path, semantics: str, timeout: float | None) -> dict:
     from teamsynth.errors import TeamsynthError
-    from teamsynth.slugs.automaton import automaton_to_json
+    from teamsynth.slugs.automaton import automaton_json_chunks
     from teamsynth.slugs.slugsin import parse_slugsin
     from teamsynth.synth.builtin import BuiltinBackend
     from teamsynth.synth.result import Semantics, SynthOptions
@@ -53,7 +54,9 @@ def measure(mode: str, kind: str, path: Path, semantics: str, timeout: float | N
         )
         result = BuiltinBackend().solve(spec, options)
         if result.strategy is not None:
-            out["json_bytes"] = len(automaton_to_json(result.strategy))
+            # formatted block by block, as `synthesize -o` writes it, and counted rather than
+            # kept: a 5-million-node strategy's text is 2.5 GB
+            out["json_bytes"] = sum(len(c) for c in automaton_json_chunks(result.strategy))
         out["solve_cpu_s"] = time.process_time() - parsed
     except TeamsynthError as e:
         out.update(verdict="error", message=str(e))
