@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import itertools
 import random
-import time
 
 import pytest
 from hypothesis import given, settings
@@ -183,13 +182,15 @@ def test_sixty_nested_doublings_share_nodes_so_parse_and_evaluate_stay_fast():
     text = "b"
     for _ in range(60):
         text = f"$ 2 {text} & ? 0 ? 0"  # as a tree: 2**60 leaves
-    start = time.perf_counter()
     f = formula_of(text)
     assert node_count(f) == 61
     assert evaluate(f, {"b": True}) is True
     assert evaluate(f, {"b": False}) is False
     assert list(variables(f)) == ["b"]
-    assert time.perf_counter() - start < 2.0
+    # a count, not a clock: each shared node is combined once (a tree walk: 2**60 - 1 times)
+    combined: list[str] = []
+    fold(f, lambda g: True, lambda op, args: combined.append(op) or args[0])
+    assert len(combined) == 60
 
 
 def test_a_sixty_entry_buffer_of_doublings_shares_every_entry():
