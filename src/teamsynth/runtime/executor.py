@@ -30,10 +30,10 @@ from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
 from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_record
 from teamsynth.runtime.violation_resolution import RULES, assign
-from teamsynth.runtime.world import Obstacle, Status, World, cell_of
+from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
 from teamsynth.spec.compile import State
-from teamsynth.spec.motion import Pose
+from teamsynth.spec.motion import Pose, cell_of
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.graph import GraphStrategy
 from teamsynth.synth.result import SynthOptions

@@ -19,7 +19,7 @@ import numpy as np
 from teamsynth.graphs import distances
 from teamsynth.scenario.model import Agent, HiddenObstacle, Scenario
 from teamsynth.spec.compile import State
-from teamsynth.spec.motion import Pose, motion_graph
+from teamsynth.spec.motion import motion_graph
 
 
 class Status(enum.Enum):
@@ -45,10 +45,6 @@ class Obstacle:
     @property
     def unresolved(self) -> bool:
         return self.status in (Status.HIDDEN, Status.KNOWN)
-
-
-def cell_of(state: State) -> int:
-    return state.cell if isinstance(state, Pose) else int(state)
 
 
 @dataclass(frozen=True)

@@ -76,12 +76,11 @@ from teamsynth.scenario.model import (
 )
 from teamsynth.scenario.validate import (
     State,
-    cell_of,
     first_unreachable,
     reachable_cells,
     start_state,
 )
-from teamsynth.spec.motion import Pose
+from teamsynth.spec.motion import Pose, cell_of
 
 TOP_KEYS = ("name", "grid", "obstacle_types", "hidden", "agents")
 GRID_KEYS = ("map", "cell_size")

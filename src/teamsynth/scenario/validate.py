@@ -17,7 +17,7 @@ import numpy as np
 from teamsynth.errors import Location
 from teamsynth.graphs import distances
 from teamsynth.scenario.model import Grid, Heading, Motion, Scenario
-from teamsynth.spec.motion import Pose, motion_graph
+from teamsynth.spec.motion import MotionGraph, Pose, motion_graph
 
 #: a motion state: a cell (omni) or a Pose (heading)
 State = int | Pose
@@ -30,13 +30,8 @@ def start_state(motion: Motion, cell: int, heading: Heading | None) -> State:
     return Pose(cell, heading, False)
 
 
-def cell_of(state: State) -> int:
-    return state.cell if isinstance(state, Pose) else state
-
-
-def _reached(grid: Grid, motion: Motion, starts: np.ndarray) -> np.ndarray:
-    """The motion states (a mask over the motion graph's) some path reaches from `starts`."""
-    g = motion_graph(grid, motion)
+def _reached(g: MotionGraph, starts: np.ndarray) -> np.ndarray:
+    """The motion states (a mask over g's) some path reaches from `starts`."""
     return distances(g.ptr, g.succ, starts) >= 0
 
 
@@ -45,7 +40,7 @@ def reachable_cells(grid: Grid, motion: Motion, starts: Iterable[State]) -> froz
     g = motion_graph(grid, motion)
     mask = np.zeros(g.size, dtype=bool)
     mask[[g.index(s) for s in starts]] = True
-    return frozenset(g.cell[_reached(grid, motion, mask)].tolist())
+    return frozenset(g.cell[_reached(g, mask)].tolist())
 
 
 def first_unreachable(
@@ -58,7 +53,7 @@ def first_unreachable(
     states = np.zeros(g.size, dtype=bool)
     states[g.index(start)] = True
     for i, target in enumerate(targets):
-        states = _reached(grid, motion, states) & (g.cell == target)
+        states = _reached(g, states) & (g.cell == target)
         if not states.any():
             return i
     return None

@@ -368,30 +368,30 @@ def compile_agent(
     here = begin.cell if isinstance(begin, Pose) else begin
     if here in avoided:
         raise SpecCompileError(f"agent '{agent.name}' starts at {here}, on an obstacle it avoids")
-    # errors in the other agents' placement are the caller's now, not when the text is made
+    # everything but the motion lines now: errors surface here, and only the motion lines
+    # (one per cell and heading) are worth putting off
     env = _avoid_lines(scenario, enc, here, crowd, known) if enc.other_cells else _Env()
+    init_v = {v.name: v for v in enc.outputs}
+    init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
+    if enc.scout is not None:
+        init.append(Line(_is(enc.scout, scout)))
+    o_init, o_trans, o_live = _objective_lines(enc, objective, begin)
+    rest = notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
+    rest += list(env.sys_trans) + o_trans
 
     def make_gr1() -> GR1Spec:
-        init_v = {v.name: v for v in enc.outputs}
-        init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
-        if enc.scout is not None:
-            init.append(Line(_is(enc.scout, scout)))
-        o_init, o_trans, o_live = _objective_lines(enc, objective, begin)
-        trans = _motion_lines(enc, scenario)
-        trans += notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
         return GR1Spec(
             inputs=enc.inputs,
             outputs=enc.outputs,
             env_init=env.init,
             sys_init=tuple(init + o_init),
             env_trans=env.trans,
-            sys_trans=tuple(trans + list(env.sys_trans) + o_trans),
+            sys_trans=tuple(_motion_lines(enc, scenario) + rest),
             env_liveness=env.liveness,
             sys_liveness=tuple(o_live),
             header=_header(scenario, agent, enc, objective),
         )
 
-    _objective_lines(enc, objective, begin)  # an unknown objective is an error now
     return CompiledAgent(
         scenario.name, agent.name, scenario.grid, make_gr1, enc, begin, avoided, objective, scout
     )

@@ -25,7 +25,7 @@ from teamsynth.scenario.model import Objective
 from teamsynth.slugs.integers import integer_variable
 from teamsynth.spec.compile import AgentEncoding, CompiledAgent, State
 from teamsynth.spec.gr1 import Var
-from teamsynth.spec.motion import MotionGraph, Pose, motion_graph
+from teamsynth.spec.motion import MotionGraph, cell_of, motion_graph
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,12 +54,6 @@ class GraphGame:
     def size(self) -> int:
         return len(self.codes)
 
-    def bits(self, s: int) -> tuple[int, ...]:
-        """State s's valuation, one 0/1 per variable."""
-        width = len(self.variables)
-        code = int(self.codes[s])
-        return tuple((code >> (width - 1 - i)) & 1 for i in range(width))
-
     def index(self, motion: State, memory: int | bool | None) -> int:
         return self.motion.index(motion) * len(self.memory) + self.memory.index(memory)
 
@@ -80,10 +74,6 @@ class GraphGame:
             if self.motion.state(int(t) // width) == motion:
                 return int(t)
         return None
-
-
-def _cell(m: State) -> int:
-    return m.cell if isinstance(m, Pose) else m
 
 
 def _bits(var: Var, values: np.ndarray) -> tuple[tuple[str, np.ndarray], ...]:
@@ -147,7 +137,7 @@ def graph_game(compiled: CompiledAgent) -> GraphGame:
     g = motion_graph(compiled.grid, enc.motion)
     memory = _memory(enc, objective)
     width = len(memory)
-    here = _cell(compiled.start)
+    here = cell_of(compiled.start)
 
     # every state's valuation: motion state i, memory index μ at i * width + μ
     motion_of = np.repeat(np.arange(g.size), width)

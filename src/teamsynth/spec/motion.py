@@ -43,6 +43,11 @@ class Pose(NamedTuple):
     moving: bool = False
 
 
+def cell_of(state: int | Pose) -> int:
+    """The cell of a motion state: the state itself (omni), or its Pose's cell."""
+    return state.cell if isinstance(state, Pose) else int(state)
+
+
 def omni(grid: Grid, cell: int) -> frozenset[int]:
     """Successor cells of `cell`: itself and its free N/E/S/W neighbours."""
     return frozenset((cell, *grid.neighbours(cell)))

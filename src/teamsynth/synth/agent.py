@@ -8,6 +8,7 @@ structured slugs, compiled to slugsin, parsed, solved.
 
 from __future__ import annotations
 
+from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.spec.compile import CompiledAgent
 from teamsynth.spec.graph import graph_game
 from teamsynth.synth.backend import Backend
@@ -31,11 +32,5 @@ def solve_agent(
         # a counterstrategy is the fixpoint engine's to build
         if result.verdict is not Verdict.UNREALIZABLE or not options.counterstrategy:
             return result
-    spec = compiled.spec() if text is None else _parsed(compiled, text)
+    spec = parse_slugsin(compiled.slugsin() if text is None else text, compiled.source)
     return backend.solve(spec, options)
-
-
-def _parsed(compiled: CompiledAgent, text: str):  # noqa: ANN202 - a slugsin Spec
-    from teamsynth.slugs.slugsin import parse_slugsin
-
-    return parse_slugsin(text, compiled.source)

@@ -107,7 +107,7 @@ class BuiltinBackend:
 
                 with deadline.running("computing the counterstrategy"):
                     found = counterstrategy(sym, robotics, deadline)
-                counter = _with_meta(found, spec, options)
+                counter = with_provenance(found, spec.text, options)
             return SynthResult(
                 Verdict.UNREALIZABLE,
                 self.name,
@@ -121,7 +121,7 @@ class BuiltinBackend:
         if options.explicit:
             with deadline.running("extracting the strategy"):
                 found = extract(sym, it, deadline)
-            strategy = _with_meta(found, spec, options)
+            strategy = with_provenance(found, spec.text, options)
             sizes = dataclasses.replace(sizes, strategy_nodes=len(strategy.nodes))
         return SynthResult(
             Verdict.REALIZABLE,
@@ -152,12 +152,13 @@ def _outer_iterations(deadline: Budget) -> Callable[[str], None]:
     return note
 
 
-def _with_meta(a: Automaton, spec: Spec, options: SynthOptions) -> Automaton:
-    """Provenance added to an automaton's own "teamsynth" keys (which it keeps)."""
+def with_provenance(a: Automaton, text: str | None, options: SynthOptions) -> Automaton:
+    """Provenance added to an automaton's own "teamsynth" keys (which it keeps); `text` is
+    the spec's slugsin, hashed (None where no text was made)."""
     meta = {
         **a.meta,
         "generator": f"teamsynth {__version__} builtin",
         "semantics": options.semantics.value,
-        "spec_sha256": hashlib.sha256(spec.text.encode()).hexdigest() if spec.text else None,
+        "spec_sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
     }
     return dataclasses.replace(a, meta=meta)

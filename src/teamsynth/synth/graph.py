@@ -16,20 +16,21 @@ few numpy operations per layer, so a map of 10^5 states takes milliseconds, not 
 
 from __future__ import annotations
 
-import hashlib
 import time
 from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
 
-from teamsynth import __version__, budget
+from teamsynth import budget
 from teamsynth.budget import Budget
 from teamsynth.errors import SynthesisTimeout, check
 from teamsynth.graphs import distances, reverse
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.spec.compile import State
 from teamsynth.spec.graph import GraphGame
+from teamsynth.synth.builtin import with_provenance
+from teamsynth.synth.choice import decode
 from teamsynth.synth.result import Sizes, SynthOptions, SynthResult, Timings, Verdict
 
 
@@ -126,10 +127,11 @@ def extract(strategy: GraphStrategy, deadline: Budget) -> Automaton:
         else:
             trans.append((node_for(target, _next_rank(game, state, rank)),))
     check(len(trans) == len(nodes), "every node was expanded")
+    width = len(game.variables)
     return Automaton(
         variables=game.variables,
         nodes=tuple(
-            AutomatonNode(rank, game.bits(state), t)
+            AutomatonNode(rank, decode(int(game.codes[state]), width), t)
             for (state, rank), t in zip(nodes, trans, strict=True)
         ),
         initial=1,
@@ -158,7 +160,7 @@ def solve_graph(game: GraphGame, options: SynthOptions, text: str | None = None)
             strategy = None
             if options.explicit:
                 with limits.running("extracting the strategy"):
-                    strategy = _with_meta(extract(solved, limits), text, options)
+                    strategy = with_provenance(extract(solved, limits), text, options)
                 sizes = Sizes(sizes.variables, strategy_nodes=len(strategy.nodes))
     except SynthesisTimeout as e:
         return SynthResult(
@@ -171,11 +173,3 @@ def solve_graph(game: GraphGame, options: SynthOptions, text: str | None = None)
         log=log,
     )  # fmt: skip
 
-
-def _with_meta(a: Automaton, text: str | None, options: SynthOptions) -> Automaton:
-    meta = {
-        "generator": f"teamsynth {__version__} builtin",
-        "semantics": options.semantics.value,
-        "spec_sha256": hashlib.sha256(text.encode()).hexdigest() if text else None,
-    }
-    return Automaton(a.variables, a.nodes, a.initial, a.version, a.slugs, meta)
