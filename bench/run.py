@@ -34,6 +34,8 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
+from teamsynth.io import write_atomically
+
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parent
 CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
@@ -430,14 +432,7 @@ def csv_row(row: Row, semantics: str) -> dict[str, str]:
 
 
 def write_csv(path: Path, rows: list[Row], semantics: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".csv.part")
-    with tmp.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=CSV_FIELDS)
-        w.writeheader()
-        for row in rows:
-            w.writerow(csv_row(row, semantics))
-    tmp.replace(path)
+    write_atomically(path, scale.csv_text(CSV_FIELDS, (csv_row(r, semantics) for r in rows)))
 
 
 def _secs(v: float | None) -> str:
@@ -655,9 +650,7 @@ class Outputs:
             "specs": [csv_row(r, semantics) for r in done],
             "scale": [r.to_json() for r in scale_results],
         }
-        tmp = self.json.with_suffix(".json.part")
-        tmp.write_text(json.dumps(data, indent=1) + "\n")
-        tmp.replace(self.json)
+        write_atomically(self.json, json.dumps(data, indent=1) + "\n")
 
 
 def outputs(args: argparse.Namespace, binary: str | None) -> Outputs:

@@ -18,15 +18,19 @@ from __future__ import annotations
 
 import argparse
 import csv
+import io
 import json
 import re
 import statistics
 import sys
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from rich.console import Console
 from rich.table import Table
+
+from teamsynth.io import write_atomically
 
 BENCH = Path(__file__).resolve().parent
 ROOT = BENCH.parent
@@ -343,16 +347,18 @@ def csv_row(r: ScaleResult) -> dict[str, str]:
     return out
 
 
+def csv_text(fields: list[str], rows: Iterable[dict[str, str]]) -> str:
+    """A CSV file's text: the header, then the rows."""
+    out = io.StringIO()
+    w = csv.DictWriter(out, fieldnames=fields)
+    w.writeheader()
+    w.writerows(rows)
+    return out.getvalue()
+
+
 def write_csv(path: Path, results: list[ScaleResult]) -> None:
-    """All rows, written beside `path` and renamed over it (an interrupted run keeps a file)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".csv.part")
-    with tmp.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=CSV_FIELDS)
-        w.writeheader()
-        for r in results:
-            w.writerow(csv_row(r))
-    tmp.replace(path)
+    """All rows, written whole or not at all (an interrupted run keeps the last file)."""
+    write_atomically(path, csv_text(CSV_FIELDS, (csv_row(r) for r in results)))
 
 
 def _fmt(v: float | int | None, unit: str = "s") -> str:
