@@ -558,13 +558,8 @@ def _env_start_problems(game: ExplicitGame, automaton, states: list[int], semant
 
 
 def _env_cycle_problems(game: ExplicitGame, automaton, states: list[int]) -> list[str]:
-    seen = set(range(automaton.initial or 0))
-    todo = list(seen)
-    while todo:
-        for w in automaton.nodes[todo.pop()].trans:
-            if w not in seen:
-                seen.add(w)
-                todo.append(w)
+    # a counterstrategy without initial nodes has no play to check
+    seen = set() if automaton.initial is None else _reachable(automaton)
     edges = [
         (v, w, game.transition(states[v], states[w]))
         for v in sorted(seen)
