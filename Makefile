@@ -29,16 +29,16 @@ bench: $(STAMP)
 bench-quick: $(STAMP)
 	$(BIN)/python bench/run.py --quick
 
-## Regenerate specs/ (checked in) from scenarios/; a test fails while they are stale.
+## Regenerate scenarios/compiled/ (checked in) from scenarios/*.yaml; a test fails while they are stale.
 specs: $(STAMP)
-	rm -rf specs
+	rm -rf scenarios/compiled
 	for f in scenarios/*.yaml; do \
-		$(BIN)/teamsynth compile $$f -o specs/$$(basename $$f .yaml) || exit 2; \
+		$(BIN)/teamsynth compile $$f -o scenarios/compiled/$$(basename $$f .yaml) || exit 2; \
 	done
 
 ## Regenerate the golden traces (tests/golden/) after an intended change; review the diff.
 golden: $(STAMP)
-	$(BIN)/python tests/golden_runs.py
+	cd tests && ../$(BIN)/python -m support.golden_runs
 
 ## Regenerate the case-study pictures in docs/ (checked in, shown in the README) from the
 ## golden traces: the paper's three panels for each, and the door as an animation.

@@ -13,7 +13,7 @@ import pytest
 from matplotlib.colors import to_rgb
 from PIL import Image
 
-from cli_run import run
+from support.cli_run import run
 from teamsynth.view import drawing
 from teamsynth.view.animate import Frames, caption
 from teamsynth.view.drawing import load_run

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from bench_modules import bench_module
+from support.bench_modules import bench_module
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import SynthOptions, Verdict

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
-FAKE_SLUGS = Path(__file__).resolve().parent / "fake_slugs.py"
+FAKE_SLUGS = Path(__file__).resolve().parent / "support" / "fake_slugs.py"
 sys.path.insert(0, str(BENCH))
 bench_run = importlib.import_module("run")
 scale = importlib.import_module("scale")
@@ -43,7 +43,7 @@ def corpus(tmp_path: Path) -> Path:
 
 @pytest.fixture
 def fake_slugs(tmp_path: Path) -> Path:
-    """An executable named `slugs` that runs tests/fake_slugs.py."""
+    """An executable named `slugs` that runs tests/support/fake_slugs.py."""
     path = tmp_path / "bin" / "slugs"
     path.parent.mkdir()
     path.write_text(f'#!/bin/sh\nexec "{sys.executable}" "{FAKE_SLUGS}" "$@"\n')

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from bench_modules import bench_module
-from cli_run import run
+from support.bench_modules import bench_module
+from support.cli_run import run
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import Motion, ResolveAt

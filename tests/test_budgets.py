@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from cli_run import assert_one_error_line, run
+from support.cli_run import assert_one_error_line, run
 from teamsynth import budget
 from teamsynth.budget import Budget
 from teamsynth.errors import MemoryLimitExceeded, SpecSyntaxError, SynthesisTimeout

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from cli_run import assert_one_error_line, run
+from support.cli_run import assert_one_error_line, run
 from teamsynth.cli import main
 from teamsynth.slugs.automaton import automaton_from_json
 from teamsynth.slugs.slugsin import parse_slugsin

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from rich.console import Console
 
-from cli_run import assert_one_error_line, run
+from support.cli_run import assert_one_error_line, run
 from teamsynth import cli
 from teamsynth.errors import TeamsynthError
 from teamsynth.runtime.trace import AgentSnapshot, Tick, read_trace

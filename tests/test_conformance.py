@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from corpus import corpus_rows, require_corpus
+from support.corpus import corpus_rows, require_corpus
 from teamsynth.slugs.load import load_spec
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict

@@ -29,8 +29,9 @@ from pathlib import Path
 
 import pytest
 
-from explicit_gr1 import _scc, build_game, win_fixpoint
-from registry import EXAMPLES
+from support.explicit_gr1 import _scc, build_game, win_fixpoint
+from support.randspec import random_spec
+from support.registry import EXAMPLES
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton, automaton_from_json, automaton_to_json
 from teamsynth.slugs.formula import Formula, evaluate, fold
@@ -360,10 +361,6 @@ def test_slugs_unrealizable_examples_have_winning_counterstrategies(name, roboti
 
 
 def test_random_specs_have_a_counterstrategy_exactly_when_unrealizable():
-    try:
-        from randspec import random_spec
-    except ImportError:
-        pytest.skip("tests/randspec.py absent")
     rng = random.Random(20240611)
     seen = {True: 0, False: 0}
     for k in range(150):
@@ -387,10 +384,6 @@ def test_random_specs_have_a_counterstrategy_exactly_when_unrealizable():
 
 
 def test_compiled_formulas_agree_with_evaluate():
-    try:
-        from randspec import random_spec
-    except ImportError:
-        pytest.skip("tests/randspec.py absent")
     rng = random.Random(7)
     for _ in range(40):
         spec = parse_slugsin(random_spec(rng))

@@ -8,7 +8,7 @@ counterstrategy check (every node outside the winning set, legal inputs, every s
 followed, every play meeting the assumptions and missing a guarantee); and warm-starting the
 fixpoints (recycle) never changes a verdict. The specs are liveness-heavy (see randspec), and
 a test below holds the generator to that. A failure prints the seed, the semantics and the
-spec text: reproduce with `random_spec(random.Random(seed))` from tests/randspec.py.
+spec text: reproduce with `random_spec(random.Random(seed))` from tests/support/randspec.py.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from functools import cache
 
 import pytest
 
-from explicit_gr1 import Solution, check_counterstrategy, check_strategy, members, solve
-from randspec import liveness_effect, random_spec
+from support.explicit_gr1 import Solution, check_counterstrategy, check_strategy, members, solve
+from support.randspec import liveness_effect, random_spec
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict

@@ -7,8 +7,8 @@ import sys
 
 import pytest
 
-from backend_contract import BackendContract
-from corpus import CORPUS, require_corpus
+from support.backend_contract import BackendContract
+from support.corpus import CORPUS, require_corpus
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.load import load_spec
 from teamsynth.slugs.slugsin import parse_slugsin

@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 import pytest
 
-from explicit_gr1 import (
+from support.explicit_gr1 import (
     ROBOTICS,
     STANDARD,
     Solution,
@@ -21,7 +21,7 @@ from explicit_gr1 import (
     win_fixpoint,
     win_zielonka,
 )
-from randspec import allowed_variables, random_spec
+from support.randspec import allowed_variables, random_spec
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.slugs.formula import evaluate
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, parse_slugsin

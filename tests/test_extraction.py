@@ -15,8 +15,8 @@ import random
 import numpy as np
 import pytest
 
-from bench_modules import bench_module
-from randspec import random_spec
+from support.bench_modules import bench_module
+from support.randspec import random_spec
 from teamsynth.slugs.automaton import Automaton, automaton_to_json
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.synth import cudd, exploration, successors

@@ -2,7 +2,7 @@
 
 The plain fixpoint is `winning_set` with every heuristic off; each heuristic alone, and all of
 them together, must give the same winning set on the registry's specs and on random specs
-(tests/randspec.py), the same verdict under both semantics, and byte-identical strategies.
+(tests/support/randspec.py), the same verdict under both semantics, and byte-identical strategies.
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ import random
 
 import pytest
 
-from randspec import random_spec
-from registry import EXAMPLES
+from support.randspec import random_spec
+from support.registry import EXAMPLES
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.synth import fixpoint

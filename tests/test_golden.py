@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from golden_runs import RUNS, GoldenRun
+from support.golden_runs import RUNS, GoldenRun
 from teamsynth.runtime.trace import diff, read_trace
 
 

@@ -11,11 +11,14 @@ from pathlib import Path
 
 import pytest
 
-from bench_modules import bench_module
+from support.bench_modules import bench_module
+from teamsynth.compiler.compile import compile_agent
+from teamsynth.compiler.graph import graph_game
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.executor import RunOptions, simulate
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
 from teamsynth.runtime.trace import diff
+from teamsynth.scenario import motion as mm
 from teamsynth.scenario.load import load_scenario
 from teamsynth.scenario.model import (
     Agent,
@@ -29,9 +32,6 @@ from teamsynth.scenario.model import (
     Scenario,
 )
 from teamsynth.slugs.automaton import automaton_to_json
-from teamsynth.spec import motion as mm
-from teamsynth.spec.compile import compile_agent
-from teamsynth.spec.graph import graph_game
 from teamsynth.synth.agent import by_graph, solve_agent
 from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
 from teamsynth.synth.graph import GraphStrategy, solve_graph
@@ -254,7 +254,7 @@ def test_synthesize_scenario_reports_all_the_time_an_agent_took(tmp_path):
     alone (which graph search makes the smallest part)."""
     import json
 
-    from cli_run import run
+    from support.cli_run import run
 
     result = run("synthesize", DOOR, "-o", tmp_path / "door", "--json")
     assert result.exit_code == 0, result.output
@@ -266,7 +266,7 @@ def test_synthesize_scenario_reports_all_the_time_an_agent_took(tmp_path):
 
 
 def test_no_graph_gives_the_same_strategy_files(tmp_path):
-    from cli_run import run
+    from support.cli_run import run
 
     assert run("synthesize", DOOR, "-o", tmp_path / "on", "-q").exit_code == 0
     assert run("synthesize", DOOR, "-o", tmp_path / "off", "-q", "--no-graph").exit_code == 0

@@ -1,6 +1,6 @@
 """The built-in engine against the explicit oracle on grid-motion specs with integers.
 
-The specs (tests/randmotion.py) are structured slugs with integer positions whose ranges are
+The specs (tests/support/randmotion.py) are structured slugs with integer positions whose ranges are
 mostly not powers of two; both sides read the same compiled slugsin, and the oracle solves
 it bit by bit, out-of-range values included. Per seed: the same winning set; per seed and
 semantics: the same verdict, and the engine's strategy (realizable) or counterstrategy
@@ -15,9 +15,9 @@ from functools import cache
 
 import pytest
 
-from explicit_gr1 import Solution, check_counterstrategy, check_strategy, members, solve
-from randmotion import random_motion_spec
-from randspec import liveness_effect
+from support.explicit_gr1 import Solution, check_counterstrategy, check_strategy, members, solve
+from support.randmotion import random_motion_spec
+from support.randspec import liveness_effect
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured
 from teamsynth.synth.builtin import BuiltinBackend

@@ -10,7 +10,7 @@ import pytest
 from matplotlib.colors import to_rgb
 from PIL import Image
 
-from cli_run import run
+from support.cli_run import run
 from teamsynth.runtime.trace import Trace, read_trace, write_trace
 from teamsynth.runtime.world import Status
 from teamsynth.view import drawing

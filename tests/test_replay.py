@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from browser import chromium
-from cli_run import run
+from support.browser import chromium
+from support.cli_run import run
 from teamsynth.runtime.trace import Trace, parse_trace, read_trace
 from teamsynth.view.html import embedded_data, replay_html
 

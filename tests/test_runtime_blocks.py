@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from support.trace_checks import check_trace, events
 from teamsynth.runtime import environment_characterization as ec
 from teamsynth.runtime.controller import Controller, ControllerError
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
@@ -13,8 +14,7 @@ from teamsynth.runtime.violation_resolution import assign
 from teamsynth.runtime.world import Status, World
 from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import Heading, Objective
-from teamsynth.spec.motion import Pose
-from trace_checks import check_trace, events
+from teamsynth.scenario.motion import Pose
 
 SCOUTING_MAP = """\
     #############
@@ -240,7 +240,7 @@ def test_a_run_on_slugs_json_automata_equals_the_builtin_run(tmp_path):
     from teamsynth.runtime.trace import diff
     from teamsynth.synth.result import SynthOptions
 
-    fake = Path(__file__).with_name("fake_slugs.py")
+    fake = Path(__file__).parent / "support" / "fake_slugs.py"
     slugs = tmp_path / "slugs"
     slugs.write_text(
         f'#!/bin/sh\nexec {shlex.quote(sys.executable)} -S {shlex.quote(str(fake))} "$@"\n'

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from golden_runs import golden
+from support.golden_runs import golden
+from support.trace_checks import cells_of, check_trace, events
 from teamsynth.runtime.executor import Outcome, RunOptions, RunResult, simulate
 from teamsynth.scenario.load import load_scenario, parse_scenario
-from trace_checks import cells_of, check_trace, events
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 

@@ -392,7 +392,7 @@ def test_heading_agent_starting_against_a_wall_fails_check_as_its_spec_is_unreal
     from click.testing import CliRunner
 
     from teamsynth.cli import main
-    from teamsynth.spec.compile import compile_agent
+    from teamsynth.compiler.compile import compile_agent
     from teamsynth.synth.builtin import BuiltinBackend
     from teamsynth.synth.result import SynthOptions, Verdict
 

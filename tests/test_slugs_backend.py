@@ -1,4 +1,5 @@
-"""The slugs backend: against tests/fake_slugs.py always, against a real SLUGS when installed."""
+"""The slugs backend: against tests/support/fake_slugs.py always, against a real SLUGS when
+installed."""
 
 from __future__ import annotations
 
@@ -14,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from backend_contract import BackendContract
-from registry import BY_NAME
+from support.backend_contract import BackendContract
+from support.registry import BY_NAME
 from teamsynth.errors import BackendFailure, BackendNotFound, InvariantViolation
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, parse_slugsin, write_slugsin
@@ -32,7 +33,7 @@ from teamsynth.synth.slugs_backend import (
     slugs_flags,
 )
 
-FAKE = Path(__file__).with_name("fake_slugs.py")
+FAKE = Path(__file__).parent / "support" / "fake_slugs.py"
 BANNER = (
     "SLUGS: SmaLl bUt complete Gr(1) Synthesis tool (see the documentation for an author list)."
 )

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from corpus import CORPUS, TRANSCRIPTS, corpus_rows, require_corpus
+from support.corpus import CORPUS, TRANSCRIPTS, corpus_rows, require_corpus
 from teamsynth.errors import BackendFailure
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.load import load_spec

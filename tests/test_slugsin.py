@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from randspec import random_spec
+from support.randspec import random_spec
 from teamsynth.errors import SpecSyntaxError
 from teamsynth.slugs.formula import FALSE, TRUE, Formula, evaluate, fold, var, variables
 from teamsynth.slugs.slugsin import (

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from corpus import require_corpus
+from support.corpus import require_corpus
 from teamsynth.slugs.automaton import Automaton, AutomatonNode, automaton_from_json
 from teamsynth.slugs.formula import evaluate
 from teamsynth.slugs.slugsin import Spec, parse_slugsin, read_slugsin

@@ -1,5 +1,5 @@
 """Assignable coordination, the paper's alternative to resynthesis: every agent's spec is
-synthesized once with wait and goal inputs (`teamsynth.spec.assignable`), its strategy is
+synthesized once with wait and goal inputs (`teamsynth.compiler.assignable`), its strategy is
 stepped in memory, and task replanning sets those inputs instead of changing specs."""
 
 from __future__ import annotations
@@ -8,12 +8,12 @@ import dataclasses
 import time
 from typing import Any
 
+from teamsynth.compiler.assignable import AssignableAgent, compile_assignable
 from teamsynth.errors import TeamsynthError
 from teamsynth.runtime.resynthesis import Synthesis
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.violation_resolution import nearest
 from teamsynth.scenario.model import Agent
-from teamsynth.spec.assignable import AssignableAgent, compile_assignable
 from teamsynth.synth.backend import Backend
 
 

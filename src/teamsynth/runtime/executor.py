@@ -16,6 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
+from teamsynth.compiler.compile import State
 from teamsynth.runtime import environment_characterization as ec
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import Controller, ControllerError
@@ -32,8 +33,7 @@ from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_rec
 from teamsynth.runtime.violation_resolution import RULES, assign
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
-from teamsynth.spec.compile import State
-from teamsynth.spec.motion import Pose, cell_of
+from teamsynth.scenario.motion import Pose, cell_of
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.graph import GraphStrategy
 from teamsynth.synth.result import SynthOptions

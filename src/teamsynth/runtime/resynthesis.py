@@ -9,11 +9,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
+from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, State, compile_agent
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.world import World
 from teamsynth.scenario.model import Agent, Objective
-from teamsynth.spec.compile import AgentEncoding, SpecCompileError, State, compile_agent
-from teamsynth.spec.motion import cell_of
+from teamsynth.scenario.motion import cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict

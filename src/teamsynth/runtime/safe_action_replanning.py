@@ -11,10 +11,10 @@ model's order (omni: N, E, S, W; heading: forward, left, right).
 
 from __future__ import annotations
 
+from teamsynth.compiler.compile import State
 from teamsynth.runtime.world import World
 from teamsynth.scenario.model import Agent
-from teamsynth.spec.compile import State
-from teamsynth.spec.motion import HEADINGS, Pose, cell_of, left_of, moves, right_of
+from teamsynth.scenario.motion import HEADINGS, Pose, cell_of, left_of, moves, right_of
 
 
 def resting(state: State) -> State:

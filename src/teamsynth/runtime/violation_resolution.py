@@ -12,9 +12,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from teamsynth.compiler.compile import State
 from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Agent
-from teamsynth.spec.compile import State
 
 RULES = ("nearest", "first")
 

@@ -74,13 +74,13 @@ from teamsynth.scenario.model import (
     ResolveAt,
     Scenario,
 )
+from teamsynth.scenario.motion import Pose, cell_of
 from teamsynth.scenario.validate import (
     State,
     first_unreachable,
     reachable_cells,
     start_state,
 )
-from teamsynth.spec.motion import Pose, cell_of
 
 TOP_KEYS = ("name", "grid", "obstacle_types", "hidden", "agents")
 GRID_KEYS = ("map", "cell_size")

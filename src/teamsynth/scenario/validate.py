@@ -2,7 +2,7 @@
 
 Reachability is on the synthesis-time map: walls block, hidden obstacles do not (they are
 unknown until run time). It searches the motion states the compiled spec has, with the moves
-of `teamsynth.spec.motion` (the one definition of them; here its motion graph), from the state
+of `teamsynth.scenario.motion` (the one definition of them; here its motion graph), from the state
 the spec starts an agent in: omni, its cell; heading, standing at its start heading, so that
 its first move is forward or nothing, and an agent that starts facing a wall never moves.
 """
@@ -17,7 +17,7 @@ import numpy as np
 from teamsynth.errors import Location
 from teamsynth.graphs import distances
 from teamsynth.scenario.model import Grid, Heading, Motion, Scenario
-from teamsynth.spec.motion import MotionGraph, Pose, motion_graph
+from teamsynth.scenario.motion import MotionGraph, Pose, motion_graph
 
 #: a motion state: a cell (omni) or a Pose (heading)
 State = int | Pose

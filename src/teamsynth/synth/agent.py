@@ -8,9 +8,9 @@ structured slugs, compiled to slugsin, parsed, solved.
 
 from __future__ import annotations
 
+from teamsynth.compiler.compile import CompiledAgent
+from teamsynth.compiler.graph import graph_game
 from teamsynth.slugs.slugsin import parse_slugsin
-from teamsynth.spec.compile import CompiledAgent
-from teamsynth.spec.graph import graph_game
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.graph import solve_graph

@@ -24,11 +24,11 @@ import numpy as np
 
 from teamsynth import budget
 from teamsynth.budget import Budget
+from teamsynth.compiler.compile import State
+from teamsynth.compiler.graph import GraphGame
 from teamsynth.errors import SynthesisTimeout, check
 from teamsynth.graphs import distances, reverse
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
-from teamsynth.spec.compile import State
-from teamsynth.spec.graph import GraphGame
 from teamsynth.synth.builtin import with_provenance
 from teamsynth.synth.choice import decode
 from teamsynth.synth.result import Sizes, SynthOptions, SynthResult, Timings, Verdict

@@ -5,13 +5,13 @@ from __future__ import annotations
 
 import pytest
 
+from support.verified import solve_verified
+from teamsynth.compiler.compile import CompiledAgent, compile_agent
+from teamsynth.compiler.encoding import automaton_values, decode, encode
+from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import Agent, Grid, Heading, Motion, Objective, Scenario
-from teamsynth.spec import motion as mm
-from teamsynth.spec.compile import CompiledAgent, compile_agent
-from teamsynth.spec.encoding import automaton_values, decode, encode
 from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
-from verified import solve_verified
 
 N, E, S, W = Heading.N, Heading.E, Heading.S, Heading.W
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from registry import EXAMPLES, Example
+from support.registry import EXAMPLES, Example
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.formula import evaluate
 from teamsynth.slugs.slugsin import Clause, Spec

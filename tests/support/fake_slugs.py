@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """A stand-in for the `slugs` binary: SLUGS's command line, stderr and stdout, for tiny specs.
 
-Tests run it as `sys.executable tests/fake_slugs.py [options] FILE` through a wrapper script
+Tests run it as `sys.executable tests/support/fake_slugs.py [options] FILE` through a wrapper script
 named `slugs`. It solves the game by brute force over explicit states, following SLUGS's
 transition-based fixpoint and its strategy extraction, so the backend contract suite runs
 without a real SLUGS (fine up to about six variables; it is a test double, not a solver).
@@ -30,7 +30,7 @@ import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
 
 from teamsynth.errors import SpecSyntaxError  # noqa: E402
 from teamsynth.slugs.formula import evaluate  # noqa: E402

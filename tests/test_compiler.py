@@ -6,6 +6,15 @@ import time
 
 import pytest
 
+from support.verified import solve_verified
+from teamsynth.compiler.compile import (
+    CompiledAgent,
+    SpecCompileError,
+    compile_agent,
+)
+from teamsynth.compiler.encoding import automaton_values
+from teamsynth.compiler.gr1 import Var
+from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import (
     Agent,
     Grid,
@@ -19,17 +28,8 @@ from teamsynth.scenario.model import (
 )
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.slugs.structured import compile_structured
-from teamsynth.spec import motion as mm
-from teamsynth.spec.compile import (
-    CompiledAgent,
-    SpecCompileError,
-    compile_agent,
-)
-from teamsynth.spec.encoding import automaton_values
-from teamsynth.spec.gr1 import Var
 from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
-from verified import solve_verified
 
 E, N = Heading.E, Heading.N
 TYPES = (

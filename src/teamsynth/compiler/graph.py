@@ -20,12 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from teamsynth.compiler.compile import AgentEncoding, CompiledAgent, State
+from teamsynth.compiler.gr1 import Var
 from teamsynth.errors import check
 from teamsynth.scenario.model import Objective
+from teamsynth.scenario.motion import MotionGraph, cell_of, motion_graph
 from teamsynth.slugs.integers import integer_variable
-from teamsynth.spec.compile import AgentEncoding, CompiledAgent, State
-from teamsynth.spec.gr1 import Var
-from teamsynth.spec.motion import MotionGraph, cell_of, motion_graph
 
 
 @dataclass(frozen=True, eq=False)

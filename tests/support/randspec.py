@@ -19,7 +19,7 @@ from __future__ import annotations
 import dataclasses
 import random
 
-from explicit_gr1 import ExplicitGame, build_game, win_fixpoint
+from support.explicit_gr1 import ExplicitGame, build_game, win_fixpoint
 from teamsynth.slugs.slugsin import parse_slugsin
 
 INPUT_NAMES = ("a", "b", "c")

@@ -24,10 +24,10 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from teamsynth.compiler.compile import CompiledAgent, compile_agent
+from teamsynth.compiler.gr1 import Line, Var, comment
 from teamsynth.scenario.model import Motion, Scenario
-from teamsynth.spec.compile import CompiledAgent, compile_agent
-from teamsynth.spec.gr1 import Line, Var, comment
-from teamsynth.spec.motion import HEADINGS
+from teamsynth.scenario.motion import HEADINGS
 
 #: heading model: steps an agent moves freely between two waits (see `free_<a>`)
 FREE_STEPS = 4

@@ -1,6 +1,6 @@
 """The one registry of tiny example specs with their expected verdicts.
 
-Every backend's contract tests (tests/backend_contract.py), the verifier and the end-to-end
+Every backend's contract tests (tests/support/backend_contract.py), the verifier and the end-to-end
 tests iterate over `EXAMPLES`. Each entry's `why` is the hand derivation of both verdicts
 from SLUGS's game, and is printed when a backend disagrees:
 

@@ -56,14 +56,14 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
+from teamsynth.compiler.encoding import decode
+from teamsynth.compiler.gr1 import GR1Spec, Line, Var, comment
 from teamsynth.errors import TeamsynthError, check
+from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import Agent, Grid, HiddenObstacle, Motion, Objective, Scenario
+from teamsynth.scenario.motion import HEADINGS, Pose
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured
-from teamsynth.spec import motion as mm
-from teamsynth.spec.encoding import decode
-from teamsynth.spec.gr1 import GR1Spec, Line, Var, comment
-from teamsynth.spec.motion import HEADINGS, Pose
 
 
 class SpecCompileError(TeamsynthError):

@@ -8,10 +8,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from teamsynth.compiler.compile import compile_agent
 from teamsynth.io import write_atomically
 from teamsynth.scenario.model import Scenario
 from teamsynth.slugs.automaton import automaton_to_json
-from teamsynth.spec.compile import compile_agent
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions, SynthResult

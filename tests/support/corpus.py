@@ -2,7 +2,7 @@
 
 Tests that read the corpus skip where it is absent (a fresh clone elsewhere), but CI, which
 sets CI=true and always has ../shared, must run them: there `require_corpus` fails instead,
-so CI cannot go green by skipping (as tests/browser.py does for the browser).
+so CI cannot go green by skipping (as tests/support/browser.py does for the browser).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
+CORPUS = Path(__file__).resolve().parents[3] / "shared" / "corpus"
 TRANSCRIPTS = CORPUS / "slugs-transcripts"
 
 
