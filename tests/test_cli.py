@@ -31,10 +31,6 @@ ANSI = re.compile(r"\x1b\[")
 SUMMARY_KEYS = {"verdict", "variables", "winning_bdd_nodes", "strategy_nodes", "realizability_s"}
 
 
-
-
-
-
 @pytest.fixture
 def spec_file(tmp_path):
     def write(text: str, name: str = "spec.slugsin") -> Path:

@@ -24,10 +24,6 @@ ANSI = re.compile(r"\x1b\[")
 FORCED = {"FORCE_COLOR": "1", "TERM": "xterm-256color", "NO_COLOR": None}
 
 
-
-
-
-
 @pytest.fixture(scope="module")
 def door(tmp_path_factory):
     """One run of the door case study with --trace and --waypoints (CliRunner: not a TTY)."""
@@ -66,15 +62,21 @@ def test_without_a_terminal_stdout_is_the_plain_event_log_then_the_summary(door)
     result, _, _ = door
     lines = result.stdout.splitlines()
     assert re.search(r"^tick 12\s+quad\s+discovered door at 47 from 46$", result.stdout, re.M)
-    assert re.search(r"^tick \d+\s+digit\s+resolved the door at 47 from 47: opened$",
-                     result.stdout, re.M)
+    assert re.search(
+        r"^tick \d+\s+digit\s+resolved the door at 47 from 47: opened$", result.stdout, re.M
+    )
     log = [line for line in lines if line.startswith("tick ")]
     assert log and not any("synthesized" in line for line in log)  # summary counts them
     assert "##" not in result.stdout  # no grid
     assert not ANSI.search(result.stdout)
-    summary = result.stdout[result.stdout.index("simulation door"):]
-    for row in (r"outcome\s+│ completed", r"ticks\s+│ \d+", r"syntheses\s+│ \d+ \([\d.]+ s in all",
-                r"discovered\s+│ 1\b", r"synthesis\s+│ \d+"):
+    summary = result.stdout[result.stdout.index("simulation door") :]
+    for row in (
+        r"outcome\s+│ completed",
+        r"ticks\s+│ \d+",
+        r"syntheses\s+│ \d+ \([\d.]+ s in all",
+        r"discovered\s+│ 1\b",
+        r"synthesis\s+│ \d+",
+    ):
         assert re.search(row, summary), row
 
 
@@ -95,8 +97,9 @@ def test_an_obstacle_nobody_can_resolve_exits_1_with_operator_needed(tmp_path):
     scenario.write_text(DOOR.read_text().replace("[push, grab]", "[grab]"))
     result = run("simulate", scenario, "--trace", tmp_path / "t.jsonl")
     assert result.exit_code == 1, result.output
-    assert re.search(r"quad\s+operator needed: no agent can push the door at cell 47",
-                     result.stdout)
+    assert re.search(
+        r"quad\s+operator needed: no agent can push the door at cell 47", result.stdout
+    )
     assert read_trace(tmp_path / "t.jsonl").end["outcome"] == "operator needed"
 
 
@@ -126,13 +129,39 @@ def test_every_option_reaches_the_run_options(monkeypatch):
         raise TeamsynthError(f"options {options!r}")
 
     monkeypatch.setattr(executor, "simulate", refuse)
-    result = run("simulate", DOOR, "--cycles", "3", "--steps", "7", "--sensing-range", "2",
-                 "--assign", "first", "--coordination", "assignable", "--deadlock-ticks", "5",
-                 "--robotics-semantics", "--no-recycle", "--timeout", "9")
+    result = run(
+        "simulate",
+        DOOR,
+        "--cycles",
+        "3",
+        "--steps",
+        "7",
+        "--sensing-range",
+        "2",
+        "--assign",
+        "first",
+        "--coordination",
+        "assignable",
+        "--deadlock-ticks",
+        "5",
+        "--robotics-semantics",
+        "--no-recycle",
+        "--timeout",
+        "9",
+    )
     assert result.exit_code == 2, result.output
-    for field in ("cycles=3", "steps=7", "sensing_range=2", "assign='first'",
-                  "coordination='assignable'", "deadlock_ticks=5", "backend='builtin'",
-                  "Semantics.ROBOTICS", "recycle=False", "timeout=9.0"):
+    for field in (
+        "cycles=3",
+        "steps=7",
+        "sensing_range=2",
+        "assign='first'",
+        "coordination='assignable'",
+        "deadlock_ticks=5",
+        "backend='builtin'",
+        "Semantics.ROBOTICS",
+        "recycle=False",
+        "timeout=9.0",
+    ):
         assert field in result.stderr, field
 
 
@@ -201,8 +230,9 @@ def test_traces_that_differ_only_in_timings_are_the_same_run(door, tmp_path):
     _, trace, _ = door
 
     def slower(lines):
-        synthesis = next(e for line in lines for e in line.get("events", ())
-                         if e["event"] == "synthesis")
+        synthesis = next(
+            e for line in lines for e in line.get("events", ()) if e["event"] == "synthesis"
+        )
         synthesis["time_s"] += 12.5
         lines[-1]["synthesis_s"] += 12.5
         lines[0]["teamsynth"] = "99.0"
@@ -232,8 +262,9 @@ def test_a_changed_agent_cell_is_a_difference_naming_the_tick_and_field(door, tm
 
 def test_the_diff_is_coloured_when_colour_is_forced_and_plain_with_no_color(door, tmp_path):
     _, trace, _ = door
-    other = _edit(trace, tmp_path / "moved.jsonl",
-                  lambda lines: lines[1]["agents"]["digit"].update(cell=72))
+    other = _edit(
+        trace, tmp_path / "moved.jsonl", lambda lines: lines[1]["agents"]["digit"].update(cell=72)
+    )
     assert ANSI.search(run("trace", "diff", trace, other, env=FORCED).stdout)
     plain = run("trace", "diff", trace, other, "--no-color", env=FORCED)
     assert plain.exit_code == 1
@@ -253,14 +284,19 @@ def test_a_file_that_is_not_a_trace_is_one_error_line_exit_2(door, tmp_path):
     _, trace, _ = door
     bad = tmp_path / "waypoints.csv"
     bad.write_text("tick,agent,cell,x,y\n")
-    assert_one_error_line(run("trace", "diff", trace, bad),
-                          rf"error: {re.escape(str(bad))}:1:\d+: not JSON: .+")
+    assert_one_error_line(
+        run("trace", "diff", trace, bad), rf"error: {re.escape(str(bad))}:1:\d+: not JSON: .+"
+    )
     headless = tmp_path / "headless.jsonl"
     headless.write_text('{"type": "tick", "tick": 0, "agents": {}}\n')
-    assert_one_error_line(run("trace", "diff", headless, trace),
-                          r"error: .*headless\.jsonl:1: a trace starts with a header line")
-    assert_one_error_line(run("trace", "diff", trace, tmp_path / "absent.jsonl"),
-                          r"error: .*absent\.jsonl: cannot read file: .+")
+    assert_one_error_line(
+        run("trace", "diff", headless, trace),
+        r"error: .*headless\.jsonl:1: a trace starts with a header line",
+    )
+    assert_one_error_line(
+        run("trace", "diff", trace, tmp_path / "absent.jsonl"),
+        r"error: .*absent\.jsonl: cannot read file: .+",
+    )
 
 
 # --- the live view's frame --------------------------------------------------------------------
@@ -273,8 +309,11 @@ def test_a_frame_draws_walls_free_cells_agents_and_a_known_door():
         "quad": AgentSnapshot(46, None, "wait at 46", 1),
         "digit": AgentSnapshot(71, "E", "reach one of [47]", 1),
     }
-    tick = Tick(12, agents, ({"event": "discovered", "agent": "quad", "cell": 47,
-                              "obstacle": "door", "from": 46},))
+    tick = Tick(
+        12,
+        agents,
+        ({"event": "discovered", "agent": "quad", "cell": 47, "obstacle": "door", "from": 46},),
+    )
     console = Console(record=True, width=100, color_system=None)
     console.print(frame(tick, world))
     lines = console.export_text().splitlines()
@@ -305,4 +344,8 @@ def test_a_hidden_obstacle_looks_like_a_free_cell_until_discovered():
 
 def test_agents_get_distinct_letters_even_with_one_initial():
     assert agent_letters(["quad", "digit", "drone", "dd"]) == {
-        "quad": "Q", "digit": "D", "drone": "R", "dd": "A"}
+        "quad": "Q",
+        "digit": "D",
+        "drone": "R",
+        "dd": "A",
+    }

@@ -243,11 +243,24 @@ def check(scenario: str) -> None:
 @output_options
 @without_cyclic_gc
 @reports_errors
-def synthesize(spec: str, output: str | None, counterstrategy: str | None, check_only: bool,
-               as_json: bool,
-               backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-               reorder: bool, static_order: bool, graph: bool, robotics_semantics: bool,
-               memory_limit: int | None, quiet: bool, no_color: bool) -> None:
+def synthesize(
+    spec: str,
+    output: str | None,
+    counterstrategy: str | None,
+    check_only: bool,
+    as_json: bool,
+    backend: str,
+    slugs_path: str | None,
+    timeout: float | None,
+    recycle: bool,
+    reorder: bool,
+    static_order: bool,
+    graph: bool,
+    robotics_semantics: bool,
+    memory_limit: int | None,
+    quiet: bool,
+    no_color: bool,
+) -> None:
     """Decide realizability of SPEC and, with -o, write its strategy. For a scenario
     (.yaml), synthesize every agent and write its .structuredslugs, .slugsin and .json into
     the folder -o (default build/<scenario name>).
@@ -277,8 +290,9 @@ def synthesize(spec: str, output: str | None, counterstrategy: str | None, check
         if is_scenario_path(spec):
             code = _synthesize_scenario(spec, options, backend, output, as_json, out, err)
         else:
-            code = _synthesize_spec(spec, options, backend, output, counterstrategy, as_json,
-                                    out, err)
+            code = _synthesize_spec(
+                spec, options, backend, output, counterstrategy, as_json, out, err
+            )
     # the result's BDDs were freed on return, Functions before their manager; left in this
     # frame, SystemExit's traceback keeps them alive and a later cyclic collection may free
     # the manager first
@@ -310,8 +324,12 @@ def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> i
         out_dir = Path(output) if output else Path("build") / scenario.name
         outcomes = synthesize_team(scenario, out_dir, options, backend, bar.update)
     rows = [
-        {"agent": o.agent, **result_summary(o.result, str(o.files[0])),
-         "seconds": round(o.seconds, 4), "files": [str(f) for f in o.files]}
+        {
+            "agent": o.agent,
+            **result_summary(o.result, str(o.files[0])),
+            "seconds": round(o.seconds, 4),
+            "files": [str(f) for f in o.files],
+        }
         for o in outcomes
     ]
     if as_json:
@@ -350,8 +368,15 @@ def verify(spec: str, automaton: str, robotics_semantics: bool, as_json: bool) -
         semantics = Semantics.STANDARD
     report = check_automaton(load_spec(spec), a, semantics)
     if as_json:
-        click.echo(json.dumps({"ok": report.ok, "semantics": semantics.value,
-                               "problems": [str(p) for p in report.problems]}))
+        click.echo(
+            json.dumps(
+                {
+                    "ok": report.ok,
+                    "semantics": semantics.value,
+                    "problems": [str(p) for p in report.problems],
+                }
+            )
+        )
     elif report.ok:
         click.echo(f"{automaton}: accepted ({len(a.nodes)} nodes, {semantics.value} semantics)")
     else:
@@ -371,23 +396,50 @@ def _stdout_is_terminal() -> bool:
     return sys.stdout.isatty()
 
 
-def _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks, backend,
-                 slugs_path, timeout, recycle, reorder, static_order, graph,
-                 robotics_semantics):
+def _run_options(
+    cycles,
+    steps,
+    sensing_range,
+    assign,
+    coordination,
+    deadlock_ticks,
+    backend,
+    slugs_path,
+    timeout,
+    recycle,
+    reorder,
+    static_order,
+    graph,
+    robotics_semantics,
+):
     from teamsynth.runtime.executor import RunOptions
 
-    for option, value, minimum in (("--cycles", cycles, 1), ("--steps", steps, 0),
-                                   ("--sensing-range", sensing_range, 0),
-                                   ("--deadlock-ticks", deadlock_ticks, 1)):
+    for option, value, minimum in (
+        ("--cycles", cycles, 1),
+        ("--steps", steps, 0),
+        ("--sensing-range", sensing_range, 0),
+        ("--deadlock-ticks", deadlock_ticks, 1),
+    ):
         _at_least(option, value, minimum)
     synth = SynthOptions(
         semantics=Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD,
-        recycle=recycle, reorder=reorder, static_order=static_order, graph=graph,
-        timeout=timeout, slugs_path=slugs_path,
+        recycle=recycle,
+        reorder=reorder,
+        static_order=static_order,
+        graph=graph,
+        timeout=timeout,
+        slugs_path=slugs_path,
     )
-    return RunOptions(cycles=cycles, steps=steps, sensing_range=sensing_range, assign=assign,
-                      coordination=coordination, deadlock_ticks=deadlock_ticks, backend=backend,
-                      synth=synth)
+    return RunOptions(
+        cycles=cycles,
+        steps=steps,
+        sensing_range=sensing_range,
+        assign=assign,
+        coordination=coordination,
+        deadlock_ticks=deadlock_ticks,
+        backend=backend,
+        synth=synth,
+    )
 
 
 @contextmanager
@@ -408,42 +460,105 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
 
 @main.command()
 @click.argument("scenario", type=click.Path(dir_okay=False))
-@click.option("--cycles", type=int, default=2, show_default=True,
-              help="Patrol cycles (A then B) every patrolling agent completes; then the run ends.")
+@click.option(
+    "--cycles",
+    type=int,
+    default=2,
+    show_default=True,
+    help="Patrol cycles (A then B) every patrolling agent completes; then the run ends.",
+)
 @click.option("--steps", type=int, help="End after N ticks (a step limit, exit 0).")
-@click.option("--sensing-range", type=int, default=0, show_default=True,
-              help="Discover a hidden obstacle up to N cells away (0: when about to enter it).")
-@click.option("--assign", type=click.Choice(["nearest", "first"]), default="nearest",
-              show_default=True,
-              help="Helper choice: shortest path to a resolution state (ties by name), or the "
-              "first capable agent in scenario order (Algorithm 1).")
-@click.option("--coordination", type=click.Choice(["resynthesis", "assignable"]),
-              default="resynthesis", show_default=True,
-              help="resynthesis: new controllers when objectives change (Algorithm 1); "
-              "assignable: each spec synthesized once with wait and goal inputs the "
-              "coordination layer sets (builtin backend only).")
-@click.option("--deadlock-ticks", type=int, default=20, show_default=True,
-              help="Declare a deadlock after N ticks in which nothing moves or is resolved.")
-@click.option("--trace", "trace_path", type=click.Path(dir_okay=False),
-              help="Write the run's trace (JSON Lines) here, completely or not at all.")
-@click.option("--waypoints", "waypoints_path", type=click.Path(dir_okay=False),
-              help="Write each agent's cell centre in metres per tick (CSV) here.")
-@click.option("--html", "html_path", type=click.Path(dir_okay=False),
-              help="Write a self-contained HTML replay of the run here (as `teamsynth replay`).")
-@click.option("--delay", type=click.FloatRange(min=0), default=0.2, show_default=True,
-              help="Seconds each frame of the live view stays up.")
-@click.option("--json", "as_json", is_flag=True,
-              help="Only the end record (outcome, ticks, syntheses, event counts) as JSON.")
+@click.option(
+    "--sensing-range",
+    type=int,
+    default=0,
+    show_default=True,
+    help="Discover a hidden obstacle up to N cells away (0: when about to enter it).",
+)
+@click.option(
+    "--assign",
+    type=click.Choice(["nearest", "first"]),
+    default="nearest",
+    show_default=True,
+    help="Helper choice: shortest path to a resolution state (ties by name), or the "
+    "first capable agent in scenario order (Algorithm 1).",
+)
+@click.option(
+    "--coordination",
+    type=click.Choice(["resynthesis", "assignable"]),
+    default="resynthesis",
+    show_default=True,
+    help="resynthesis: new controllers when objectives change (Algorithm 1); "
+    "assignable: each spec synthesized once with wait and goal inputs the "
+    "coordination layer sets (builtin backend only).",
+)
+@click.option(
+    "--deadlock-ticks",
+    type=int,
+    default=20,
+    show_default=True,
+    help="Declare a deadlock after N ticks in which nothing moves or is resolved.",
+)
+@click.option(
+    "--trace",
+    "trace_path",
+    type=click.Path(dir_okay=False),
+    help="Write the run's trace (JSON Lines) here, completely or not at all.",
+)
+@click.option(
+    "--waypoints",
+    "waypoints_path",
+    type=click.Path(dir_okay=False),
+    help="Write each agent's cell centre in metres per tick (CSV) here.",
+)
+@click.option(
+    "--html",
+    "html_path",
+    type=click.Path(dir_okay=False),
+    help="Write a self-contained HTML replay of the run here (as `teamsynth replay`).",
+)
+@click.option(
+    "--delay",
+    type=click.FloatRange(min=0),
+    default=0.2,
+    show_default=True,
+    help="Seconds each frame of the live view stays up.",
+)
+@click.option(
+    "--json",
+    "as_json",
+    is_flag=True,
+    help="Only the end record (outcome, ticks, syntheses, event counts) as JSON.",
+)
 @backend_options
 @memory_option
 @output_options(quiet="The plain event log even on a terminal, not the live view.")
 @reports_errors
-def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, assign: str,
-             coordination: str, deadlock_ticks: int, trace_path: str | None,
-             waypoints_path: str | None, html_path: str | None, delay: float, as_json: bool,
-             backend: str, slugs_path: str | None, timeout: float | None, recycle: bool,
-             reorder: bool, static_order: bool, graph: bool, robotics_semantics: bool,
-             memory_limit: int | None, quiet: bool, no_color: bool) -> None:
+def simulate(
+    scenario: str,
+    cycles: int,
+    steps: int | None,
+    sensing_range: int,
+    assign: str,
+    coordination: str,
+    deadlock_ticks: int,
+    trace_path: str | None,
+    waypoints_path: str | None,
+    html_path: str | None,
+    delay: float,
+    as_json: bool,
+    backend: str,
+    slugs_path: str | None,
+    timeout: float | None,
+    recycle: bool,
+    reorder: bool,
+    static_order: bool,
+    graph: bool,
+    robotics_semantics: bool,
+    memory_limit: int | None,
+    quiet: bool,
+    no_color: bool,
+) -> None:
     """Run SCENARIO: the team patrols, discovers hidden obstacles, calls on a teammate who
     can resolve them and returns to its tasks, resynthesizing controllers as it goes.
 
@@ -459,16 +574,32 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
     from teamsynth.scenario.load import load_scenario
     from teamsynth.view.terminal import render_run_summary, run_summary
 
-    options = _run_options(cycles, steps, sensing_range, assign, coordination, deadlock_ticks,
-                           backend, slugs_path, timeout, recycle, reorder, static_order,
-                           graph, robotics_semantics)
+    options = _run_options(
+        cycles,
+        steps,
+        sensing_range,
+        assign,
+        coordination,
+        deadlock_ticks,
+        backend,
+        slugs_path,
+        timeout,
+        recycle,
+        reorder,
+        static_order,
+        graph,
+        robotics_semantics,
+    )
     _at_least("--memory-limit", memory_limit, 1)
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)
     # no deadline for the run (--timeout bounds each synthesis); the budget names the phase
     # of a memory error
-    with (budget.memory_limit(memory_limit), Budget(phase="running the scenario").active(),
-          _run_view(out, model, quiet, as_json, delay) as on_tick):
+    with (
+        budget.memory_limit(memory_limit),
+        Budget(phase="running the scenario").active(),
+        _run_view(out, model, quiet, as_json, delay) as on_tick,
+    ):
         result = run_scenario(model, options, on_tick)
     if trace_path:
         write_trace(Path(trace_path), result.trace)
@@ -490,15 +621,21 @@ def simulate(scenario: str, cycles: int, steps: int | None, sensing_range: int, 
 
 @main.command()
 @click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
-@click.option("-o", "--output", type=click.Path(dir_okay=False),
-              help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).")
-@click.option("--panels", is_flag=True,
-              help="The paper's three panels, split at the coordination events: before the "
-              "violation, while resolving, after resolution.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).",
+)
+@click.option(
+    "--panels",
+    is_flag=True,
+    help="The paper's three panels, split at the coordination events: before the "
+    "violation, while resolving, after resolution.",
+)
 @output_options(quiet="Print nothing; the exit status tells.")
 @reports_errors
-def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_color: bool
-         ) -> None:
+def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_color: bool) -> None:
     """Draw TRACE as a picture: the grid with walls and obstacles as known at the end, each
     agent's path in its own colour with direction arrows, starts and objective cells, and
     the coordination events (discovered, waiting, assigned, resolved) numbered where they
@@ -520,15 +657,22 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
 
 @main.command()
 @click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
-@click.option("-o", "--output", type=click.Path(dir_okay=False),
-              help="The animation to write, .gif, or .mp4 with ffmpeg on PATH "
-              "(default: TRACE as .gif).")
-@click.option("--fps", type=click.FloatRange(min=0.5, max=50), default=4, show_default=True,
-              help="Frames (ticks) per second.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    help="The animation to write, .gif, or .mp4 with ffmpeg on PATH (default: TRACE as .gif).",
+)
+@click.option(
+    "--fps",
+    type=click.FloatRange(min=0.5, max=50),
+    default=4,
+    show_default=True,
+    help="Frames (ticks) per second.",
+)
 @output_options(quiet="Print nothing; the exit status tells.")
 @reports_errors
-def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_color: bool
-            ) -> None:
+def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_color: bool) -> None:
     """Animate TRACE, one frame per tick: the agents moving, the obstacles as the team
     knows them at that tick (hidden ones dashed until discovered), the tick's events as a
     caption and each agent's goal.
@@ -576,15 +720,18 @@ def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
         if lines:
             render_diff(out, lines)
         else:
-            out.print(f"{a} and {b} are the same run (timings and version ignored)",
-                      markup=False)
+            out.print(f"{a} and {b} are the same run (timings and version ignored)", markup=False)
     sys.exit(1 if lines else 0)
 
 
 @main.command()
 @click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
-@click.option("-o", "--output", type=click.Path(dir_okay=False),
-              help="The HTML file to write (default: TRACE with the suffix .html).")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    help="The HTML file to write (default: TRACE with the suffix .html).",
+)
 @output_options(quiet="Print nothing; the exit status tells.")
 @reports_errors
 def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> None:
@@ -603,5 +750,7 @@ def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> 
     target = Path(output) if output else Path(trace_path).with_suffix(".html")
     trace = replay_file(trace_path, target)
     if not quiet:
-        click.echo(f"{target}: replay of {trace.header.get('scenario', '?')}, "
-                   f"ticks 0-{len(trace.ticks) - 1}")
+        click.echo(
+            f"{target}: replay of {trace.header.get('scenario', '?')}, "
+            f"ticks 0-{len(trace.ticks) - 1}"
+        )
