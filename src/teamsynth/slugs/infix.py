@@ -24,7 +24,7 @@ from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 from lark.lexer import Lexer
 
-from teamsynth.errors import Location, SpecSyntaxError, check
+from teamsynth.errors import InvariantViolation, Location, SpecSyntaxError, check
 from teamsynth.slugs import integers
 from teamsynth.slugs.integers import Variable
 
@@ -153,9 +153,17 @@ def _col(node: Tree | Token) -> int | None:
     return node.column
 
 
+def _token(node: Tree, i: int) -> Token:
+    """Child `i` of `node`, where the grammar puts a token (a name, a number, an operator)."""
+    child = node.children[i]
+    if isinstance(child, Token):
+        return child
+    raise InvariantViolation(f"internal invariant failed: child {i} of '{node.data}' is a token")
+
+
 def _syntax_error(e: UnexpectedInput, text: str, ctx: Context) -> SpecSyntaxError:
     if isinstance(e, UnexpectedCharacters):
-        return ctx.error(f"unexpected character {text[e.pos_in_stream]!r}", e.column)
+        return ctx.error(f"unexpected character {e.char!r}", e.column)
     offered = set(getattr(e, "accepts", None) or getattr(e, "expected", None) or ())
     offered -= _UNSUPPORTED
     expected = [shown for t, shown in _SHOWN.items() if t in offered]
@@ -280,7 +288,7 @@ class _Translator:
         if kind in ("true", "false"):
             return "1" if kind == "true" else "0"
         if kind == "name":
-            var, is_primed = self.variable(node.children[0], primed)
+            var, is_primed = self.variable(_token(node, 0), primed)
             if var.is_integer:
                 raise self.ctx.error(
                     f"'{var.name}' is an integer ({var.describe()}), not a truth value; "
@@ -322,9 +330,9 @@ class _Translator:
             raise self.ctx.error("a truth value is not a number", _col(node))
         kind = node.data
         if kind == "number":
-            return _Linear(constant=int(node.children[0]))
+            return _Linear(constant=int(_token(node, 0)))
         if kind == "name":
-            var, is_primed = self.variable(node.children[0], primed)
+            var, is_primed = self.variable(_token(node, 0), primed)
             if not var.is_integer:
                 raise self.ctx.error(
                     f"'{var.name}' is a boolean, not an integer; use it as a formula",
@@ -344,7 +352,7 @@ class _Translator:
             return self._then(todo, total, [(self._number, p, primed) for p in parts])
         if kind in ("mul", "lsbo"):
             what = "multiplication" if kind == "mul" else "LEASTSIGNIFICANTBITOVERWRITES"
-            op = node.children[1]
+            op = _token(node, 1)
             raise self.ctx.error(f"{what} is not supported; use '+' and '-'", op.column)
         raise self.ctx.error("a formula is not a number; expected an integer expression",
                              _col(node))  # fmt: skip

@@ -295,8 +295,8 @@ def write_slugsin(spec: Spec) -> str:
         out.append(f"[{name}]")
         out.extend(lines)
         out.append("")
-    for name, lines in spec.extra:
+    for name, extra_lines in spec.extra:
         out.append(f"[{name}]")
-        out.extend(lines)
+        out.extend(extra_lines)
         out.append("")
     return "\n".join(out)

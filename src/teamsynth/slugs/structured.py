@@ -249,9 +249,9 @@ def _check_passthrough(compiled: _Compiled, source: str) -> None:
         parse_slugsin("\n".join(out), source)
     except SpecSyntaxError as e:
         loc = e.location
-        line = where.get(loc.line) if loc is not None and loc.line is not None else None
+        at = where.get(loc.line) if loc is not None and loc.line is not None else None
         col = loc.col if loc is not None else None
-        raise SpecSyntaxError(e.message, Location(source, line, col)) from None
+        raise SpecSyntaxError(e.message, Location(source, at, col)) from None
 
 
 def compile_structured(text: str, source: str = "<spec>") -> str:

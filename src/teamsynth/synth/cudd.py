@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import sys
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 
 def _import_without_networkx() -> ModuleType:
@@ -29,8 +30,11 @@ def _import_without_networkx() -> ModuleType:
 
 cudd = _import_without_networkx()
 
-BDD = cudd.BDD
-Function = cudd.Function
+if TYPE_CHECKING:  # the names as types; dd.cudd has no stubs, so to mypy they are Any
+    from dd.cudd import BDD, Function
+else:
+    BDD = cudd.BDD
+    Function = cudd.Function
 
 
 #: CUDD's default computed-table size costs ~25 ms to allocate per manager, which dominates
@@ -38,34 +42,34 @@ Function = cudd.Function
 INITIAL_CACHE_SLOTS = 2**12
 
 
-def new_manager(reorder: bool) -> cudd.BDD:
+def new_manager(reorder: bool) -> BDD:
     mgr = cudd.BDD(initial_cache_size=INITIAL_CACHE_SLOTS)
     mgr.configure(reordering=reorder)
     return mgr
 
 
-def and_exists(u: cudd.Function, v: cudd.Function, qvars: set[str]) -> cudd.Function:
+def and_exists(u: Function, v: Function, qvars: set[str]) -> Function:
     """∃ qvars. u ∧ v in one CUDD pass (no intermediate conjunction)."""
     return cudd.and_exists(u, v, qvars)
 
 
-def set_order(mgr: cudd.BDD, order: list[str]) -> None:
+def set_order(mgr: BDD, order: list[str]) -> None:
     """Put the variables at the levels of `order` (top first), e.g. right after declaring."""
     mgr.reorder({v: level for level, v in enumerate(order)})
 
 
-def set_reordering(mgr: cudd.BDD, on: bool) -> None:
+def set_reordering(mgr: BDD, on: bool) -> None:
     mgr.configure(reordering=on)
 
 
-def reordering(mgr: cudd.BDD) -> bool:
+def reordering(mgr: BDD) -> bool:
     return bool(mgr.configure()["reordering"])
 
 
-def shared_size(fs: list[cudd.Function]) -> int:
+def shared_size(fs: list[Function]) -> int:
     """Nodes of several BDDs together, shared nodes counted once."""
     return cudd.count_nodes(fs)
 
 
-def node_count(u: cudd.Function) -> int:
+def node_count(u: Function) -> int:
     return u.dag_size

@@ -19,9 +19,9 @@ import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from teamsynth.budget import Budget
 from teamsynth.errors import check
 from teamsynth.synth import cudd
-from teamsynth.synth.deadline import Deadline
 from teamsynth.synth.symbolic import SymbolicSpec
 
 
@@ -46,7 +46,7 @@ class WinningIterates:
 class _Budget:
     """The solve's deadline and progress reporting, checked by every loop step."""
 
-    def __init__(self, deadline: Deadline | None, progress: Callable[[str], None] | None):
+    def __init__(self, deadline: Budget | None, progress: Callable[[str], None] | None):
         self.deadline = deadline
         self.progress = progress
 
@@ -86,7 +86,7 @@ def _innermost(
     """
     x_old = None
     x = start
-    target = None
+    target: cudd.Function | None = None
     leave = ~assumption
     while x != x_old:
         budget.tick("X")
@@ -120,7 +120,7 @@ def _middle(
     reach_goal = goal & prime(z)
     y_old = None
     y = mgr.false
-    towards_goal = None
+    towards_goal: cudd.Function | None = None
     layers: list[cudd.Function] = []
     found: dict[tuple[int, int], cudd.Function] = {}
     k = 0
@@ -144,7 +144,7 @@ def _middle(
 def winning_set(
     sym: SymbolicSpec,
     recycle: bool = True,
-    deadline: Deadline | None = None,
+    deadline: Budget | None = None,
     progress: Callable[[str], None] | None = None,
     *,
     early: bool = True,
@@ -180,8 +180,9 @@ def winning_set(
         layers = []
         for j, goal in enumerate(sym.sys_liveness):
             at = z if per_goal else z_old
-            if per_goal and solved[j] is not None and solved[j][0] == at:
-                _, y, goal_layers = solved[j]  # the same Z as last time: the same Y and layers
+            last = solved[j]
+            if per_goal and last is not None and last[0] == at:
+                _, y, goal_layers = last  # the same Z as last time: the same Y and layers
             else:
                 y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
                 if recycle:
