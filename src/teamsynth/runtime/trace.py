@@ -7,7 +7,9 @@ Then one line per tick, tick 0 being the initial configuration:
 `{"type": "tick", "tick", "agents": {name: {"cell", "heading", "goal", "stack"}}, "events"}`.
 The last line is `{"type": "end", "outcome", "ticks", "message", ...}`.
 
-Every event is `{"event": KIND, ...}`, KIND one of `EVENT_KINDS`. Fields whose name ends in
+Every event is `{"event": KIND, ...}`, one of the classes of `teamsynth.runtime.events`, which
+the reader checks field by field (a trace with an unknown kind or field is refused, one line
+naming the tick line and the field). Fields whose name ends in
 `_s` are timings (seconds); they and the header's version are the only fields allowed to
 differ between two runs of the same scenario with the same options, and `diff` ignores them.
 """
@@ -23,6 +25,7 @@ from typing import Any
 
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import read_text, write_atomically
+from teamsynth.runtime.events import EVENTS, Event, event_from_json, make_event
 from teamsynth.scenario.model import (
     Agent,
     Grid,
@@ -35,20 +38,8 @@ from teamsynth.scenario.model import (
     Scenario,
 )
 
-EVENT_KINDS = (
-    "synthesis",  # agent, objective, verdict, variables, nodes, time_s
-    "discovered",  # agent, cell, obstacle (type), from
-    "move_replaced",  # agent, planned, safe (cells), obstacle (type), cell
-    "help_requested",  # agent, cell, obstacle, action
-    "helper_assigned",  # agent (the helper), cell, obstacle, resolution_states, distance
-    "objectives_pushed",  # depth, objectives {agent: goal}
-    "objectives_popped",  # depth, objectives {agent: goal}
-    "resolved",  # agent, cell, obstacle, outcome (opened | traversable | not traversable), from
-    "inputs_set",  # agent, wait, goal (assignable mode: what the coordination layer set)
-    "goal_reached",  # agent, cell, cycles (patrol: cycles done) or targets, of (visit)
-    "operator_needed",  # agent, cell, obstacle, objective, reason
-    "deadlock",  # ticks
-)
+#: the event kinds, in the order summaries count them (the fields: runtime/events.py)
+EVENT_KINDS = tuple(EVENTS)
 
 
 class TraceError(TeamsynthError):
@@ -73,14 +64,14 @@ class AgentSnapshot:
 class Tick:
     tick: int
     agents: Mapping[str, AgentSnapshot]
-    events: tuple[Mapping[str, Any], ...] = ()
+    events: tuple[Event, ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         return {
             "type": "tick",
             "tick": self.tick,
             "agents": {n: a.to_json() for n, a in self.agents.items()},
-            "events": [dict(e) for e in self.events],
+            "events": [e.to_json() for e in self.events],
         }
 
 
@@ -96,15 +87,17 @@ class Trace:
     def to_jsonl(self) -> str:
         return "".join(json.dumps(line, sort_keys=False) + "\n" for line in self.lines())
 
-    def events(self, kind: str | None = None) -> list[tuple[int, Mapping[str, Any]]]:
+    def events(self, kind: str | None = None) -> list[tuple[int, Event]]:
         """(tick, event) pairs in order, of one kind or all."""
-        return [(t.tick, e) for t in self.ticks for e in t.events if kind in (None, e["event"])]
+        if kind is not None and kind not in EVENTS:
+            raise ValueError(f"unknown event kind '{kind}'; kinds are: {', '.join(EVENTS)}")
+        return [(t.tick, e) for t in self.ticks for e in t.events if kind in (None, e.kind)]
 
 
-def event(kind: str, **fields: Any) -> dict[str, Any]:
-    if kind not in EVENT_KINDS:
-        raise ValueError(f"unknown trace event '{kind}'")
-    return {"event": kind, **fields}
+def event(kind: str, **fields: Any) -> Event:
+    """The event of `kind`, its fields named as in the trace; a TypeError naming the field
+    when one is misspelt, missing or of the wrong type (see runtime/events.py)."""
+    return make_event(kind, **fields)
 
 
 def write_trace(path: Path, trace: Trace) -> None:
@@ -144,9 +137,10 @@ def parse_trace(text: str, source: str = "<trace>") -> Trace:
         if kind == "tick":
             try:
                 agents = {n: AgentSnapshot(**a) for n, a in line["agents"].items()}
-                ticks.append(Tick(int(line["tick"]), agents, tuple(line.get("events", ()))))
+                tick = int(line["tick"])
             except (KeyError, TypeError, ValueError, AttributeError) as e:
                 raise TraceError(f"malformed tick line ({e})", Location(source, number)) from None
+            ticks.append(Tick(tick, agents, _events(line.get("events", []), source, number)))
         elif kind == "end":
             end = line
         else:
@@ -155,6 +149,15 @@ def parse_trace(text: str, source: str = "<trace>") -> Trace:
                 Location(source, number),
             )
     return Trace(lines[0][1], tuple(ticks), end)
+
+
+def _events(records: Any, source: str, number: int) -> tuple[Event, ...]:
+    if not isinstance(records, list):
+        raise TraceError('a tick line\'s "events" is a list', Location(source, number))
+    try:
+        return tuple(event_from_json(r) for r in records)
+    except TypeError as e:
+        raise TraceError(f"a bad event: {e}", Location(source, number)) from None
 
 
 def _untimed(value: Any) -> Any:
@@ -204,11 +207,11 @@ def diff(a: Trace, b: Trace, names: Sequence[str] = ("a", "b")) -> list[str]:
     )
 
 
-def summary_counts(events: Iterable[Mapping[str, Any]]) -> dict[str, int]:
+def summary_counts(events: Iterable[Event]) -> dict[str, int]:
     """How many events of each kind, in EVENT_KINDS order, kinds that occur only."""
     counts = {k: 0 for k in EVENT_KINDS}
     for e in events:
-        counts[e["event"]] += 1
+        counts[e.kind] += 1
     return {k: n for k, n in counts.items() if n}
 
 
