@@ -21,7 +21,7 @@ from teamsynth.errors import BackendFailure, BackendNotFound, InvariantViolation
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, parse_slugsin, write_slugsin
 from teamsynth.synth.backend import get_backend
-from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Verdict
+from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.slugs_backend import (
     REALIZABLE_LINE,
     SLUGS_ENV,
@@ -404,6 +404,28 @@ def test_a_result_refuses_a_strategy_for_an_unrealizable_verdict() -> None:
     strategy = Automaton(("a",), (AutomatonNode(0, (0,), ()),))
     with pytest.raises(InvariantViolation, match="unrealizable result cannot carry a strategy"):
         SynthResult(Verdict.UNREALIZABLE, "slugs", Semantics.STANDARD, Sizes(1), strategy=strategy)
+
+
+def test_a_results_summary_is_its_verdict_sizes_and_rounded_times() -> None:
+    result = SynthResult(
+        Verdict.UNREALIZABLE,
+        "slugs",
+        Semantics.ROBOTICS,
+        Sizes(variables=3, winning_bdd_nodes=7),
+        Timings(realizability_s=0.123456, extraction_s=0.5),
+    )
+    assert result.summary("a.slugsin") == {
+        "spec": "a.slugsin",
+        "verdict": "unrealizable",
+        "backend": "slugs",
+        "semantics": "robotics",
+        "variables": 3,
+        "winning_bdd_nodes": 7,
+        "strategy_nodes": None,
+        "realizability_s": 0.1235,
+        "extraction_s": 0.5,
+        "message": None,  # an empty message is no message
+    }
 
 
 def test_get_backend_knows_slugs() -> None:

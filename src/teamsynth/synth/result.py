@@ -5,10 +5,14 @@ from __future__ import annotations
 import enum
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from teamsynth.errors import InvariantViolation
 from teamsynth.slugs.automaton import Automaton
+
+if TYPE_CHECKING:  # both import this module: names for the annotation only
+    from teamsynth.synth.builtin import SymbolicStrategy
+    from teamsynth.synth.graph import GraphStrategy
 
 
 class Verdict(enum.Enum):
@@ -86,8 +90,9 @@ class SynthResult:
     sizes: Sizes
     timings: Timings = field(default_factory=Timings)
     strategy: Automaton | None = None
-    #: the builtin engine's in-memory strategy (teamsynth.synth.strategy.SymbolicStrategy)
-    symbolic: Any = None
+    #: the builtin engine's strategy in memory: the BDDs of its fixpoints, or the solved graph
+    #: of an input-free game (synth/graph.py); None from a backend that only returns files
+    symbolic: SymbolicStrategy | GraphStrategy | None = None
     counterstrategy: Automaton | None = None
     log: str = ""
     message: str = ""
@@ -97,3 +102,19 @@ class SynthResult:
             raise InvariantViolation("a realizable result must carry a strategy")
         if self.verdict is not Verdict.REALIZABLE and self.strategy is not None:
             raise InvariantViolation(f"a {self.verdict.value} result cannot carry a strategy")
+
+    def summary(self, source: str) -> dict[str, Any]:
+        """What `synthesize` reports of the result of solving `source`, as plain data (the
+        --json object, and the rows the terminal renders)."""
+        return {
+            "spec": source,
+            "verdict": self.verdict.value,
+            "backend": self.backend,
+            "semantics": self.semantics.value,
+            "variables": self.sizes.variables,
+            "winning_bdd_nodes": self.sizes.winning_bdd_nodes,
+            "strategy_nodes": self.sizes.strategy_nodes,
+            "realizability_s": round(self.timings.realizability_s, 4),
+            "extraction_s": round(self.timings.extraction_s, 4),
+            "message": self.message or None,
+        }
