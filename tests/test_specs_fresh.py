@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from teamsynth.compiler.team import compile_team
 from teamsynth.scenario.load import load_scenario
+from teamsynth.synth.team import compile_team
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))

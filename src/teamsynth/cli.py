@@ -185,8 +185,8 @@ def compile(spec: str, output: str | None) -> None:
     Example: teamsynth compile examples/corridor.structuredslugs -o corridor.slugsin
     """
     if is_scenario_path(spec):
-        from teamsynth.compiler.team import compile_team
         from teamsynth.scenario.load import load_scenario
+        from teamsynth.synth.team import compile_team
 
         specs = compile_team(load_scenario(spec))
         if output is None:
@@ -314,8 +314,8 @@ def _synthesize_spec(spec, options, backend, output, counterstrategy, as_json, o
 
 
 def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> int:
-    from teamsynth.compiler.team import synthesize_team
     from teamsynth.scenario.load import load_scenario
+    from teamsynth.synth.team import synthesize_team
 
     with progress(err, "synthesizing") as bar, Budget(options.timeout, bar.update).active():
         # the timeout counts from here, for the whole team (as for a single spec)
