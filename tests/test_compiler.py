@@ -548,7 +548,6 @@ def test_an_unreachable_target_of_the_other_gives_no_assumption():
         ({"agent_name": "qaud"}, "unknown agent 'qaud'; agents are: quad"),
         ({"objective": patrol(4, 4)}, "patrol needs two different cells"),
         ({"objective": Objective("visit", ())}, "visit needs at least one cell"),
-        ({"objective": Objective("dance")}, "unknown objective 'dance'; objectives are"),
         ({"start": 7}, "starts at 7, not a free cell"),
         ({"known_obstacles": (0,)}, "starts at 0, on an obstacle it avoids"),
         ({"known_obstacles": (HiddenObstacle(3, "lava"),)}, "unknown obstacle type 'lava'"),

@@ -374,3 +374,25 @@ def test_visit_and_stay_agents_finish_too_and_the_trace_says_how_far_a_visit_got
     assert result.trace.ticks[-1].agents["scout"].goal == "visit [16, 28, 12]: done"
     ((_, pushed),) = events(result.trace, "objectives_pushed")
     assert pushed["objectives"]["sitter"] == "stay at 30"
+
+
+def test_objectives_are_types_that_describe_themselves_and_round_trip_through_json():
+    from teamsynth.scenario.model import Patrol, Reach, Stay, Visit, Wait
+
+    kinds = [Patrol(28, 58), Visit((16, 28, 12)), Stay(30), Wait(), Reach((35, 33))]
+    assert [o.describe() for o in kinds] == [
+        "patrol [28, 58]",
+        "visit [16, 28, 12]",
+        "stay at 30",
+        "wait",
+        "reach one of [35, 33]",
+    ]
+    assert [Objective.from_json(o.to_json()) for o in kinds] == kinds
+    # the generic (kind, cells) form of a scenario file or trace header; a stay without a
+    # cell is the runtime's wait
+    assert Objective("patrol", (28, 58)) == Patrol(28, 58)
+    assert Objective("stay") == Wait()
+    with pytest.raises(ValueError, match="unknown objective 'dance'; objectives are: patrol"):
+        Objective("dance")
+    with pytest.raises(ValueError, match="patrol cannot have the cells"):
+        Objective("patrol", (1, 2, 3))

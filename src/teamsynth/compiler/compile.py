@@ -60,7 +60,19 @@ from teamsynth.compiler.encoding import decode
 from teamsynth.compiler.gr1 import GR1Spec, Line, Var, comment
 from teamsynth.errors import TeamsynthError, check
 from teamsynth.scenario import motion as mm
-from teamsynth.scenario.model import Agent, Grid, HiddenObstacle, Motion, Objective, Scenario
+from teamsynth.scenario.model import (
+    Agent,
+    Grid,
+    HiddenObstacle,
+    Motion,
+    Objective,
+    Patrol,
+    Reach,
+    Scenario,
+    Stay,
+    Visit,
+    Wait,
+)
 from teamsynth.scenario.motion import HEADINGS, Pose
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured
@@ -264,46 +276,45 @@ def _objective_lines(
 ) -> tuple[list[Line], list[Line], list[Line]]:
     """(SYS_INIT, SYS_TRANS, SYS_LIVENESS) lines of the objective."""
     cell = enc.cell
-    if objective.kind == "stay":
-        here = start.cell if isinstance(start, Pose) else start
-        there = objective.cells[0] if objective.cells else here
-        if there == here:
-            return [], [comment(f"stay at {here}"), Line(_is(cell, here, True))], []
-        trans = [
-            comment(f"go to {there} and stay"),
-            Line(f"{_is(cell, there)} -> {_is(cell, there, True)}"),
-        ]
-        return [], trans, [Line(_is(cell, there))]
-    if objective.kind == "patrol":
-        a, b = objective.cells
-        s = enc.scout
-        check(s is not None, "patrol has its scout variable")
-        trans = [
-            comment(f"eq. 6: patrol {a} and {b}; {s.name} is true from reaching {a} to {b}"),
-            Line(f"{_is(cell, a, True)} -> {s.name}'"),
-            Line(f"{_is(cell, b, True)} -> !{s.name}'"),
-            Line(f"!({_is(cell, a, True)}) & !({_is(cell, b, True)}) -> ({s.name}' <-> {s.name})"),
-        ]
-        return [], trans, [Line(s.name), Line(f"!{s.name}")]
-    if objective.kind == "reach":
-        # eq. 8/10: a helper heads for one of an obstacle's resolution states
-        targets = " | ".join(_is(cell, c) for c in objective.cells)
-        return [], [comment(f"reach one of {list(objective.cells)}")], [Line(targets)]
-    if objective.kind == "visit":
-        v = enc.visit
-        check(v is not None, "visit has its counter")
-        k = len(objective.cells)
-        trans = [comment(f"visit {list(objective.cells)} in order; {v.name} = targets reached")]
-        for i, c in enumerate(objective.cells):
-            trans.append(Line(f"{_is(v, i)} & {_is(cell, c, True)} -> {_is(v, i + 1, True)}"))
-            trans.append(Line(f"{_is(v, i)} & !({_is(cell, c, True)}) -> {_is(v, i, True)}"))
-        trans.append(comment("all reached: stay at the last one"))
-        trans.append(Line(f"{_is(v, k)} -> {_is(v, k, True)} & {cell.name}' = {cell.name}"))
-        return [Line(_is(v, 0))], trans, [Line(_is(v, k))]
-    raise SpecCompileError(
-        f"unknown objective '{objective.kind}'; objectives are: patrol, visit, stay, reach",
-        objective.location,
-    )
+    match objective:
+        case Stay() | Wait():
+            here = start.cell if isinstance(start, Pose) else start
+            there = objective.cell if isinstance(objective, Stay) else here
+            if there == here:
+                return [], [comment(f"stay at {here}"), Line(_is(cell, here, True))], []
+            trans = [
+                comment(f"go to {there} and stay"),
+                Line(f"{_is(cell, there)} -> {_is(cell, there, True)}"),
+            ]
+            return [], trans, [Line(_is(cell, there))]
+        case Patrol(a=a, b=b):
+            s = enc.scout
+            check(s is not None, "patrol has its scout variable")
+            trans = [
+                comment(f"eq. 6: patrol {a} and {b}; {s.name} is true from reaching {a} to {b}"),
+                Line(f"{_is(cell, a, True)} -> {s.name}'"),
+                Line(f"{_is(cell, b, True)} -> !{s.name}'"),
+                Line(
+                    f"!({_is(cell, a, True)}) & !({_is(cell, b, True)}) -> ({s.name}' <-> {s.name})"
+                ),
+            ]
+            return [], trans, [Line(s.name), Line(f"!{s.name}")]
+        case Reach(targets=targets):
+            # eq. 8/10: a helper heads for one of an obstacle's resolution states
+            reached = " | ".join(_is(cell, c) for c in targets)
+            return [], [comment(f"reach one of {list(targets)}")], [Line(reached)]
+        case Visit(targets=targets):
+            v = enc.visit
+            check(v is not None, "visit has its counter")
+            k = len(targets)
+            trans = [comment(f"visit {list(targets)} in order; {v.name} = targets reached")]
+            for i, c in enumerate(targets):
+                trans.append(Line(f"{_is(v, i)} & {_is(cell, c, True)} -> {_is(v, i + 1, True)}"))
+                trans.append(Line(f"{_is(v, i)} & !({_is(cell, c, True)}) -> {_is(v, i, True)}"))
+            trans.append(comment("all reached: stay at the last one"))
+            trans.append(Line(f"{_is(v, k)} -> {_is(v, k, True)} & {cell.name}' = {cell.name}"))
+            return [Line(_is(v, 0))], trans, [Line(_is(v, k))]
+    raise SpecCompileError(f"unknown objective {objective!r}", objective.location)
 
 
 def _encoding(scenario: Scenario, agent: Agent, objective: Objective) -> AgentEncoding:
@@ -315,17 +326,17 @@ def _encoding(scenario: Scenario, agent: Agent, objective: Objective) -> AgentEn
     heading = moving = scout = visit = None
     if agent.motion is Motion.HEADING:
         heading, moving = Var(f"heading_{n}", 0, 3), Var(f"moving_{n}")
-    if objective.kind == "patrol":
-        if len(objective.cells) != 2 or objective.cells[0] == objective.cells[1]:
+    if isinstance(objective, Patrol):
+        if objective.a == objective.b:
             raise SpecCompileError(
                 f"patrol needs two different cells, got {list(objective.cells)}",
                 objective.location,
             )
         scout = Var(f"scout_{n}")
-    elif objective.kind == "visit":
-        if not objective.cells:
+    elif isinstance(objective, Visit):
+        if not objective.targets:
             raise SpecCompileError("visit needs at least one cell", objective.location)
-        visit = Var(f"visit_{n}", 0, len(objective.cells))
+        visit = Var(f"visit_{n}", 0, len(objective.targets))
     others: tuple[tuple[str, Var], ...] = ()
     if agent.others == "avoid":
         others = tuple(
@@ -486,14 +497,17 @@ def _avoid_lines(
 
 def _live_targets(objective: Objective, cell: int) -> list[tuple[int, ...]]:
     """The cell sets an agent with `objective`, now at `cell`, enters infinitely often."""
-    if objective.kind == "patrol":
-        return [(c,) for c in objective.cells]
-    if objective.kind == "visit" and objective.cells:
-        return [objective.cells[-1:]]  # where a visit ends: it stays there
-    if objective.kind == "stay":
-        return [objective.cells[:1] or (cell,)]
-    if objective.kind == "reach" and objective.cells:
-        return [tuple(objective.cells)]
+    match objective:
+        case Patrol(a=a, b=b):
+            return [(a,), (b,)]
+        case Visit(targets=targets) if targets:
+            return [targets[-1:]]  # where a visit ends: it stays there
+        case Stay(cell=there):
+            return [(there,)]
+        case Wait():
+            return [(cell,)]
+        case Reach(targets=targets) if targets:
+            return [tuple(targets)]
     return []
 
 
@@ -585,4 +599,3 @@ def _header(scenario: Scenario, agent: Agent, enc: AgentEncoding, objective: Obj
     else:
         lines.append("no inputs: other agents are ignored (others: ignore)")
     return tuple(lines)
-

@@ -109,7 +109,7 @@ def _step(
         if memory == len(cells):
             return there == cell, after + len(cells)
         return allowed, np.where(there == cells[int(memory)], int(memory) + 1, int(memory))
-    if kind == "stay":
+    if kind in ("stay", "wait"):  # wait: stay where the agent stands
         goal = cells[0] if cells else here
         if goal == here:
             return there == here, after
@@ -124,7 +124,7 @@ def _goals(objective: Objective, cell: np.ndarray, memory: np.ndarray, here: int
         return [memory == 1, memory == 0]
     if kind == "visit":
         return [memory == len(cells)]
-    if kind == "stay":
+    if kind in ("stay", "wait"):  # wait: stay where the agent stands
         goal = cells[0] if cells else here
         return [np.ones(len(cell), dtype=bool) if goal == here else cell == goal]
     return [np.isin(cell, cells)]  # reach

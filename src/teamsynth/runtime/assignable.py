@@ -6,15 +6,17 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any
 
 from teamsynth.compiler.assignable import AssignableAgent, compile_assignable
 from teamsynth.errors import TeamsynthError
-from teamsynth.runtime.resynthesis import Synthesis
+from teamsynth.runtime.resynthesis import Synthesis, Update
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
+from teamsynth.runtime.team import Team
+from teamsynth.runtime.trace import event
 from teamsynth.runtime.violation_resolution import nearest
-from teamsynth.scenario.model import Agent
+from teamsynth.scenario.model import Agent, Reach, Scenario, Stay, Wait
 from teamsynth.synth.backend import Backend
+from teamsynth.synth.result import SynthOptions
 
 
 class AssignableCoordination:
@@ -22,38 +24,47 @@ class AssignableCoordination:
     #: steers around walls
     resynthesizes = False
 
-    def __init__(self, backend: Backend):
+    def __init__(self, scenario: Scenario, backend: Backend, options: SynthOptions):
         if backend.name != "builtin":
             raise TeamsynthError(
                 "--coordination assignable needs the builtin backend: its strategies are "
                 "stepped in memory, where an explicit automaton would have a successor per input"
             )
+        self.scenario = scenario
+        self.backend = backend
+        self.options = dataclasses.replace(options, explicit=False)
         self.specs: dict[str, AssignableAgent] = {}
         #: what was last asked of each agent: (wait, goal cell or None)
         self.requests: dict[str, tuple[bool, int | None]] = {}
 
-    def start(self, run: Any) -> None:
-        options = dataclasses.replace(run.options.synth, explicit=False)
-        for agent in run.scenario.agents:
+    def start(self, team: Team) -> Update:
+        controllers: dict[str, SymbolicController] = {}
+        made: list[Synthesis] = []
+        for agent in self.scenario.agents:
             # the synthesis time is all the run waits for: compiling, parsing, solving, and
             # the strategy's move relations (which the first step would otherwise build)
             began = time.monotonic()
-            spec = compile_assignable(run.scenario, agent.name)
-            result = run.backend.solve(spec.compiled.spec(), options)
+            spec = compile_assignable(self.scenario, agent.name)
+            result = self.backend.solve(spec.compiled.spec(), self.options)
             stepper = None
             if result.symbolic is not None:
                 stepper = Stepper(result.symbolic)
                 stepper.moves  # noqa: B018 - built now, inside the timing
-            run.synthesized(
+            made.append(
                 Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
             )
             if stepper is None:
-                raise run.operator_needed(
-                    agent.name, f"{agent.name}'s assignable spec is {result.verdict.value}"
+                reason = f"{agent.name}'s assignable spec is {result.verdict.value}"
+                return Update(
+                    controllers,
+                    tuple(made),
+                    frozenset(),
+                    (),
+                    team.operator_needed(agent.name, reason),
                 )
             compiled = spec.compiled
             self.specs[agent.name] = spec
-            run.controllers[agent.name] = SymbolicController(
+            controllers[agent.name] = SymbolicController(
                 agent.name,
                 agent.objective,
                 compiled.encoding,
@@ -62,22 +73,25 @@ class AssignableCoordination:
                 initial_bits(result.symbolic),
             )
             self.requests[agent.name] = (False, None)
-        self.refresh(run)
+        refreshed = self.refresh(team.replace(controllers={**team.controllers, **controllers}))
+        return dataclasses.replace(refreshed, controllers=controllers, syntheses=tuple(made))
 
-    def refresh(self, run: Any) -> None:
+    def refresh(self, team: Team) -> Update:
         """The blocked agent waits, the helper is sent to its nearest resolution state."""
-        for agent in run.scenario.agents:
-            name, objective = agent.name, run.objectives[agent.name]
+        events = []
+        for agent in self.scenario.agents:
+            name, objective = agent.name, team.objectives[agent.name]
             goal = None
-            if objective.kind == "reach":
-                goal = nearest(run.world, agent, run.states[name], objective.cells)
-            request = (objective.kind == "stay", goal)
+            if isinstance(objective, Reach):
+                goal = nearest(team.world, agent, team.states[name], objective.targets)
+            # a scenario's stay is held by the wait input too, as a blocked agent's wait is
+            request = (isinstance(objective, Stay | Wait), goal)
             if request != self.requests[name]:
                 self.requests[name] = request
-                run.note("inputs_set", agent=name, wait=request[0], goal=goal)
-        run.stale.clear()
+                events.append(event("inputs_set", agent=name, wait=request[0], goal=goal))
+        return Update(fresh=frozenset(team.states), events=tuple(events))
 
-    def inputs(self, run: Any, agent: Agent) -> dict[str, int | bool]:
+    def inputs(self, team: Team, agent: Agent) -> dict[str, int | bool]:
         wait, goal = self.requests[agent.name]
-        controller = run.controllers[agent.name]
+        controller = team.controllers[agent.name]
         return self.specs[agent.name].next_inputs(controller.values(), wait, goal)

@@ -9,8 +9,32 @@ cannot occupy: one whose action it lacks, or a wall.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent
+
+
+@dataclass(frozen=True)
+class Characterization:
+    """What an agent about to move learns: the obstacles it discovers (by cell), the world
+    that knows them, and the known obstacle its planned move violates (None: the move is
+    safe)."""
+
+    discovered: tuple[Obstacle, ...]
+    world: World
+    violation: Obstacle | None
+
+
+def environment_characterization(
+    world: World, agent: Agent, here: int, planned: int, sensing_range: int
+) -> Characterization:
+    """Discover what `agent` at `here`, about to enter `planned`, can see, and check the move
+    against what the team then knows."""
+    found = tuple(discoveries(world, here, planned, sensing_range))
+    for o in found:
+        world = world.discover(o.cell)
+    return Characterization(found, world, violation(world, agent, planned))
 
 
 def discoveries(world: World, here: int, planned: int, sensing_range: int = 0) -> list[Obstacle]:

@@ -17,22 +17,36 @@ from dataclasses import dataclass, field
 
 from teamsynth import __version__
 from teamsynth.compiler.compile import State
-from teamsynth.runtime import environment_characterization as ec
 from teamsynth.runtime.assignable import AssignableCoordination
-from teamsynth.runtime.controller import Controller, ControllerError
+from teamsynth.runtime.controller import ControllerError
+from teamsynth.runtime.environment_characterization import environment_characterization
+from teamsynth.runtime.progress import Progress, advance, done, goal
 from teamsynth.runtime.resynthesis import (
     Coordination,
     ResynthesisCoordination,
-    Synthesis,
     SynthesisRecord,
+    Update,
 )
-from teamsynth.runtime.safe_action_replanning import safe_actions
+from teamsynth.runtime.safe_action_replanning import safe_action_replanning
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
-from teamsynth.runtime.task_replanning import WAIT, Frame, ObjectiveStack, helping
+from teamsynth.runtime.task_replanning import (
+    ObjectiveStack,
+    Replan,
+    after_resolution,
+    wait_for_help,
+    wait_with_others,
+)
+from teamsynth.runtime.team import OperatorNeeded, Team
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_record
-from teamsynth.runtime.violation_resolution import RULES, assign
-from teamsynth.runtime.world import Obstacle, Status, World
-from teamsynth.scenario.model import Agent, Motion, Objective, Scenario
+from teamsynth.runtime.violation_resolution import (
+    RULES,
+    Avoid,
+    Help,
+    Join,
+    violation_resolution,
+)
+from teamsynth.runtime.world import Obstacle, World
+from teamsynth.scenario.model import Agent, Motion, Scenario
 from teamsynth.scenario.motion import Pose, cell_of
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.graph import GraphStrategy
@@ -89,20 +103,10 @@ class RunResult:
     syntheses: tuple[SynthesisRecord, ...]
 
 
-@dataclass
-class Progress:
-    """An agent's progress on its own objective (kept across pushes and pops)."""
-
-    scout: bool = False
-    cycles: int = 0
-    visited: int = 0
-
-
-class _OperatorNeeded(Exception):
-    def __init__(self, message: str, **fields: object):
-        super().__init__(message)
-        self.message = message
-        self.fields = fields
+class _Stop(Exception):
+    def __init__(self, decision: OperatorNeeded):
+        super().__init__(decision.reason)
+        self.decision = decision
 
 
 def simulate(
@@ -125,25 +129,29 @@ def _start_state(agent: Agent) -> State:
 
 
 class _Run:
+    """A run: the team state of the moment, the events of the tick, and what is recorded.
+    The paper's blocks decide; the methods here apply their decisions to the team."""
+
     def __init__(self, scenario: Scenario, options: RunOptions, on_tick):
         self.scenario = scenario
         self.options = options
         self.on_tick = on_tick
         self.backend = get_backend(options.backend)
-        self.world = World.initial(scenario)
-        self.states: dict[str, State] = {a.name: _start_state(a) for a in scenario.agents}
-        self.objectives: dict[str, Objective] = {a.name: a.objective for a in scenario.agents}
-        self.controllers: dict[str, Controller] = {}
-        self.progress = {a.name: Progress() for a in scenario.agents}
-        self.stack = ObjectiveStack()
-        self.stale: set[str] = set()
+        agents = scenario.agents
+        self.team = Team(
+            world=World.initial(scenario),
+            states={a.name: _start_state(a) for a in agents},
+            controllers={},
+            objectives={a.name: a.objective for a in agents},
+            stack=ObjectiveStack(),
+            progress={a.name: Progress() for a in agents},
+        )
         self.events: list[dict] = []
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
-        self.coordination: Coordination = (
-            AssignableCoordination(self.backend)
-            if options.coordination == "assignable"
-            else ResynthesisCoordination()
+        mode = AssignableCoordination if options.coordination == "assignable" else None
+        self.coordination: Coordination = (mode or ResynthesisCoordination)(
+            scenario, self.backend, options.synth
         )
 
     # ---- the run ---------------------------------------------------------------------
@@ -151,15 +159,14 @@ class _Run:
         limit = self.options.steps if self.options.steps is not None else MAX_TICKS
         outcome, message, quiet = Outcome.STEP_LIMIT, f"stopped after {limit} ticks", 0
         try:
-            self.coordination.start(self)
+            self.apply(self.coordination.start(self.team))
             self.record(0)
             for t in range(1, limit + 1):
-                before = dict(self.states), dict(self.world.obstacles)
+                before = self.team.states, self.team.world.obstacles
                 for agent in self.scenario.agents:
                     self.turn(agent)
-                quiet = (
-                    0 if (dict(self.states), dict(self.world.obstacles)) != before else quiet + 1
-                )
+                moved = (self.team.states, self.team.world.obstacles) != before
+                quiet = 0 if moved else quiet + 1
                 if self.completed():
                     self.record(t)
                     outcome, message = Outcome.COMPLETED, self.completion_message()
@@ -171,10 +178,13 @@ class _Run:
                     message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
                     break
                 self.record(t)
-        except _OperatorNeeded as e:
-            self.note("operator_needed", **e.fields, reason=e.message)
+        except _Stop as stop:
+            self.note("operator_needed", **stop.decision.fields())
             self.record(len(self.ticks))
-            outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {e.message}"
+            outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {stop.decision.reason}"
+        return RunResult(outcome, message, self.trace(outcome, message), tuple(self.syntheses))
+
+    def trace(self, outcome: Outcome, message: str) -> Trace:
         header = {
             "type": "header",
             "scenario": self.scenario.name,
@@ -192,138 +202,146 @@ class _Run:
             "syntheses": len(self.syntheses),
             "synthesis_s": round(sum(s.seconds for s in self.syntheses), 6),
         }
-        trace = Trace(header, tuple(self.ticks), end)
-        return RunResult(outcome, message, trace, tuple(self.syntheses))
+        return Trace(header, tuple(self.ticks), end)
 
     def record(self, t: int) -> None:
-        agents = {}
+        team, agents = self.team, {}
         for a in self.scenario.agents:
-            state = self.states[a.name]
+            state, objective = team.states[a.name], team.objectives[a.name]
             heading = state.heading.value if isinstance(state, Pose) else None
-            goal = self.goal_label(a.name)
-            agents[a.name] = AgentSnapshot(cell_of(state), heading, goal, self.stack.depth)
+            label = goal(objective, objective == a.objective, team.progress[a.name], cell_of(state))
+            agents[a.name] = AgentSnapshot(cell_of(state), heading, label, team.stack.depth)
         tick = Tick(t, agents, tuple(self.events))
         self.events = []
         self.ticks.append(tick)
         if self.on_tick is not None:
-            self.on_tick(tick, self.world)
+            self.on_tick(tick, team.world)
 
     def completed(self) -> bool:
-        return self.stack.depth == 0 and all(self.done(a) for a in self.scenario.agents)
-
-    def done(self, agent: Agent) -> bool:
-        p, objective = self.progress[agent.name], agent.objective
-        if objective.kind == "patrol":
-            return p.cycles >= self.options.cycles
-        if objective.kind == "visit":
-            return p.visited >= len(objective.cells)
-        return True
+        team, cycles = self.team, self.options.cycles
+        return team.stack.depth == 0 and all(
+            done(a.objective, team.progress[a.name], cycles) for a in self.scenario.agents
+        )
 
     def completion_message(self) -> str:
         n = self.options.cycles
         return f"every agent completed its objective ({n} patrol cycle{'s' if n != 1 else ''})"
 
-    def goal_label(self, name: str) -> str:
-        objective = self.objectives[name]
-        cells = list(objective.cells)
-        if objective.kind == "patrol":
-            target = cells[1] if self.progress[name].scout else cells[0]
-            return f"patrol {cells} -> {target}"
-        if objective.kind == "stay":
-            if cells:
-                return f"stay at {cells[0]}"
-            return f"wait at {cell_of(self.states[name])}"
-        if objective.kind == "reach":
-            return f"resolve from {cells}"
-        done = self.progress[name].visited
-        if objective.kind == "visit" and objective == self.scenario.agent(name).objective:
-            return (
-                f"visit {cells} -> {cells[done]}" if done < len(cells) else f"visit {cells}: done"
-            )
-        return f"{objective.kind} {cells}"
-
-    # ---- one agent's turn ------------------------------------------------------------
+    # ---- one agent's turn: Fig. 2 ----------------------------------------------------
     def turn(self, agent: Agent) -> None:
         name = agent.name
         planned, node = self.plan(agent)
-        here = cell_of(self.states[name])
+        here = cell_of(self.team.states[name])
         # discoveries and resolutions can change this agent's controller: plan again then
-        for _ in range(len(self.world.obstacles) + 1):
-            self.discover(agent, here, cell_of(planned))
+        for _ in range(len(self.team.world.obstacles) + 1):
+            found = environment_characterization(
+                self.team.world, agent, here, cell_of(planned), self.options.sensing_range
+            )
+            self.discovered(agent, here, found.discovered, found.world)
             if not self.resolve_from(agent, here):
                 break
             planned, node = self.plan(agent)
-        obstacle = ec.violation(self.world, agent, cell_of(planned))
-        if obstacle is None:
-            self.states[name] = planned
-            self.controllers[name] = self.controllers[name].moved_to(node)
+        if found.violation is None:
+            controller = self.team.controllers[name].moved_to(node)
+            self.team = self.team.moved(name, planned, controller)
         else:
-            self.violated(agent, obstacle, planned)
-        self.resolve_from(agent, cell_of(self.states[name]))
+            self.replace_move(agent, found.violation, planned)
+            self.resolve_violation(agent, found.violation)
+        self.resolve_from(agent, cell_of(self.team.states[name]))
         self.account(agent)
 
     def plan(self, agent: Agent) -> tuple[State, object]:
         """The state the agent's controller moves to next, and the token that moves it."""
         for attempt in range(2):
-            controller = self.controllers[agent.name]
+            controller = self.team.controllers[agent.name]
             try:
                 values, token = controller.propose(self.inputs(agent))
             except ControllerError as e:
                 if attempt or not self.coordination.resynthesizes:
-                    raise self.operator_needed(agent.name, e.message) from None
-                self.stale.add(agent.name)  # the observation left the automaton: start afresh
+                    raise _Stop(self.team.operator_needed(agent.name, e.message)) from None
+                # the observation left the automaton: start afresh
+                self.team = self.team.replace(stale=self.team.stale | {agent.name})
                 self.refresh()
                 continue
             return controller.encoding.state(values), token
         raise AssertionError("unreachable")
 
-    def inputs(self, agent: Agent) -> dict[str, int | bool]:
-        """What the agent's controller is told: the other agents' cells it observes, and in
-        assignable mode the wait and goal inputs the coordination layer sets."""
-        controller = self.controllers[agent.name]
-        cells = {n: cell_of(s) for n, s in self.states.items()}
-        observed: dict[str, int | bool] = dict(controller.encoding.input_values(cells))
-        observed.update(self.coordination.inputs(self, agent))
-        return observed
-
-    def accepts(self, agent: Agent, candidate: State) -> bool:
-        """A safe action must leave the agent inside the winning set of the spec it runs
-        now. Known only where the builtin engine's strategy is at hand; a SLUGS automaton
-        does not record its winning set, so there every allowed move is taken as safe."""
-        controller = self.controllers[agent.name]
-        inputs = self.inputs(agent)
-        if isinstance(controller, SymbolicController):
-            jumped = controller.jumped_to(candidate, inputs)
-            if jumped is not None:
-                self.controllers[agent.name] = jumped
-            return jumped is not None
-        if controller.symbolic is None:
-            return True
-        if isinstance(controller.symbolic, GraphStrategy):
-            return controller.symbolic.admits(controller.values(), candidate)
-        stepper = Stepper(controller.symbolic)
-        symbolic = SymbolicController(
-            agent.name,
-            controller.objective,
-            controller.encoding,
-            stepper,
-            controller.avoided,
-            controller.bits(),
+    def replace_move(self, agent: Agent, obstacle: Obstacle, planned: State) -> None:
+        """Safe action replanning: the violating move replaced by a safe one."""
+        name, state = agent.name, self.team.states[agent.name]
+        safe = safe_action_replanning(
+            self.team.world,
+            agent,
+            state,
+            self.options.sensing_range,
+            lambda candidate: self.admitted(agent, candidate),
         )
-        return symbolic.jumped_to(candidate, inputs) is not None
+        self.discovered(agent, cell_of(state), safe.discovered, safe.world)
+        if safe.move is None:
+            reason = f"{name} has no safe move at cell {cell_of(state)}"
+            raise _Stop(self.team.operator_needed(name, reason, obstacle))
+        self.note(
+            "move_replaced",
+            agent=name,
+            planned=cell_of(planned),
+            safe=cell_of(safe.move),
+            obstacle=obstacle.type,
+            cell=obstacle.cell,
+        )
+        self.team = self.team.moved(name, safe.move, safe.controller)
+        self.team = self.team.replace(stale=self.team.stale | {name})
 
-    def discover(self, agent: Agent, here: int, planned: int) -> None:
-        for o in ec.discoveries(self.world, here, planned, self.options.sensing_range):
-            self.world = self.world.discover(o.cell)
-            self.note(
-                "discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here}
-            )
+    def resolve_violation(self, agent: Agent, obstacle: Obstacle) -> None:
+        """Violation resolution, then task replanning on its decision."""
+        team, name = self.team, agent.name
+        decision = violation_resolution(
+            team.world, team.stack, obstacle, team.states, name, self.options.assign
+        )
+        match decision:
+            case Avoid():
+                pass
+            case Join():
+                self.replanned(wait_with_others(team.objectives, team.stack, name))
+            case Help(action=action, assignment=None):
+                self.help_requested(name, obstacle, action)
+                reason = (
+                    f"no agent can {action} the {obstacle.type} at cell {obstacle.cell}, which "
+                    f"blocks {name}'s objective {team.objectives[name].describe()}"
+                )
+                raise _Stop(team.operator_needed(name, reason, obstacle))
+            case Help(action=action, assignment=chosen):
+                self.help_requested(name, obstacle, action)
+                self.note(
+                    "helper_assigned",
+                    agent=chosen.helper,
+                    cell=obstacle.cell,
+                    obstacle=obstacle.type,
+                    resolution_states=list(chosen.resolution_states),
+                    distance=chosen.distance,
+                )
+                self.replanned(
+                    wait_for_help(
+                        team.objectives,
+                        team.stack,
+                        obstacle.cell,
+                        name,
+                        chosen.helper,
+                        chosen.resolution_states,
+                    )
+                )
+        self.refresh()
+
+    def help_requested(self, name: str, obstacle: Obstacle, action: str) -> None:
+        self.note(
+            "help_requested", agent=name, cell=obstacle.cell, obstacle=obstacle.type, action=action
+        )
 
     def resolve_from(self, agent: Agent, here: int) -> bool:
         """Resolve every known obstacle `agent` can resolve from `here`; True if any."""
-        resolved = self.world.resolvable_from(agent, here)
+        resolved = self.team.world.resolvable_from(agent, here)
         for o in resolved:
-            self.world, outcome = self.world.resolve(o.cell)
+            world, outcome = self.team.world.resolve(o.cell)
+            self.team = self.team.replace(world=world)
             self.note(
                 "resolved",
                 agent=agent.name,
@@ -332,144 +350,96 @@ class _Run:
                 outcome=outcome,
                 **{"from": here},
             )
-            self.stack = self.stack.mark_resolved(o.cell)
         if resolved:
-            self.stack, popped = self.stack.pop_resolved()
-            for frame in popped:
-                self.objectives.update(frame.saved)
-                self.note("objectives_popped", depth=self.stack.depth, objectives=self.labels())
+            team = self.team
+            self.replanned(
+                after_resolution(team.objectives, team.stack, [o.cell for o in resolved])
+            )
             self.refresh()
         return bool(resolved)
 
-    def violated(self, agent: Agent, obstacle: Obstacle, planned: State) -> None:
-        name = agent.name
-        state = self.states[name]
-        for candidate in safe_actions(self.world, agent, state):
-            self.discover(agent, cell_of(state), cell_of(candidate))
-            if not self.world.known_blocks(agent, cell_of(candidate)) and self.accepts(
-                agent, candidate
-            ):
-                break
-        else:
-            raise self.operator_needed(
-                name, f"{name} has no safe move at cell {cell_of(state)}", obstacle
-            )
-        self.note(
-            "move_replaced",
-            agent=name,
-            planned=cell_of(planned),
-            safe=cell_of(candidate),
-            obstacle=obstacle.type,
-            cell=obstacle.cell,
-        )
-        self.states[name] = candidate
-        self.stale.add(name)
-        if obstacle.status is Status.WALL and not self.coordination.resynthesizes:
-            # the spec never learns the wall: each time its strategy heads into it, safe
-            # action replanning turns the agent away again, inside the winning set
-            return
-        if obstacle.status is Status.WALL or self.stack.frame_for(obstacle.cell) is not None:
-            if obstacle.status is not Status.WALL:
-                self.objectives[name] = WAIT  # someone is already resolving it: wait too
-            self.refresh()
-            return
-        action = self.world.action(obstacle)
-        self.note(
-            "help_requested",
-            agent=name,
-            cell=obstacle.cell,
-            obstacle=obstacle.type,
-            action=action,
-        )
-        chosen = assign(self.world, obstacle, self.states, name, self.options.assign)
-        if chosen is None:
-            raise self.operator_needed(
-                name,
-                f"no agent can {action} the {obstacle.type} at cell {obstacle.cell}, which blocks "
-                f"{name}'s objective {self.objective_text(self.objectives[name])}",
-                obstacle,
-            )
-        self.note(
-            "helper_assigned",
-            agent=chosen.helper,
-            cell=obstacle.cell,
-            obstacle=obstacle.type,
-            resolution_states=list(chosen.resolution_states),
-            distance=chosen.distance,
-        )
-        self.stack = self.stack.push(
-            Frame(obstacle.cell, name, chosen.helper, dict(self.objectives))
-        )
-        self.objectives[name] = WAIT
-        self.objectives[chosen.helper] = helping(chosen.resolution_states)
-        self.note("objectives_pushed", depth=self.stack.depth, objectives=self.labels())
-        self.refresh()
-
     def account(self, agent: Agent) -> None:
-        """Progress on the agent's own objective: eq. 6's scout flag, cycles, visits."""
-        name, objective = agent.name, agent.objective
-        cell, p = cell_of(self.states[name]), self.progress[name]
-        if objective.kind == "patrol":
-            a, b = objective.cells
-            if cell == a and not p.scout:
-                p.scout = True
-                self.note("goal_reached", agent=name, cell=cell, cycles=p.cycles)
-            elif cell == b and p.scout:
-                p.scout, p.cycles = False, p.cycles + 1
-                self.note("goal_reached", agent=name, cell=cell, cycles=p.cycles)
-        elif objective.kind == "visit" and p.visited < len(objective.cells):
-            if cell == objective.cells[p.visited]:
-                p.visited += 1
-                self.note(
-                    "goal_reached",
-                    agent=name,
-                    cell=cell,
-                    targets=p.visited,
-                    of=len(objective.cells),
-                )
+        """Progress on the agent's own objective."""
+        name, cell = agent.name, cell_of(self.team.states[agent.name])
+        step = advance(agent.objective, self.team.progress[name], cell)
+        self.team = self.team.replace(progress={**self.team.progress, name: step.progress})
+        if step.reached is not None:
+            self.note("goal_reached", agent=name, cell=cell, **step.reached)
 
-    # ---- what the coordination modes call back ---------------------------------------
-    def note(self, kind: str, **fields: object) -> None:
-        """An event of this tick."""
-        self.events.append(event(kind, **fields))
+    # ---- applying decisions ----------------------------------------------------------
+    def inputs(self, agent: Agent) -> dict[str, int | bool]:
+        """What the agent's controller is told: the other agents' cells it observes, and in
+        assignable mode the wait and goal inputs the coordination layer sets."""
+        controller = self.team.controllers[agent.name]
+        cells = {n: cell_of(s) for n, s in self.team.states.items()}
+        observed: dict[str, int | bool] = dict(controller.encoding.input_values(cells))
+        observed.update(self.coordination.inputs(self.team, agent))
+        return observed
 
-    def synthesized(self, s: Synthesis) -> None:
-        """Count a synthesis and note it."""
-        self.syntheses.append(s.record())
-        self.note(
-            "synthesis",
-            agent=s.agent,
-            objective=self.objective_text(s.objective),
-            verdict=s.result.verdict.value,
-            variables=s.result.sizes.variables,
-            nodes=s.result.sizes.strategy_nodes,
-            time_s=round(s.seconds, 6),
+    def admitted(self, agent: Agent, candidate: State) -> object | None:
+        """The agent's controller once on `candidate`, or None if a safe action there would
+        leave the winning set of the spec it runs now. Known only where the builtin engine's
+        strategy is at hand; a SLUGS automaton does not record its winning set, so there every
+        allowed move is taken as safe."""
+        controller = self.team.controllers[agent.name]
+        inputs = self.inputs(agent)
+        if isinstance(controller, SymbolicController):
+            return controller.jumped_to(candidate, inputs)
+        if controller.symbolic is None:
+            return controller
+        if isinstance(controller.symbolic, GraphStrategy):
+            return (
+                controller if controller.symbolic.admits(controller.values(), candidate) else None
+            )
+        symbolic = SymbolicController(
+            agent.name,
+            controller.objective,
+            controller.encoding,
+            Stepper(controller.symbolic),
+            controller.avoided,
+            controller.bits(),
         )
+        return controller if symbolic.jumped_to(candidate, inputs) is not None else None
+
+    def discovered(
+        self, agent: Agent, here: int, found: tuple[Obstacle, ...], world: World
+    ) -> None:
+        self.team = self.team.replace(world=world)
+        for o in found:
+            self.note(
+                "discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here}
+            )
+
+    def replanned(self, replan: Replan) -> None:
+        self.team = self.team.replace(objectives=replan.objectives, stack=replan.stack)
+        self.events.extend(replan.events)
 
     def refresh(self) -> None:
         """Task replanning's last step, by the coordination mode: resynthesize what changed,
         or set the inputs of specs synthesized once."""
-        self.coordination.refresh(self)
+        self.apply(self.coordination.refresh(self.team))
 
-    def operator_needed(
-        self, name: str, message: str, obstacle: Obstacle | None = None
-    ) -> _OperatorNeeded:
-        """The end of the run, naming the agent, the obstacle (if any) and the objective."""
-        return _OperatorNeeded(
-            message,
-            agent=name,
-            cell=cell_of(self.states[name]) if obstacle is None else obstacle.cell,
-            obstacle=None if obstacle is None else obstacle.type,
-            objective=self.objective_text(self.objectives[name]),
+    def apply(self, update: Update) -> None:
+        """A coordination mode's decision: its syntheses noted, its controllers in place."""
+        for s in update.syntheses:
+            self.syntheses.append(s.record())
+            self.note(
+                "synthesis",
+                agent=s.agent,
+                objective=s.objective.describe(),
+                verdict=s.result.verdict.value,
+                variables=s.result.sizes.variables,
+                nodes=s.result.sizes.strategy_nodes,
+                time_s=round(s.seconds, 6),
+            )
+        self.team = self.team.replace(
+            controllers={**self.team.controllers, **update.controllers},
+            stale=self.team.stale - update.fresh,
         )
+        self.events.extend(update.events)
+        if update.operator_needed is not None:
+            raise _Stop(update.operator_needed)
 
-    def labels(self) -> dict[str, str]:
-        return {a.name: self.objective_text(self.objectives[a.name]) for a in self.scenario.agents}
-
-    @staticmethod
-    def objective_text(objective: Objective) -> str:
-        if objective.kind == "stay":
-            return f"stay at {objective.cells[0]}" if objective.cells else "wait"
-        if objective.kind == "reach":
-            return f"reach one of {list(objective.cells)}"
-        return f"{objective.kind} {list(objective.cells)}"
+    def note(self, kind: str, **fields: object) -> None:
+        """An event of this tick."""
+        self.events.append(event(kind, **fields))

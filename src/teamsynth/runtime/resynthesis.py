@@ -6,13 +6,14 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, State, compile_agent
 from teamsynth.runtime.controller import Controller
+from teamsynth.runtime.team import OperatorNeeded, Team
 from teamsynth.runtime.world import World
-from teamsynth.scenario.model import Agent, Objective
+from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
 from teamsynth.scenario.motion import cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
@@ -88,6 +89,18 @@ def _initial_inputs(encoding: AgentEncoding, others: Mapping[str, State] | None)
     return encoding.input_values({n: cell_of(s) for n, s in others.items()})
 
 
+@dataclass(frozen=True)
+class Update:
+    """What a coordination mode decides: new controllers, the syntheses made for them (in
+    order), the agents no longer stale, its own events, and an operator if one is needed."""
+
+    controllers: Mapping[str, Any] = field(default_factory=dict)
+    syntheses: tuple[Synthesis, ...] = ()
+    fresh: frozenset[str] = frozenset()
+    events: tuple[dict[str, Any], ...] = ()
+    operator_needed: OperatorNeeded | None = None
+
+
 class Coordination(Protocol):
     """How task replanning reaches the controllers: the run calls `start` once, `refresh`
     whenever objectives or knowledge changed, and `inputs` before every step."""
@@ -96,11 +109,11 @@ class Coordination(Protocol):
     #: replanning steers around them) and a controller with no move cannot be replaced
     resynthesizes: bool
 
-    def start(self, run: Any) -> None: ...
+    def start(self, team: Team) -> Update: ...
 
-    def refresh(self, run: Any) -> None: ...
+    def refresh(self, team: Team) -> Update: ...
 
-    def inputs(self, run: Any, agent: Agent) -> dict[str, int | bool]: ...
+    def inputs(self, team: Team, agent: Agent) -> dict[str, int | bool]: ...
 
 
 class ResynthesisCoordination:
@@ -109,52 +122,69 @@ class ResynthesisCoordination:
 
     resynthesizes = True
 
-    def start(self, run: Any) -> None:
-        self.refresh(run)
+    def __init__(self, scenario: Scenario, backend: Backend, options: SynthOptions):
+        self.scenario = scenario
+        self.backend = backend
+        self.options = options
 
-    def inputs(self, run: Any, agent: Agent) -> dict[str, int | bool]:
+    def start(self, team: Team) -> Update:
+        return self.refresh(team)
+
+    def inputs(self, team: Team, agent: Agent) -> dict[str, int | bool]:
         return {}
 
-    def refresh(self, run: Any) -> None:
-        for agent in run.scenario.agents:
+    def refresh(self, team: Team) -> Update:
+        controllers: dict[str, Any] = {}
+        made: list[Synthesis] = []
+        fresh: set[str] = set()
+
+        def update(operator_needed: OperatorNeeded | None = None) -> Update:
+            return Update(controllers, tuple(made), frozenset(fresh), (), operator_needed)
+
+        for agent in self.scenario.agents:
             name = agent.name
-            current = run.controllers.get(name)
-            objective = run.objectives[name]
+            current = team.controllers.get(name)
+            objective = team.objectives[name]
+            stale = name in team.stale
             if (
                 current is not None
-                and name not in run.stale
+                and not stale
                 and current.objective == objective
-                and tuple(sorted(current.avoided)) == run.world.avoided(agent)
+                and tuple(sorted(current.avoided)) == team.world.avoided(agent)
             ):
                 continue
-            scout = run.progress[name].scout if objective.kind == "patrol" else False
+            scout = team.progress[name].scout if isinstance(objective, Patrol) else False
+            others, other_objectives = team.others(name)
             try:
                 s = synthesize(
-                    run.world,
+                    team.world,
                     name,
                     objective,
-                    run.states[name],
+                    team.states[name],
                     scout,
-                    run.backend,
-                    run.options.synth,
-                    others={n: st for n, st in run.states.items() if n != name},
-                    other_objectives={n: o for n, o in run.objectives.items() if n != name},
+                    self.backend,
+                    self.options,
+                    others=others,
+                    other_objectives=other_objectives,
                 )
             except SpecCompileError as e:
                 # e.g. an agent that ignores others has walked onto one that avoids them
-                raise run.operator_needed(name, f"cannot respecify {name}: {e.message}") from None
-            run.synthesized(s)
+                return update(team.operator_needed(name, f"cannot respecify {name}: {e.message}"))
+            made.append(s)
             if s.controller is not None:
-                run.controllers[name] = s.controller
-                run.stale.discard(name)
-            elif current is not None and current.objective == objective and name not in run.stale:
+                controllers[name] = s.controller
+                fresh.add(name)
+            elif current is not None and current.objective == objective and not stale:
                 # new knowledge made the objective impossible, but the old plan may never meet
                 # it; environment characterization stops the agent if it does
                 continue
             else:
-                raise run.operator_needed(
-                    name,
-                    f"{name}'s objective {run.objective_text(objective)} is "
-                    f"{s.result.verdict.value} from cell {cell_of(run.states[name])} with what "
-                    f"is known now",
+                return update(
+                    team.operator_needed(
+                        name,
+                        f"{name}'s objective {objective.describe()} is "
+                        f"{s.result.verdict.value} from cell {cell_of(team.states[name])} with "
+                        f"what is known now",
+                    )
                 )
+        return update()

@@ -6,13 +6,20 @@ enter no cell the agent now knows it cannot occupy. A safe action must also not 
 agent: Digit, once stopped facing the obstacle or a wall, could never move again. So each
 candidate is scored by the number of cells the agent can still reach once standing where the
 move leaves it, and the best wins; ties go to staying put (stay, or stop), then to the motion
-model's order (omni: N, E, S, W; heading: forward, left, right).
+model's order (omni: N, E, S, W; heading: forward, left, right). The first candidate that
+stays clear of what looking at it discovers, and that the agent's controller accepts (it
+stays inside the winning set), is the replacement.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
 from teamsynth.compiler.compile import State
-from teamsynth.runtime.world import World
+from teamsynth.runtime.environment_characterization import environment_characterization
+from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Agent
 from teamsynth.scenario.motion import HEADINGS, Pose, cell_of, left_of, moves, right_of
 
@@ -51,3 +58,38 @@ def safe_actions(world: World, agent: Agent, state: State) -> list[State]:
             _preference(world, state, s),
         ),
     )
+
+
+C = TypeVar("C")
+
+
+@dataclass(frozen=True)
+class SafeAction(Generic[C]):
+    """Safe action replanning's decision: the replacement move and the controller standing
+    on it (both None: there is no safe move), with what looking for it discovered."""
+
+    move: State | None
+    controller: C | None
+    discovered: tuple[Obstacle, ...]
+    world: World
+
+
+def safe_action_replanning(
+    world: World,
+    agent: Agent,
+    state: State,
+    sensing_range: int,
+    admit: Callable[[State], C | None],
+) -> SafeAction[C]:
+    """The best safe move from `state`; `admit` gives the agent's controller moved onto a
+    candidate, or None where the candidate leaves its winning set."""
+    here, found = cell_of(state), []
+    for candidate in safe_actions(world, agent, state):
+        look = environment_characterization(world, agent, here, cell_of(candidate), sensing_range)
+        found += look.discovered
+        world = look.world
+        if not world.known_blocks(agent, cell_of(candidate)):
+            controller = admit(candidate)
+            if controller is not None:
+                return SafeAction(candidate, controller, tuple(found), world)
+    return SafeAction(None, None, tuple(found), world)

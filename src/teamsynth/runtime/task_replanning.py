@@ -10,18 +10,20 @@ conflicts (the helper itself blocked) unwinds in order.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
-from teamsynth.scenario.model import Objective
+from teamsynth.runtime.trace import event
+from teamsynth.scenario.model import Objective, Reach, Wait
 
 #: wait where the agent stands when the objective is synthesized
-WAIT = Objective("stay")
+WAIT = Wait()
 
 
 def helping(resolution_states: tuple[int, ...]) -> Objective:
     """Reach one of the obstacle's resolution states (eq. 8/10)."""
-    return Objective("reach", tuple(resolution_states))
+    return Reach(tuple(resolution_states))
 
 
 @dataclass(frozen=True)
@@ -63,3 +65,55 @@ class ObjectiveStack:
         while frames and frames[-1].resolved:
             popped.append(frames.pop())
         return ObjectiveStack(tuple(frames)), popped
+
+
+@dataclass(frozen=True)
+class Replan:
+    """Task replanning's decision: every agent's objectives, the stack, and their events."""
+
+    objectives: Mapping[str, Objective]
+    stack: ObjectiveStack
+    events: tuple[dict[str, Any], ...] = ()
+
+
+def labels(objectives: Mapping[str, Objective]) -> dict[str, str]:
+    return {name: o.describe() for name, o in objectives.items()}
+
+
+def wait_for_help(
+    objectives: Mapping[str, Objective],
+    stack: ObjectiveStack,
+    obstacle: int,
+    blocked: str,
+    helper: str,
+    resolution_states: tuple[int, ...],
+) -> Replan:
+    """A new conflict: save everyone's objectives; `blocked` waits, `helper` heads for the
+    obstacle's resolution states."""
+    stack = stack.push(Frame(obstacle, blocked, helper, dict(objectives)))
+    now = {**objectives, blocked: WAIT, helper: helping(resolution_states)}
+    pushed = event("objectives_pushed", depth=stack.depth, objectives=labels(now))
+    return Replan(now, stack, (pushed,))
+
+
+def wait_with_others(
+    objectives: Mapping[str, Objective], stack: ObjectiveStack, blocked: str
+) -> Replan:
+    """A conflict someone is already resolving: `blocked` waits for it too."""
+    return Replan({**objectives, blocked: WAIT}, stack)
+
+
+def after_resolution(
+    objectives: Mapping[str, Objective], stack: ObjectiveStack, resolved: Iterable[int]
+) -> Replan:
+    """Mark the frames of the resolved obstacles and pop the resolved top frames, each
+    restoring the objectives it saved."""
+    for cell in resolved:
+        stack = stack.mark_resolved(cell)
+    stack, popped = stack.pop_resolved()
+    now = dict(objectives)
+    events = []
+    for frame in popped:
+        now.update(frame.saved)
+        events.append(event("objectives_popped", depth=stack.depth, objectives=labels(now)))
+    return Replan(now, stack, tuple(events))

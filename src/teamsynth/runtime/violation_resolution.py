@@ -1,4 +1,9 @@
-"""Violation resolution: find the teammate that can resolve an obstacle.
+"""Violation resolution: decide who resolves the obstacle a blocked agent met.
+
+A wall is nobody's to resolve: the agent's spec learns it (resynthesis) or safe action
+replanning keeps steering around it (assignable mode). An obstacle a teammate is already on
+the way to resolve needs no second helper. Otherwise the helper is chosen by a rule, and when
+there is none an operator is needed.
 
 The candidates are the agents, other than the blocked one, whose capabilities contain the
 obstacle's action. Rule `nearest` (default): the candidate with the fewest moves, under its
@@ -13,7 +18,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from teamsynth.compiler.compile import State
-from teamsynth.runtime.world import Obstacle, World
+from teamsynth.runtime.task_replanning import Frame, ObjectiveStack
+from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent
 
 RULES = ("nearest", "first")
@@ -61,3 +67,47 @@ def assign(
         return found[0] if found else None
     reachable = [f for f in found if f.distance is not None]
     return min(reachable, key=lambda f: (f.distance, f.helper), default=None)
+
+
+@dataclass(frozen=True)
+class Avoid:
+    """A wall: nothing to resolve, the agent keeps out of it."""
+
+    obstacle: Obstacle
+
+
+@dataclass(frozen=True)
+class Join:
+    """A teammate is already resolving the obstacle: the blocked agent waits for it too."""
+
+    obstacle: Obstacle
+    frame: Frame
+
+
+@dataclass(frozen=True)
+class Help:
+    """A helper is asked to resolve the obstacle (`assignment` None: no agent can)."""
+
+    obstacle: Obstacle
+    action: str
+    assignment: Assignment | None
+
+
+Decision = Avoid | Join | Help
+
+
+def violation_resolution(
+    world: World,
+    stack: ObjectiveStack,
+    obstacle: Obstacle,
+    states: Mapping[str, State],
+    blocked: str,
+    rule: str,
+) -> Decision:
+    """What is done about the known `obstacle` that blocks agent `blocked`."""
+    if obstacle.status is Status.WALL:
+        return Avoid(obstacle)
+    frame = stack.frame_for(obstacle.cell)
+    if frame is not None:
+        return Join(obstacle, frame)
+    return Help(obstacle, world.action(obstacle), assign(world, obstacle, states, blocked, rule))

@@ -33,7 +33,7 @@ Schema (every key below is the whole set of keys allowed at its level; unknown k
 - `heading` (N, E, S or W) is required for `motion: heading` and not allowed for `omni`.
 - Objectives: `patrol: [A, B]` (two different cells, A then B, forever); `visit: [cells...]`
   (in order, at least one); `stay: true` (stay at the start) or `stay: CELL` (go there and
-  stay); the model keeps the cells, so `stay: true` is `Objective("stay", (start,))`.
+  stay); the model keeps the cells, so `stay: true` is `Stay(start)`.
 - `others`: `ignore` (default; the paper's quadcopter flies above Digit) or `avoid`.
 - `traversable` (an uncertain region's truth once sensed): true, false or random; omitted, the
   obstacle has no such truth (a door is passable once opened). `random` is drawn at load time
@@ -71,8 +71,11 @@ from teamsynth.scenario.model import (
     Motion,
     Objective,
     ObstacleType,
+    Patrol,
     ResolveAt,
     Scenario,
+    Stay,
+    Visit,
 )
 from teamsynth.scenario.motion import Pose, cell_of
 from teamsynth.scenario.validate import (
@@ -470,22 +473,24 @@ class _Reader:
         if kind == "stay":
             if isinstance(node, ScalarNode) and node.tag == "tag:yaml.org,2002:bool":
                 if self.value(node, f"{what} stay", "true") is True:
-                    return Objective("stay", (start,), here)
+                    return Stay(start, location=here)
                 raise self.fail(node, f"{what} stay must be true (stay at the start) or {_CELL}")
-            return Objective("stay", (self.cell(node, f"{what} stay", grid),), here)
+            return Stay(self.cell(node, f"{what} stay", grid), location=here)
         items = self.sequence(node, f"{what} {kind}", "a list of cells")
         cells = tuple(self.cell(c, f"{what} {kind} target", grid) for c in items)
         if kind == "patrol" and (len(cells) != 2 or cells[0] == cells[1]):
             raise self.fail(node, f"{what} patrol needs two different cells [A, B]")
         if kind == "visit" and not cells:
             raise self.fail(node, f"{what} visit lists no cells")
-        return Objective(kind, cells, here)
+        if kind == "patrol":
+            return Patrol(*cells, location=here)
+        return Visit(cells, location=here)
 
     def check_reachable(
         self, what: str, node: Node, objective: Objective, grid: Grid, motion: Motion, start: State
     ) -> None:
         targets = list(objective.cells)
-        if objective.kind == "patrol":
+        if isinstance(objective, Patrol):
             targets.append(targets[0])  # A, B and back to A
         i = first_unreachable(grid, motion, start, targets)
         if i is None:

@@ -7,7 +7,9 @@ Every field keeps the user's source location so later stages can report errors t
 from __future__ import annotations
 
 import enum
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 from teamsynth.errors import Location
 
@@ -93,13 +95,137 @@ class Motion(enum.Enum):
     HEADING = "heading"  # forward, turn left/right into the side cell, stop; never reverse
 
 
-@dataclass(frozen=True)
-class Objective:
-    """`patrol` (two cells, forever alternately), `visit` (cells in order), or `stay`."""
+class _ByKind(type):
+    """`Objective(kind, cells)`, the generic form a scenario file or trace header gives, builds
+    the objective of that kind; each kind is built from its own fields otherwise."""
 
-    kind: str
-    cells: tuple[int, ...] = ()
-    location: Location | None = field(default=None, compare=False)
+    def __call__(cls, *args, **kwargs):
+        if cls is Objective:
+            return Objective.of(*args, **kwargs)
+        return super().__call__(*args, **kwargs)
+
+
+@dataclass(frozen=True)
+class Objective(metaclass=_ByKind):
+    """What an agent pursues: a scenario's `Patrol`, `Visit` or `Stay`, or the runtime's
+    `Wait` (a blocked agent) and `Reach` (a helper heading for resolution states)."""
+
+    #: the name a scenario file and a trace give this kind
+    kind: ClassVar[str]
+    location: Location | None = field(default=None, compare=False, kw_only=True)
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        """The cells the objective names, in its order."""
+        raise NotImplementedError
+
+    def describe(self) -> str:
+        """The objective in a run's events and messages, e.g. "patrol [28, 58]"."""
+        raise NotImplementedError
+
+    def to_json(self) -> dict[str, object]:
+        return {"kind": self.kind, "cells": list(self.cells)}
+
+    @classmethod
+    def from_json(cls, record: Mapping[str, object]) -> Objective:
+        return cls.of(str(record["kind"]), tuple(record["cells"]))  # type: ignore[arg-type]
+
+    @staticmethod
+    def of(kind: str, cells: Sequence[int] = (), location: Location | None = None) -> Objective:
+        """The objective of `kind` over `cells`; "stay" without a cell is `Wait`."""
+        cells = tuple(cells)
+        if kind == "patrol" and len(cells) == 2:
+            return Patrol(cells[0], cells[1], location=location)
+        if kind == "visit":
+            return Visit(cells, location=location)
+        if kind == "stay" and len(cells) == 1:
+            return Stay(cells[0], location=location)
+        if kind in ("stay", "wait") and not cells:
+            return Wait(location=location)
+        if kind == "reach":
+            return Reach(cells, location=location)
+        if kind in OBJECTIVE_KINDS:
+            raise ValueError(f"{kind} cannot have the cells {list(cells)}")
+        valid = ", ".join(OBJECTIVE_KINDS)
+        raise ValueError(f"unknown objective '{kind}'; objectives are: {valid}")
+
+
+@dataclass(frozen=True)
+class Patrol(Objective):
+    """Forever alternately: A, then B (the paper's eq. 6)."""
+
+    kind = "patrol"
+    a: int
+    b: int
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        return (self.a, self.b)
+
+    def describe(self) -> str:
+        return f"patrol {list(self.cells)}"
+
+
+@dataclass(frozen=True)
+class Visit(Objective):
+    """The cells in order, then stay at the last."""
+
+    kind = "visit"
+    targets: tuple[int, ...]
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        return self.targets
+
+    def describe(self) -> str:
+        return f"visit {list(self.targets)}"
+
+
+@dataclass(frozen=True)
+class Stay(Objective):
+    """Go to a cell and stay there."""
+
+    kind = "stay"
+    cell: int
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        return (self.cell,)
+
+    def describe(self) -> str:
+        return f"stay at {self.cell}"
+
+
+@dataclass(frozen=True)
+class Wait(Objective):
+    """Stay wherever the agent stands when the objective is synthesized (a blocked agent)."""
+
+    kind = "wait"
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        return ()
+
+    def describe(self) -> str:
+        return "wait"
+
+
+@dataclass(frozen=True)
+class Reach(Objective):
+    """Reach one of the cells (a helper heading for an obstacle's resolution states, eq. 8/10)."""
+
+    kind = "reach"
+    targets: tuple[int, ...]
+
+    @property
+    def cells(self) -> tuple[int, ...]:
+        return self.targets
+
+    def describe(self) -> str:
+        return f"reach one of {list(self.targets)}"
+
+
+OBJECTIVE_KINDS = ("patrol", "visit", "stay", "wait", "reach")
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,77 @@
+"""The team state of a run: one immutable value that the executor replaces step by step, and
+the decision that ends a run early (an operator is needed)."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from teamsynth.compiler.compile import State
+from teamsynth.runtime.progress import Progress
+from teamsynth.runtime.task_replanning import ObjectiveStack
+from teamsynth.runtime.world import Obstacle, World
+from teamsynth.scenario.model import Objective
+from teamsynth.scenario.motion import cell_of
+
+
+@dataclass(frozen=True)
+class OperatorNeeded:
+    """The run cannot go on without a person: who is stuck, where, on what, and why."""
+
+    agent: str
+    cell: int
+    #: the obstacle's type, when an obstacle is the cause
+    obstacle: str | None
+    #: the stuck agent's objective, described
+    objective: str
+    reason: str
+
+    def fields(self) -> dict[str, Any]:
+        """The operator_needed event's fields."""
+        return {
+            "agent": self.agent,
+            "cell": self.cell,
+            "obstacle": self.obstacle,
+            "objective": self.objective,
+            "reason": self.reason,
+        }
+
+
+@dataclass(frozen=True)
+class Team:
+    world: World
+    states: Mapping[str, State]
+    #: each agent's controller (Controller or SymbolicController), once there is one
+    controllers: Mapping[str, Any]
+    objectives: Mapping[str, Objective]
+    stack: ObjectiveStack
+    progress: Mapping[str, Progress]
+    #: agents whose state left their controller's automaton: to be resynthesized
+    stale: frozenset[str] = frozenset()
+
+    def replace(self, **changes: Any) -> Team:
+        return dataclasses.replace(self, **changes)
+
+    def moved(self, name: str, state: State, controller: Any) -> Team:
+        return self.replace(
+            states={**self.states, name: state}, controllers={**self.controllers, name: controller}
+        )
+
+    def others(self, name: str) -> tuple[dict[str, State], dict[str, Objective]]:
+        """The other agents' states and objectives."""
+        states = {n: s for n, s in self.states.items() if n != name}
+        return states, {n: o for n, o in self.objectives.items() if n != name}
+
+    def operator_needed(
+        self, name: str, reason: str, obstacle: Obstacle | None = None
+    ) -> OperatorNeeded:
+        """The end of the run, naming the agent, the obstacle (if any) and the objective."""
+        return OperatorNeeded(
+            name,
+            cell_of(self.states[name]) if obstacle is None else obstacle.cell,
+            None if obstacle is None else obstacle.type,
+            self.objectives[name].describe(),
+            reason,
+        )
