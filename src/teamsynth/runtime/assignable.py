@@ -9,7 +9,7 @@ import time
 
 from teamsynth.compiler.assignable import AssignableAgent, compile_assignable
 from teamsynth.errors import TeamsynthError
-from teamsynth.runtime.resynthesis import Synthesis, Update
+from teamsynth.runtime.resynthesis import Synthesis, Update, undecided
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.team import Team
 from teamsynth.runtime.trace import event
@@ -53,6 +53,7 @@ class AssignableCoordination:
             made.append(
                 Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
             )
+            undecided(made[-1])
             if stepper is None:
                 reason = f"{agent.name}'s assignable spec is {result.verdict.value}"
                 return Update(

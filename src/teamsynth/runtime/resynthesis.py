@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, State, compile_agent
+from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.team import OperatorNeeded, Team
 from teamsynth.runtime.world import World
@@ -80,6 +81,19 @@ def synthesize(
             symbolic=result.symbolic,
         ).started_at(state, _initial_inputs(compiled.encoding, others))
     return Synthesis(agent, objective, result, controller, time.monotonic() - began)
+
+
+def undecided(s: Synthesis) -> None:
+    """A synthesis the tool could not decide (a timeout, a backend's failure, a feature it
+    lacks) ends the run as a tool failure, never as a coordination outcome."""
+    failure = {
+        Verdict.TIMEOUT: SynthesisTimeout,
+        Verdict.BACKEND_ERROR: BackendFailure,
+        Verdict.UNSUPPORTED: UnsupportedSpec,
+    }.get(s.result.verdict)
+    if failure is not None:
+        said = s.result.message or s.result.verdict.value
+        raise failure(f"{said}, synthesizing {s.agent}'s controller for {s.objective.describe()}")
 
 
 def _initial_inputs(encoding: AgentEncoding, others: Mapping[str, State] | None) -> dict[str, int]:
@@ -170,6 +184,7 @@ class ResynthesisCoordination:
             except SpecCompileError as e:
                 # e.g. an agent that ignores others has walked onto one that avoids them
                 return update(team.operator_needed(name, f"cannot respecify {name}: {e.message}"))
+            undecided(s)
             made.append(s)
             if s.controller is not None:
                 controllers[name] = s.controller
