@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from teamsynth.compiler.compile import CompiledAgent, compile_agent
 from teamsynth.compiler.gr1 import Line, Var, comment
 from teamsynth.scenario.model import Motion, Scenario
-from teamsynth.scenario.motion import HEADINGS
+from teamsynth.scenario.motion import HEADINGS, cell_of
 
 #: heading model: steps an agent moves freely between two waits (see `free_<a>`)
 FREE_STEPS = 4
@@ -76,8 +76,9 @@ def compile_assignable(scenario: Scenario, agent_name: str) -> AssignableAgent:
     a, c = agent_name, enc.cell
     wait, assigned = Var(f"wait_{a}"), Var(f"assigned_{a}")
     goal = Var(f"goal_{a}", c.low, c.high)
-    here = compiled.start.cell if hasattr(compiled.start, "cell") else compiled.start
-    walls = [w for w in range(int(c.low), int(c.high) + 1) if w in grid.walls]
+    here = cell_of(compiled.start)
+    low, high = c.bounds
+    walls = [w for w in range(low, high + 1) if w in grid.walls]
     env_trans = [
         comment("assignable goal: kept until reached, always a free cell; unchanged unassigned"),
         Line(

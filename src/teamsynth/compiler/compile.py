@@ -58,7 +58,7 @@ from functools import cached_property
 
 from teamsynth.compiler.encoding import decode
 from teamsynth.compiler.gr1 import GR1Spec, Line, Var, comment
-from teamsynth.errors import TeamsynthError, check
+from teamsynth.errors import InvariantViolation, TeamsynthError, check
 from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import (
     Agent,
@@ -73,16 +73,13 @@ from teamsynth.scenario.model import (
     Visit,
     Wait,
 )
-from teamsynth.scenario.motion import HEADINGS, Pose
+from teamsynth.scenario.motion import HEADINGS, Pose, State
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured
 
 
 class SpecCompileError(TeamsynthError):
     """A scenario/agent combination the compiler cannot turn into a spec."""
-
-
-State = int | Pose
 
 
 @dataclass(frozen=True)
@@ -116,22 +113,29 @@ class AgentEncoding:
         """Input values from the other agents' observed cells (by agent name)."""
         return {v.name: int(cells[name]) for name, v in self.other_cells}
 
+    @property
+    def pose(self) -> tuple[Var, Var]:
+        """The heading model's heading and moving variables (the omni model has none)."""
+        if self.heading is None or self.moving is None:
+            raise InvariantViolation(f"internal invariant failed: {self.agent} has a heading")
+        return self.heading, self.moving
+
     def state(self, values: Mapping[str, int | bool]) -> State:
         """The motion state (a cell, or a Pose) in decoded `values`."""
         cell = int(values[self.cell.name])
         if self.motion is Motion.OMNI:
             return cell
-        check(self.heading is not None and self.moving is not None, "heading model variables")
-        return Pose(cell, HEADINGS[int(values[self.heading.name])], bool(values[self.moving.name]))
+        heading, moving = self.pose
+        return Pose(cell, HEADINGS[int(values[heading.name])], bool(values[moving.name]))
 
     def values(self, state: State) -> dict[str, int | bool]:
         """The inverse of `state`: variable values of a motion state."""
         if isinstance(state, Pose):
-            check(self.heading is not None and self.moving is not None, "heading model variables")
+            heading, moving = self.pose
             return {
                 self.cell.name: state.cell,
-                self.heading.name: HEADINGS.index(state.heading),
-                self.moving.name: state.moving,
+                heading.name: HEADINGS.index(state.heading),
+                moving.name: state.moving,
             }
         return {self.cell.name: state}
 
@@ -196,7 +200,7 @@ def _motion_lines(enc: AgentEncoding, scenario: Scenario) -> list[Line]:
             nexts = " | ".join(_is(enc.cell, n, True) for n in sorted(mm.omni(grid, c)))
             lines.append(Line(f"{_is(enc.cell, c)} -> ({nexts})"))
         return lines
-    check(enc.heading is not None and enc.moving is not None, "heading model variables")
+    heading, moving = enc.pose
     lines.append(comment("per cell and heading: stop; forward; only while moving, turn left/right"))
     for c in grid.free_cells:
         for h in HEADINGS:
@@ -206,15 +210,15 @@ def _motion_lines(enc: AgentEncoding, scenario: Scenario) -> list[Line]:
             options = []
             for p in sorted(walking, key=lambda p: order.index(p.heading if p.moving else None)):
                 step = f"({_eq(_pose(enc, p), primed=True)})"
-                options.append(step if p in standing else f"({enc.moving.name} & {step[1:]}")
-            here = f"{_is(enc.cell, c)} & {_is(enc.heading, HEADINGS.index(h))}"
+                options.append(step if p in standing else f"({moving.name} & {step[1:]}")
+            here = f"{_is(enc.cell, c)} & {_is(heading, HEADINGS.index(h))}"
             lines.append(Line(f"{here} -> {' | '.join(options)}"))
     return lines
 
 
 def _pose(enc: AgentEncoding, p: Pose) -> dict[Var, int | bool]:
-    check(enc.heading is not None and enc.moving is not None, "heading model variables")
-    return {enc.cell: p.cell, enc.heading: HEADINGS.index(p.heading), enc.moving: p.moving}
+    heading, moving = enc.pose
+    return {enc.cell: p.cell, heading: HEADINGS.index(p.heading), moving: p.moving}
 
 
 def _avoided(
@@ -247,11 +251,12 @@ def _avoided(
 
 
 def _start(scenario: Scenario, agent: Agent, start: State | None) -> State:
+    state: State
     if agent.motion is Motion.OMNI:
         cell = agent.start if start is None else start
         if isinstance(cell, Pose):
             raise SpecCompileError(f"agent '{agent.name}' moves omni: its start is a cell")
-        where = cell
+        where = state = cell
     else:
         if start is None:
             if agent.heading is None:
@@ -265,10 +270,10 @@ def _start(scenario: Scenario, agent: Agent, start: State | None) -> State:
             if h is None:
                 raise SpecCompileError(f"agent '{agent.name}': a heading start needs a heading")
             start = Pose(int(start), h, False)
-        where = start.cell
+        where, state = start.cell, start
     if not scenario.grid.free(where):
         raise SpecCompileError(f"agent '{agent.name}' starts at {where}, not a free cell")
-    return start if agent.motion is Motion.HEADING else where
+    return state
 
 
 def _objective_lines(

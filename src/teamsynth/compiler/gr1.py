@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+from teamsynth.errors import InvariantViolation
+
 SECTIONS = ("ENV_INIT", "SYS_INIT", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS", "SYS_LIVENESS")
 
 
@@ -23,6 +25,13 @@ class Var:
 
     def declaration(self) -> str:
         return self.name if self.low is None else f"{self.name}:{self.low}...{self.high}"
+
+    @property
+    def bounds(self) -> tuple[int, int]:
+        """`(low, high)` of an integer variable; a boolean has none (a bug to ask)."""
+        if self.low is None or self.high is None:
+            raise InvariantViolation(f"internal invariant failed: '{self.name}' is an integer")
+        return self.low, self.high
 
 
 @dataclass(frozen=True)

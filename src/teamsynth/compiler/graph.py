@@ -20,11 +20,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teamsynth.compiler.compile import AgentEncoding, CompiledAgent, State
+from teamsynth.compiler.compile import AgentEncoding, CompiledAgent
 from teamsynth.compiler.gr1 import Var
 from teamsynth.errors import check
 from teamsynth.scenario.model import Objective
-from teamsynth.scenario.motion import MotionGraph, cell_of, motion_graph
+from teamsynth.scenario.motion import MotionGraph, State, cell_of, motion_graph
 from teamsynth.slugs.integers import integer_variable
 
 
@@ -80,8 +80,9 @@ def _bits(var: Var, values: np.ndarray) -> tuple[tuple[str, np.ndarray], ...]:
     """Each bit of `var` with its value for each of `values`, in declaration order."""
     if var.low is None:
         return ((var.name, values.astype(np.int64) & 1),)
-    names = integer_variable(var.name, "output", var.low, int(var.high)).bits
-    code = values.astype(np.int64) - var.low
+    low, high = var.bounds
+    names = integer_variable(var.name, "output", low, high).bits
+    code = values.astype(np.int64) - low
     return tuple((name, (code >> i) & 1) for i, name in enumerate(names))
 
 
@@ -148,8 +149,9 @@ def graph_game(compiled: CompiledAgent) -> GraphGame:
         **({enc.heading.name: g.heading[motion_of]} if enc.heading else {}),
         **({enc.moving.name: g.moving[motion_of]} if enc.moving else {}),
     }
-    if enc.scout is not None or enc.visit is not None:
-        value[(enc.scout or enc.visit).name] = memory_of  # scout: index 1 is True
+    counter = enc.scout or enc.visit
+    if counter is not None:
+        value[counter.name] = memory_of  # scout: index 1 is True
     variables: list[str] = []
     codes = np.zeros(len(cell), dtype=np.int64)
     for var in enc.outputs:

@@ -21,6 +21,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from teamsynth.errors import check
 from teamsynth.scenario.model import Grid, Heading, Motion
 
 #: clockwise order; a right turn is +1, a left turn −1 (mod 4). Also the spec's heading code.
@@ -43,9 +44,21 @@ class Pose(NamedTuple):
     moving: bool = False
 
 
-def cell_of(state: int | Pose) -> int:
+#: a motion state: a cell (omni) or a Pose (heading)
+State = int | Pose
+
+
+def cell_of(state: State) -> int:
     """The cell of a motion state: the state itself (omni), or its Pose's cell."""
     return state.cell if isinstance(state, Pose) else int(state)
+
+
+def start_state(motion: Motion, cell: int, heading: Heading | None) -> State:
+    """The state an agent starts in, as its compiled spec has it: its cell, or standing at
+    its heading (so that its first move is forward or nothing)."""
+    if motion is Motion.OMNI or heading is None:
+        return cell
+    return Pose(cell, heading, False)
 
 
 def omni(grid: Grid, cell: int) -> frozenset[int]:
@@ -75,11 +88,13 @@ def states(motion: Motion, grid: Grid) -> tuple[int, ...] | tuple[Pose, ...]:
     return tuple(Pose(c, h, m) for c in grid.free_cells for h in HEADINGS for m in (False, True))
 
 
-def moves(motion: Motion, grid: Grid, state):  # noqa: ANN001, ANN201 - int or Pose
+def moves(motion: Motion, grid: Grid, state: State) -> frozenset[int] | frozenset[Pose]:
     """Successors of `state` under `motion`: `omni(grid, cell)` or `heading(grid, pose)`."""
-    if motion is Motion.OMNI:
-        return omni(grid, state)
-    return heading(grid, state)
+    if isinstance(state, Pose):
+        check(motion is Motion.HEADING, "a Pose moves under the heading model")
+        return heading(grid, state)
+    check(motion is Motion.OMNI, "a cell moves under the omni model")
+    return omni(grid, state)
 
 
 @dataclass(frozen=True, eq=False)
@@ -102,12 +117,12 @@ class MotionGraph:
     def size(self) -> int:
         return len(self.cell)
 
-    def index(self, m: int | Pose) -> int:
+    def index(self, m: State) -> int:
         if isinstance(m, Pose):
             return int(self.free_index[m.cell]) * 8 + HEADINGS.index(m.heading) * 2 + m.moving
         return int(self.free_index[m])
 
-    def state(self, i: int) -> int | Pose:
+    def state(self, i: int) -> State:
         if self.motion is Motion.OMNI:
             return int(self.cell[i])
         return Pose(int(self.cell[i]), HEADINGS[int(self.heading[i])], bool(self.moving[i]))

@@ -16,18 +16,8 @@ import numpy as np
 
 from teamsynth.errors import Location
 from teamsynth.graphs import distances
-from teamsynth.scenario.model import Grid, Heading, Motion, Scenario
-from teamsynth.scenario.motion import MotionGraph, Pose, motion_graph
-
-#: a motion state: a cell (omni) or a Pose (heading)
-State = int | Pose
-
-
-def start_state(motion: Motion, cell: int, heading: Heading | None) -> State:
-    """The state a compiled spec starts an agent in: its cell, or standing at its heading."""
-    if motion is Motion.OMNI or heading is None:
-        return cell
-    return Pose(cell, heading, False)
+from teamsynth.scenario.model import Grid, Motion, Scenario
+from teamsynth.scenario.motion import MotionGraph, State, motion_graph, start_state
 
 
 def _reached(g: MotionGraph, starts: np.ndarray) -> np.ndarray:

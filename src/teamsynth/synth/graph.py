@@ -24,10 +24,10 @@ import numpy as np
 
 from teamsynth import budget
 from teamsynth.budget import Budget
-from teamsynth.compiler.compile import State
 from teamsynth.compiler.graph import GraphGame
 from teamsynth.errors import SynthesisTimeout, check
 from teamsynth.graphs import distances, reverse
+from teamsynth.scenario.motion import State
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.synth.builtin import with_provenance
 from teamsynth.synth.choice import decode
@@ -172,4 +172,3 @@ def solve_graph(game: GraphGame, options: SynthOptions, text: str | None = None)
         Timings(done - start, time.monotonic() - done), strategy=strategy, symbolic=solved,
         log=log,
     )  # fmt: skip
-
