@@ -62,8 +62,9 @@ def caption(run: Run, tick: Tick) -> list[tuple[str, str]]:
         if len(events) > len(shown):
             lines[-1] = (lines[-1][0] + f"  (+{len(events) - len(shown)} more)", "black")
     else:
-        earlier = [(t, e) for t, e in run.trace.events()
-                   if t < tick.tick and e.get("event") not in QUIET]
+        earlier = [
+            (t, e) for t, e in run.trace.events() if t < tick.tick and e.get("event") not in QUIET
+        ]
         if earlier:
             t, e = earlier[-1]
             lines = [(f"(tick {t}) {_event_line(e)}", "#888888")]
@@ -96,34 +97,71 @@ class Frames:
         handles = legend_handles(run, colours, paths=False)
         line = 0.2
         w = max(gw + 0.5, 8.0)
-        h = (0.6 + gh + 0.1 + (CAPTION_LINES + 1) * line + 0.1 + -(-len(handles) // 4) * line
-             + 0.2)
+        h = 0.6 + gh + 0.1 + (CAPTION_LINES + 1) * line + 0.1 + -(-len(handles) // 4) * line + 0.2
         self.figure = fig = Figure(figsize=(w, h), dpi=DPI)
         self.canvas = FigureCanvasAgg(fig)
-        self.title = fig.text(0.5, 1 - 0.4 / h, "", ha="center", va="center", fontsize=12,
-                              fontweight="bold")
+        self.title = fig.text(
+            0.5, 1 - 0.4 / h, "", ha="center", va="center", fontsize=12, fontweight="bold"
+        )
         self.ax = ax = fig.add_axes(((w - gw) / 2 / w, 1 - (0.6 + gh) / h, gw / w, gh / h))
         self.patches = draw_grid(ax, run.scenario, run.world_after(run.first - 1), c * 72)
         draw_targets(ax, run.scenario, colours, c * 72)
         top = 0.6 + gh + 0.1
-        self.texts = [fig.text(0.3 / w, 1 - (top + (i + 0.5) * line) / h, "", fontsize=9,
-                               va="center") for i in range(CAPTION_LINES + 1)]
-        fig.legend(handles=handles, loc="upper left",
-                   bbox_to_anchor=(0.3 / w, 1 - (top + (CAPTION_LINES + 1) * line + 0.1) / h),
-                   ncol=4, fontsize=8, frameon=False, borderaxespad=0)
+        self.texts = [
+            fig.text(0.3 / w, 1 - (top + (i + 0.5) * line) / h, "", fontsize=9, va="center")
+            for i in range(CAPTION_LINES + 1)
+        ]
+        fig.legend(
+            handles=handles,
+            loc="upper left",
+            bbox_to_anchor=(0.3 / w, 1 - (top + (CAPTION_LINES + 1) * line + 0.1) / h),
+            ncol=4,
+            fontsize=8,
+            frameon=False,
+            borderaxespad=0,
+        )
         self.offsets = agent_offsets(names, radius=0.17)
         self.letters = letters = agent_letters(names)
         self.trails, self.bodies, self.labels = {}, {}, {}
         for n in names:
-            self.trails[n] = ax.plot([], [], color=colours[n], linewidth=c * 72 * 0.05,
-                                     alpha=0.35, solid_capstyle="round", zorder=4)[0]
-            self.bodies[n] = ax.plot([], [], marker="o", markersize=c * 72 * 0.5,
-                                     color=colours[n], markeredgecolor="white",
-                                     markeredgewidth=1.2, linestyle="none", zorder=7)[0]
-            self.labels[n] = ax.text(0, 0, letters[n], color="white", fontsize=c * 72 * 0.22,
-                                     fontweight="bold", ha="center", va="center", zorder=8)
-        self.moving = [*self.trails.values(), *self.bodies.values(), *self.labels.values(),
-                       self.title, *self.texts]
+            self.trails[n] = ax.plot(
+                [],
+                [],
+                color=colours[n],
+                linewidth=c * 72 * 0.05,
+                alpha=0.35,
+                solid_capstyle="round",
+                zorder=4,
+            )[0]
+            self.bodies[n] = ax.plot(
+                [],
+                [],
+                marker="o",
+                markersize=c * 72 * 0.5,
+                color=colours[n],
+                markeredgecolor="white",
+                markeredgewidth=1.2,
+                linestyle="none",
+                zorder=7,
+            )[0]
+            self.labels[n] = ax.text(
+                0,
+                0,
+                letters[n],
+                color="white",
+                fontsize=c * 72 * 0.22,
+                fontweight="bold",
+                ha="center",
+                va="center",
+                zorder=8,
+            )
+        self.moving = [
+            *self.trails.values(),
+            *self.bodies.values(),
+            *self.labels.values(),
+            self.title,
+            *self.texts,
+        ]
         for artist in self.moving:
             artist.set_animated(True)  # left out of canvas.draw(), drawn per frame on top
 
@@ -181,8 +219,10 @@ def write_animation(trace: str | Path, path: Path, fps: float = 4.0) -> int:
     fmt = output_format(path, FORMATS)
     ffmpeg = shutil.which("ffmpeg") if fmt == "mp4" else None
     if fmt == "mp4" and ffmpeg is None:
-        raise PictureError("writing .mp4 needs ffmpeg on PATH and there is none; install "
-                           "ffmpeg or write a .gif", Location(str(path)))
+        raise PictureError(
+            "writing .mp4 needs ffmpeg on PATH and there is none; install ffmpeg or write a .gif",
+            Location(str(path)),
+        )
     run = load_run(trace)
     with atomic_output(path) as tmp:
         if fmt == "gif":
@@ -195,8 +235,9 @@ def _write_gif(run: Run, tmp: Path, fps: float) -> int:
     images = [im.quantize(colors=128, method=Image.Quantize.FASTOCTREE) for im in Frames(run)]
     durations = [round(1000 / fps)] * len(images)
     durations[-1] = max(durations[-1], 2000)  # hold the last frame
-    images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
-                   duration=durations, loop=0)
+    images[0].save(
+        tmp, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0
+    )
     return len(images)
 
 
@@ -205,13 +246,27 @@ def _write_mp4(run: Run, tmp: Path, fps: float, ffmpeg: str) -> int:
         count = 0
         for count, image in enumerate(Frames(run), 1):
             image.save(Path(folder) / f"{count:05d}.png")
-        command = [ffmpeg, "-y", "-loglevel", "error", "-framerate", f"{fps:g}",
-                   "-i", str(Path(folder) / "%05d.png"), "-vf",
-                   "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
-                   "-f", "mp4", str(tmp)]
+        command = [
+            ffmpeg,
+            "-y",
+            "-loglevel",
+            "error",
+            "-framerate",
+            f"{fps:g}",
+            "-i",
+            str(Path(folder) / "%05d.png"),
+            "-vf",
+            "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-f",
+            "mp4",
+            str(tmp),
+        ]
         try:
-            done = subprocess.run(command, capture_output=True, text=True,
-                                  timeout=FFMPEG_TIMEOUT_S)
+            done = subprocess.run(command, capture_output=True, text=True, timeout=FFMPEG_TIMEOUT_S)
         except subprocess.TimeoutExpired:
             raise PictureError(f"ffmpeg did not finish within {FFMPEG_TIMEOUT_S} s") from None
         if done.returncode != 0:

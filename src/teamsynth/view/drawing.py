@@ -43,8 +43,16 @@ SENSED_FREE = "#c8e6c0"
 SENSED_WALL = "#77728c"
 NUMBER = "#9a9a9a"
 #: agents in scenario order; none of them is an obstacle's colour
-AGENT_COLOURS = ("#1f5fbf", "#d62728", "#7b3fb5", "#0f9b9b", "#ef7d00", "#d6449e", "#6b8e23",
-                 "#555555")
+AGENT_COLOURS = (
+    "#1f5fbf",
+    "#d62728",
+    "#7b3fb5",
+    "#0f9b9b",
+    "#ef7d00",
+    "#d6449e",
+    "#6b8e23",
+    "#555555",
+)
 
 #: matplotlib settings every picture is drawn and saved under: the bundled font, no
 #: random ids in SVG, so the same trace gives the same bytes
@@ -106,8 +114,11 @@ class Run:
 
     def cells(self, name: str, first: int, last: int) -> list[int]:
         """`name`'s cell at every tick from `first` to `last` (ticks it is absent skipped)."""
-        return [t.agents[name].cell for t in self.trace.ticks
-                if first <= t.tick <= last and name in t.agents]
+        return [
+            t.agents[name].cell
+            for t in self.trace.ticks
+            if first <= t.tick <= last and name in t.agents
+        ]
 
 
 def _apply(world: World, e: Mapping[str, Any]) -> World:
@@ -148,8 +159,9 @@ def output_format(path: Path, formats: Sequence[str]) -> str:
     if fmt not in formats:
         valid = ", ".join(f".{f}" for f in formats)
         what = f"'{path.suffix}'" if path.suffix else "no extension"
-        raise PictureError(f"cannot tell the picture format from {what}; formats are: {valid}",
-                           Location(str(path)))
+        raise PictureError(
+            f"cannot tell the picture format from {what}; formats are: {valid}", Location(str(path))
+        )
     return fmt
 
 
@@ -190,8 +202,10 @@ def agent_offsets(names: Sequence[str], radius: float = 0.2) -> dict[str, tuple[
     the top-left, so no path runs through a centre and two agents in a cell never meet."""
     n = max(len(names), 1)
     return {
-        name: (radius * math.cos(5 * math.pi / 4 + 2 * math.pi * i / n),
-               radius * math.sin(5 * math.pi / 4 + 2 * math.pi * i / n))
+        name: (
+            radius * math.cos(5 * math.pi / 4 + 2 * math.pi * i / n),
+            radius * math.sin(5 * math.pi / 4 + 2 * math.pi * i / n),
+        )
         for i, name in enumerate(names)
     }
 
@@ -201,15 +215,16 @@ def centre(grid: Grid, cell: int) -> tuple[float, float]:
     return col + 0.5, row + 0.5
 
 
-def view_limits(grid: Grid, border: float = 0.3) -> tuple[tuple[float, float],
-                                                          tuple[float, float]]:
+def view_limits(grid: Grid, border: float = 0.3) -> tuple[tuple[float, float], tuple[float, float]]:
     """The x and y ranges to show: the free cells' bounding box and a strip of the wall
     around them (the outer wall ring of a map is not worth a whole cell on each side)."""
     cells = grid.free_cells or tuple(range(grid.rows * grid.cols))
     rows = [grid.row_col(c)[0] for c in cells]
     cols = [grid.row_col(c)[1] for c in cells]
-    return ((max(0.0, min(cols) - border), min(float(grid.cols), max(cols) + 1 + border)),
-            (max(0.0, min(rows) - border), min(float(grid.rows), max(rows) + 1 + border)))
+    return (
+        (max(0.0, min(cols) - border), min(float(grid.cols), max(cols) + 1 + border)),
+        (max(0.0, min(rows) - border), min(float(grid.rows), max(rows) + 1 + border)),
+    )
 
 
 def is_door_like(obstacle: Obstacle) -> bool:
@@ -239,8 +254,7 @@ def status_words(obstacle: Obstacle) -> str:
     }[obstacle.status]
 
 
-def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float
-              ) -> dict[int, Rectangle]:
+def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float) -> dict[int, Rectangle]:
     """Walls, free cells, cell numbers and the obstacles as `world` knows them; returns the
     obstacle patches by cell, for `paint_obstacles` to recolour."""
     grid = scenario.grid
@@ -255,14 +269,24 @@ def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float
     lines = [[(c, 0), (c, grid.rows)] for c in range(grid.cols + 1)]
     lines += [[(0, r), (grid.cols, r)] for r in range(grid.rows + 1)]
     ax.add_collection(LineCollection(lines, colors=GRID_LINE, linewidths=0.6, zorder=1))
-    walls = [Rectangle((c, r), 1, 1) for cell in sorted(grid.walls)
-             for r, c in [grid.row_col(cell)]]
-    ax.add_collection(PatchCollection(walls, facecolor=WALL, edgecolor=WALL, linewidth=0.5,
-                                      zorder=2))
+    walls = [
+        Rectangle((c, r), 1, 1) for cell in sorted(grid.walls) for r, c in [grid.row_col(cell)]
+    ]
+    ax.add_collection(
+        PatchCollection(walls, facecolor=WALL, edgecolor=WALL, linewidth=0.5, zorder=2)
+    )
     for cell in grid.free_cells:
         row, col = grid.row_col(cell)
-        ax.text(col + 0.05, row + 0.05, str(cell), fontsize=cell_pt * 0.15, color=NUMBER,
-                ha="left", va="top", zorder=3)
+        ax.text(
+            col + 0.05,
+            row + 0.05,
+            str(cell),
+            fontsize=cell_pt * 0.15,
+            color=NUMBER,
+            ha="left",
+            va="top",
+            zorder=3,
+        )
     patches = {}
     for cell in sorted(world.obstacles):
         row, col = grid.row_col(cell)
@@ -283,18 +307,24 @@ def paint_obstacles(patches: Mapping[int, Rectangle], world: World) -> None:
         patch.set_linewidth(1.6 if style == "--" else 0.6)
 
 
-def draw_targets(ax: Axes, scenario: Scenario, colours: Mapping[str, str], cell_pt: float
-                 ) -> None:
+def draw_targets(ax: Axes, scenario: Scenario, colours: Mapping[str, str], cell_pt: float) -> None:
     """Each agent's objective cells as stars in its colour in a bottom corner of the cell
     (the first agent's left, the second's right, more inwards), clear of every path."""
     places = (0.13, 0.87, 0.3, 0.7)
     for i, agent in enumerate(scenario.agents):
         for cell in agent.objective.cells:
             row, col = scenario.grid.row_col(cell)
-            ax.plot([col + places[i % len(places)]], [row + 0.86], marker="*",
-                    markersize=cell_pt * 0.26,
-                    color=colours.get(agent.name, "black"), markeredgecolor="black",
-                    markeredgewidth=0.4, linestyle="none", zorder=6)
+            ax.plot(
+                [col + places[i % len(places)]],
+                [row + 0.86],
+                marker="*",
+                markersize=cell_pt * 0.26,
+                color=colours.get(agent.name, "black"),
+                markeredgecolor="black",
+                markeredgewidth=0.4,
+                linestyle="none",
+                zorder=6,
+            )
 
 
 def legend_handles(run: Run, colours: Mapping[str, str], paths: bool = True) -> list[Any]:
@@ -306,28 +336,65 @@ def legend_handles(run: Run, colours: Mapping[str, str], paths: bool = True) -> 
     ]
     obstacles = list(World.initial(run.scenario).obstacles.values())
     if obstacles:
-        handles.append(Patch(facecolor=FREE, edgecolor="#777777", linestyle="--",
-                             linewidth=1.2, label="hidden, not yet discovered"))
+        handles.append(
+            Patch(
+                facecolor=FREE,
+                edgecolor="#777777",
+                linestyle="--",
+                linewidth=1.2,
+                label="hidden, not yet discovered",
+            )
+        )
     kinds = {(is_door_like(o), o.type) for o in obstacles}
     for door, name in sorted(kinds, key=lambda k: (not k[0], k[1])):
         if door:
-            handles += [Patch(facecolor=DOOR_CLOSED, label=f"{name}: closed"),
-                        Patch(facecolor=DOOR_OPEN, edgecolor=GRID_LINE, label=f"{name}: open")]
+            handles += [
+                Patch(facecolor=DOOR_CLOSED, label=f"{name}: closed"),
+                Patch(facecolor=DOOR_OPEN, edgecolor=GRID_LINE, label=f"{name}: open"),
+            ]
         else:
-            handles += [Patch(facecolor=UNKNOWN, label=f"{name}: unknown"),
-                        Patch(facecolor=SENSED_FREE, label=f"{name}: sensed free"),
-                        Patch(facecolor=SENSED_WALL, label=f"{name}: sensed wall")]
+            handles += [
+                Patch(facecolor=UNKNOWN, label=f"{name}: unknown"),
+                Patch(facecolor=SENSED_FREE, label=f"{name}: sensed free"),
+                Patch(facecolor=SENSED_WALL, label=f"{name}: sensed wall"),
+            ]
     for agent in run.scenario.agents:
         caps = ", ".join(sorted(agent.capabilities))
-        handles.append(Line2D([], [], color=colours[agent.name], linewidth=2, marker=">",
-                              markersize=6, label=f"{agent.name} ({agent.motion.value}; {caps})"))
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=colours[agent.name],
+                linewidth=2,
+                marker=">",
+                markersize=6,
+                label=f"{agent.name} ({agent.motion.value}; {caps})",
+            )
+        )
     if paths:
         handles += [
-            Line2D([], [], color="black", marker="o", markersize=7, linestyle="none",
-                   markerfacecolor="white", label="start (triangle: heading)"),
-            Line2D([], [], color="black", marker="s", markersize=6, linestyle="none",
-                   label="end"),
+            Line2D(
+                [],
+                [],
+                color="black",
+                marker="o",
+                markersize=7,
+                linestyle="none",
+                markerfacecolor="white",
+                label="start (triangle: heading)",
+            ),
+            Line2D([], [], color="black", marker="s", markersize=6, linestyle="none", label="end"),
         ]
-    handles.append(Line2D([], [], color="black", marker="*", markersize=9, linestyle="none",
-                          markerfacecolor="white", label="objective cell"))
+    handles.append(
+        Line2D(
+            [],
+            [],
+            color="black",
+            marker="*",
+            markersize=9,
+            linestyle="none",
+            markerfacecolor="white",
+            label="objective cell",
+        )
+    )
     return handles

@@ -59,12 +59,17 @@ class ObstacleTrack:
     looks: tuple[str, ...]
 
     def to_json(self) -> dict[str, Any]:
-        return {"cell": self.cell, "type": self.type, "traversable": self.traversable,
-                "looks": list(self.looks)}
+        return {
+            "cell": self.cell,
+            "type": self.type,
+            "traversable": self.traversable,
+            "looks": list(self.looks),
+        }
 
 
-def obstacle_tracks(trace: Trace, scenario: Scenario, source: str = "<trace>"
-                    ) -> tuple[ObstacleTrack, ...]:
+def obstacle_tracks(
+    trace: Trace, scenario: Scenario, source: str = "<trace>"
+) -> tuple[ObstacleTrack, ...]:
     """Each hidden obstacle's look after each tick's events, replayed through `World`."""
     world = World.initial(scenario)
     looks: dict[int, list[str]] = {cell: [] for cell in world.obstacles}
@@ -87,8 +92,7 @@ def obstacle_tracks(trace: Trace, scenario: Scenario, source: str = "<trace>"
         for cell, o in world.obstacles.items():
             looks[cell].append(LOOKS[o.hidden.traversable is None, o.status])
     return tuple(
-        ObstacleTrack(h.cell, h.type, h.traversable, tuple(looks[h.cell]))
-        for h in scenario.hidden
+        ObstacleTrack(h.cell, h.type, h.traversable, tuple(looks[h.cell])) for h in scenario.hidden
     )
 
 
@@ -102,16 +106,22 @@ def _check_ticks(trace: Trace, scenario: Scenario, source: str) -> None:
         if tick.tick != index:
             raise TraceError(
                 f"tick lines are numbered 0, 1, 2, … in order; tick line {index + 1} says "
-                f"tick {tick.tick}", Location(source))
+                f"tick {tick.tick}",
+                Location(source),
+            )
         if sorted(tick.agents) != sorted(names):
             raise TraceError(
                 f"tick {tick.tick} has agents {sorted(tick.agents)}; the world record's agents "
-                f"are: {', '.join(names)}", Location(source))
+                f"are: {', '.join(names)}",
+                Location(source),
+            )
         for name, a in tick.agents.items():
             if not 0 <= a.cell < size:
-                raise TraceError(f"tick {tick.tick}: {name} is at cell {a.cell}, off the "
-                                 f"{scenario.grid.rows} x {scenario.grid.cols} grid",
-                                 Location(source))
+                raise TraceError(
+                    f"tick {tick.tick}: {name} is at cell {a.cell}, off the "
+                    f"{scenario.grid.rows} x {scenario.grid.cols} grid",
+                    Location(source),
+                )
 
 
 def replay_data(trace: Trace, source: str = "<trace>") -> dict[str, Any]:
@@ -159,49 +169,64 @@ def _objective_text(objective: Objective) -> str:
     return f"{objective.kind} {list(objective.cells)}" if objective.cells else objective.kind
 
 
-def _svg(scenario: Scenario, trace: Trace, tracks: tuple[ObstacleTrack, ...],
-         colours: Mapping[str, str], letters: Mapping[str, str]) -> str:
+def _svg(
+    scenario: Scenario,
+    trace: Trace,
+    tracks: tuple[ObstacleTrack, ...],
+    colours: Mapping[str, str],
+    letters: Mapping[str, str],
+) -> str:
     g = scenario.grid
-    out = [f'<svg id="grid"{_attrs(viewBox=f"-2 -2 {g.cols * CELL + 4} {g.rows * CELL + 4}")}'
-           f' role="img" aria-label="the grid of {html.escape(scenario.name)}">',
-           '<g id="cells">']
+    out = [
+        f'<svg id="grid"{_attrs(viewBox=f"-2 -2 {g.cols * CELL + 4} {g.rows * CELL + 4}")}'
+        f' role="img" aria-label="the grid of {html.escape(scenario.name)}">',
+        '<g id="cells">',
+    ]
     for cell in range(g.rows * g.cols):
         row, col = g.row_col(cell)
         kind = "wall" if cell in g.walls else "free"
-        out.append(f'<rect{_attrs(id=f"cell-{cell}", class_=f"cell {kind}", data_cell=cell)}'
-                   f'{_attrs(x=col * CELL, y=row * CELL, width=CELL, height=CELL)}>'
-                   f'<title>cell {cell} [{row}, {col}]{" wall" if kind == "wall" else ""}'
-                   f'</title></rect>')
+        out.append(
+            f"<rect{_attrs(id=f'cell-{cell}', class_=f'cell {kind}', data_cell=cell)}"
+            f"{_attrs(x=col * CELL, y=row * CELL, width=CELL, height=CELL)}>"
+            f"<title>cell {cell} [{row}, {col}]{' wall' if kind == 'wall' else ''}"
+            f"</title></rect>"
+        )
     out.append('</g><g id="targets">')
     for a in scenario.agents:
         for i, cell in enumerate(a.objective.cells):
             x, y = _centre(scenario, cell)
-            out.append(f'<rect{_attrs(class_="target", data_target=a.name, data_cell=cell)}'
-                       f'{_attrs(x=x - CELL * 0.4, y=y - CELL * 0.4, width=CELL * 0.8)}'
-                       f'{_attrs(height=CELL * 0.8, stroke=colours[a.name])}>'
-                       f'<title>{html.escape(a.name)} objective cell {i + 1}: {cell}</title>'
-                       '</rect>')
+            out.append(
+                f"<rect{_attrs(class_='target', data_target=a.name, data_cell=cell)}"
+                f"{_attrs(x=x - CELL * 0.4, y=y - CELL * 0.4, width=CELL * 0.8)}"
+                f"{_attrs(height=CELL * 0.8, stroke=colours[a.name])}>"
+                f"<title>{html.escape(a.name)} objective cell {i + 1}: {cell}</title>"
+                "</rect>"
+            )
         x, y = _centre(scenario, a.start)
-        out.append(f'<circle{_attrs(class_="start", data_start=a.name, cx=x, cy=y)}'
-                   f'{_attrs(r=CELL * 0.3, stroke=colours[a.name])}>'
-                   f'<title>{html.escape(a.name)} starts at {a.start}</title></circle>')
+        out.append(
+            f"<circle{_attrs(class_='start', data_start=a.name, cx=x, cy=y)}"
+            f"{_attrs(r=CELL * 0.3, stroke=colours[a.name])}>"
+            f"<title>{html.escape(a.name)} starts at {a.start}</title></circle>"
+        )
     out.append('</g><g id="obstacles">')
     for t in tracks:
         row, col = g.row_col(t.cell)
         x0, y0, m = col * CELL, row * CELL, CELL * 0.12
         out.append(
-            f'<g{_attrs(id=f"obstacle-{t.cell}", class_="obstacle", data_obstacle=t.cell)}'
-            f'{_attrs(data_type=t.type, data_state=t.looks[0])}>'
+            f"<g{_attrs(id=f'obstacle-{t.cell}', class_='obstacle', data_obstacle=t.cell)}"
+            f"{_attrs(data_type=t.type, data_state=t.looks[0])}>"
             f'<rect class="body"{_attrs(x=x0 + 1, y=y0 + 1, width=CELL - 2, height=CELL - 2)}/>'
             f'<path class="bar"{_attrs(d=f"M{x0 + m} {y0 + CELL / 2}h{CELL - 2 * m}")}/>'
             f'<path class="cross"{_attrs(d=_cross(x0, y0, m))}/>'
             f'<text class="glyph"{_attrs(x=x0 + CELL / 2, y=y0 + CELL / 2)}>?</text>'
-            f'<title>{html.escape(t.type)} at {t.cell}: {t.looks[0]}</title></g>'
+            f"<title>{html.escape(t.type)} at {t.cell}: {t.looks[0]}</title></g>"
         )
     out.append('</g><g id="trails">')
     for a in scenario.agents:
-        out.append(f'<polyline{_attrs(id=f"trail-{a.name}", class_="trail", data_trail=a.name)}'
-                   f'{_attrs(stroke=colours[a.name], points="")}/>')
+        out.append(
+            f"<polyline{_attrs(id=f'trail-{a.name}', class_='trail', data_trail=a.name)}"
+            f"{_attrs(stroke=colours[a.name], points='')}/>"
+        )
     out.append('</g><g id="agent-markers">')
     first = trace.ticks[0].agents
     for a in scenario.agents:
@@ -210,14 +235,14 @@ def _svg(scenario: Scenario, trace: Trace, tracks: tuple[ObstacleTrack, ...],
         turn = _ROTATE.get(snap.heading or "", 0)
         hidden = ' visibility="hidden"' if snap.heading is None else ""
         out.append(
-            f'<g{_attrs(id=f"agent-{a.name}", class_="agent", data_agent=a.name)}'
-            f'{_attrs(data_cell=snap.cell, data_heading=snap.heading or "")}'
-            f'{_attrs(transform=f"translate({x} {y})")}>'
+            f"<g{_attrs(id=f'agent-{a.name}', class_='agent', data_agent=a.name)}"
+            f"{_attrs(data_cell=snap.cell, data_heading=snap.heading or '')}"
+            f"{_attrs(transform=f'translate({x} {y})')}>"
             f'<path class="heading"{_attrs(fill=colours[a.name], d=_arrow())}'
-            f'{_attrs(transform=f"rotate({turn})")}{hidden}/>'
-            f'<circle{_attrs(r=CELL * 0.3, fill=colours[a.name])}/>'
-            f'<text>{html.escape(letters[a.name])}</text>'
-            f'<title>{html.escape(a.name)}</title></g>'
+            f"{_attrs(transform=f'rotate({turn})')}{hidden}/>"
+            f"<circle{_attrs(r=CELL * 0.3, fill=colours[a.name])}/>"
+            f"<text>{html.escape(letters[a.name])}</text>"
+            f"<title>{html.escape(a.name)}</title></g>"
         )
     out.append("</g></svg>")
     return "\n".join(out)
@@ -243,8 +268,11 @@ def _agents_table(scenario: Scenario, trace: Trace, colours: Mapping[str, str]) 
         snap = first[a.name]
         row, col = scenario.grid.row_col(snap.cell)
         cells = [
-            ("name", f'<span class="swatch"{_attrs(style=f"background:{colours[a.name]}")}>'
-                     f'</span>{html.escape(a.name)}'),
+            (
+                "name",
+                f'<span class="swatch"{_attrs(style=f"background:{colours[a.name]}")}>'
+                f"</span>{html.escape(a.name)}",
+            ),
             ("cell", f"{snap.cell} [{row}, {col}]"),
             ("heading", html.escape(snap.heading or "–")),
             ("goal", html.escape(snap.goal)),
@@ -263,7 +291,7 @@ def _event_items(trace: Trace) -> str:
         who, what = describe_event(dict(e))
         kind = str(e.get("event", "?"))
         items.append(
-            f'<li{_attrs(data_tick=tick, data_kind=kind, tabindex=0)}>'
+            f"<li{_attrs(data_tick=tick, data_kind=kind, tabindex=0)}>"
             f'<span class="t">{tick}</span><span class="who">{html.escape(who)}</span>'
             f'<span class="what">{html.escape(what)}</span></li>'
         )
@@ -282,15 +310,19 @@ def replay_html(trace: Trace, source: str = "<trace>") -> str:
     """The whole replay page for `trace` (the header must carry its world record)."""
     data = replay_data(trace, source)
     scenario = scenario_from_header(trace.header, source)
-    tracks = tuple(ObstacleTrack(o["cell"], o["type"], o["traversable"], tuple(o["looks"]))
-                   for o in data["obstacles"])
+    tracks = tuple(
+        ObstacleTrack(o["cell"], o["type"], o["traversable"], tuple(o["looks"]))
+        for o in data["obstacles"]
+    )
     names = [a.name for a in scenario.agents]
     colours = {n: COLOURS[i % len(COLOURS)] for i, n in enumerate(names)}
     outcome, message = _outcome(trace)
     options = trace.header.get("options") or {}
-    facts = [f"backend {trace.header.get('backend', '?')}",
-             *(f"{k} {v}" for k, v in options.items() if v is not None),
-             f"teamsynth {trace.header.get('teamsynth', '?')}"]
+    facts = [
+        f"backend {trace.header.get('backend', '?')}",
+        *(f"{k} {v}" for k, v in options.items() if v is not None),
+        f"teamsynth {trace.header.get('teamsynth', '?')}",
+    ]
     slots = {
         "title": html.escape(f"{scenario.name}: teamsynth replay"),
         "scenario": html.escape(scenario.name),
@@ -322,7 +354,9 @@ def replay_file(trace_path: str | Path, html_path: Path) -> Trace:
     """Read a trace file and write its replay page; the trace, for the caller's summary."""
     trace = read_trace(trace_path)
     if html_path.resolve() == Path(trace_path).resolve():
-        raise TraceError("the replay would overwrite its own trace; give another file with -o",
-                         Location(str(trace_path)))
+        raise TraceError(
+            "the replay would overwrite its own trace; give another file with -o",
+            Location(str(trace_path)),
+        )
     write_replay(html_path, trace, str(trace_path))
     return trace

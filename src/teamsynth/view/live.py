@@ -39,9 +39,7 @@ def agent_letters(names: Iterable[str]) -> dict[str, str]:
     out = {}
     spare = "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
     for name in names:
-        letter = next(
-            (c for c in name.upper() + spare if c.isalnum() and c not in taken), "?"
-        )
+        letter = next((c for c in name.upper() + spare if c.isalnum() and c not in taken), "?")
         taken.add(letter)
         out[name] = letter
     return out
@@ -55,8 +53,9 @@ def _agent_glyph(names: list[str], agents: Mapping[str, AgentSnapshot], letters)
     return letters[names[0]] + "+"
 
 
-def grid_text(world: World, agents: Mapping[str, AgentSnapshot], letters: Mapping[str, str]
-              ) -> Text:
+def grid_text(
+    world: World, agents: Mapping[str, AgentSnapshot], letters: Mapping[str, str]
+) -> Text:
     """The grid as rows of two-character cells, north at the top."""
     grid = world.scenario.grid
     here: dict[int, list[str]] = {}
@@ -160,8 +159,9 @@ class LiveView:
         self.delay = delay
         self.letters: dict[str, str] | None = None
         self.earlier: deque[tuple[int, Mapping]] = deque(maxlen=keep)
-        self._live = Live(console=console, auto_refresh=False, redirect_stdout=False,
-                          redirect_stderr=False)
+        self._live = Live(
+            console=console, auto_refresh=False, redirect_stdout=False, redirect_stderr=False
+        )
 
     def __enter__(self) -> LiveView:
         self._live.start()

@@ -57,8 +57,12 @@ FONT = 7.5
 LINE = 0.19  # inches per line of legend or event list
 MARGIN = 0.25
 MARKERS = {"N": "^", "E": ">", "S": "v", "W": "<"}
-NOTE_COLOURS = {"discovered": "#d99a00", "resolved": "#2e9e44", "operator": "#b00020",
-                "deadlock": "#b00020"}
+NOTE_COLOURS = {
+    "discovered": "#d99a00",
+    "resolved": "#2e9e44",
+    "operator": "#b00020",
+    "deadlock": "#b00020",
+}
 
 
 @dataclass(frozen=True)
@@ -112,25 +116,37 @@ def panel_spans(run: Run) -> tuple[Span, Span, Span]:
     """The three panels (see the module's docstring), or a PictureError for a run without
     a discovery that needed help."""
     requested = {(t, e.get("agent"), e.get("cell")) for t, e in run.trace.events("help_requested")}
-    d = next((t for t, e in run.trace.events("discovered")
-              if (t, e.get("agent"), e.get("cell")) in requested), None)
+    d = next(
+        (
+            t
+            for t, e in run.trace.events("discovered")
+            if (t, e.get("agent"), e.get("cell")) in requested
+        ),
+        None,
+    )
     if d is None:
         raise PictureError(
             "--panels splits a run at its coordination events, and this trace has none (no "
-            "discovery led to a help request); plot it without --panels")
+            "discovery led to a help request); plot it without --panels"
+        )
     pops = [t for t, e in run.trace.events("objectives_popped") if e.get("depth") == 0 and t >= d]
     end = run.last
-    before = Span(run.first, d, d - 1, run.first, d - 1, f"1 · before the violation (ticks "
-                  f"{run.first}–{d})")
+    before = Span(
+        run.first, d, d - 1, run.first, d - 1, f"1 · before the violation (ticks {run.first}–{d})"
+    )
     if not pops:
         outcome = run.trace.end.get("outcome", "run ended")
-        return (before,
-                Span(d, end, end, d, end, f"2 · while resolving (ticks {d}–{end})"),
-                Span(end, end, end, end + 1, end, f"3 · never resolved: {outcome}"))
+        return (
+            before,
+            Span(d, end, end, d, end, f"2 · while resolving (ticks {d}–{end})"),
+            Span(end, end, end, end + 1, end, f"3 · never resolved: {outcome}"),
+        )
     p = pops[-1]
-    return (before,
-            Span(d, p, max(p - 1, d), d, p, f"2 · while resolving (ticks {d}–{p})"),
-            Span(p, end, end, p + 1, end, f"3 · after resolution (ticks {p}–{end})"))
+    return (
+        before,
+        Span(d, p, max(p - 1, d), d, p, f"2 · while resolving (ticks {d}–{p})"),
+        Span(p, end, end, p + 1, end, f"3 · after resolution (ticks {p}–{end})"),
+    )
 
 
 def notes(run: Run, colours: Mapping[str, str]) -> list[Note]:
@@ -143,28 +159,70 @@ def notes(run: Run, colours: Mapping[str, str]) -> list[Note]:
         kind, who, cell = e.get("event"), e.get("agent"), e.get("cell")
         here = ticks[t].agents.get(who).cell if who in ticks[t].agents else None
         if kind == "discovered":
-            out.append(Note(t, cell, kind, f"t{t} {who} discovers {e.get('obstacle')} at "
-                            f"{cell} (from {e.get('from')})", NOTE_COLOURS[kind]))
+            out.append(
+                Note(
+                    t,
+                    cell,
+                    kind,
+                    f"t{t} {who} discovers {e.get('obstacle')} at {cell} (from {e.get('from')})",
+                    NOTE_COLOURS[kind],
+                )
+            )
         elif kind == "help_requested":
             until = _wait_end(run, who, t)
             when = f"t{t}–{until}" if until > t else f"t{t}"
-            out.append(Note(t, here, "waiting", f"{when} {who} waits at {here}: needs "
-                            f"{e.get('action')} on {e.get('obstacle')} at {cell}",
-                            colours.get(who, "black")))
+            out.append(
+                Note(
+                    t,
+                    here,
+                    "waiting",
+                    f"{when} {who} waits at {here}: needs "
+                    f"{e.get('action')} on {e.get('obstacle')} at {cell}",
+                    colours.get(who, "black"),
+                )
+            )
         elif kind == "helper_assigned":
             states = ", ".join(str(s) for s in e.get("resolution_states") or [])
-            out.append(Note(t, here, "assigned", f"t{t} {who} assigned: {actions.get(cell)} "
-                            f"{e.get('obstacle')} at {cell} from {states}",
-                            colours.get(who, "black")))
+            out.append(
+                Note(
+                    t,
+                    here,
+                    "assigned",
+                    f"t{t} {who} assigned: {actions.get(cell)} "
+                    f"{e.get('obstacle')} at {cell} from {states}",
+                    colours.get(who, "black"),
+                )
+            )
         elif kind == "resolved":
-            out.append(Note(t, cell, kind, f"t{t} {who} resolves {e.get('obstacle')} at "
-                            f"{cell}: {e.get('outcome')}", NOTE_COLOURS[kind]))
+            out.append(
+                Note(
+                    t,
+                    cell,
+                    kind,
+                    f"t{t} {who} resolves {e.get('obstacle')} at {cell}: {e.get('outcome')}",
+                    NOTE_COLOURS[kind],
+                )
+            )
         elif kind == "operator_needed":
-            out.append(Note(t, here, "operator", f"t{t} {who}: operator needed "
-                            f"({e.get('reason')})", NOTE_COLOURS["operator"]))
+            out.append(
+                Note(
+                    t,
+                    here,
+                    "operator",
+                    f"t{t} {who}: operator needed ({e.get('reason')})",
+                    NOTE_COLOURS["operator"],
+                )
+            )
         elif kind == "deadlock":
-            out.append(Note(t, None, kind, f"t{t} deadlock: nothing moved for "
-                            f"{e.get('ticks')} ticks", NOTE_COLOURS[kind]))
+            out.append(
+                Note(
+                    t,
+                    None,
+                    kind,
+                    f"t{t} deadlock: nothing moved for {e.get('ticks')} ticks",
+                    NOTE_COLOURS[kind],
+                )
+            )
     return out
 
 
@@ -197,8 +255,16 @@ def draw_paths(ax: Axes, run: Run, span: Span, colours, offsets, cell_pt: float)
         xs = [centre(grid, c)[0] + dx for c in cells]
         ys = [centre(grid, c)[1] + dy for c in cells]
         colour = colours[name]
-        ax.plot(xs, ys, color=colour, linewidth=cell_pt * 0.055, alpha=0.85,
-                solid_joinstyle="round", solid_capstyle="round", zorder=4)
+        ax.plot(
+            xs,
+            ys,
+            color=colour,
+            linewidth=cell_pt * 0.055,
+            alpha=0.85,
+            solid_joinstyle="round",
+            solid_capstyle="round",
+            zorder=4,
+        )
         seen = set()
         for i in range(len(cells) - 1):
             step = (cells[i], cells[i + 1])
@@ -207,18 +273,43 @@ def draw_paths(ax: Axes, run: Run, span: Span, colours, offsets, cell_pt: float)
             seen.add(step)
             x = xs[i] + 0.7 * (xs[i + 1] - xs[i])
             y = ys[i] + 0.7 * (ys[i + 1] - ys[i])
-            ax.plot([x], [y], marker=_direction(xs[i], ys[i], xs[i + 1], ys[i + 1]),
-                    markersize=cell_pt * 0.17, color=colour, markeredgecolor="white",
-                    markeredgewidth=0.5, linestyle="none", zorder=5)
+            ax.plot(
+                [x],
+                [y],
+                marker=_direction(xs[i], ys[i], xs[i + 1], ys[i + 1]),
+                markersize=cell_pt * 0.17,
+                color=colour,
+                markeredgecolor="white",
+                markeredgewidth=0.5,
+                linestyle="none",
+                zorder=5,
+            )
         first = _snapshot(run, name, span.first)
         start = MARKERS.get(first.heading or "", "o") if first else "o"
         # a triangle's corner reaches further out than a circle of the same size
         size = cell_pt * (0.26 if start == "o" else 0.22)
-        ax.plot([xs[0]], [ys[0]], marker=start, markersize=size, color=colour,
-                markerfacecolor="white", markeredgewidth=cell_pt * 0.05, linestyle="none",
-                zorder=7)
-        ax.plot([xs[-1]], [ys[-1]], marker="s", markersize=cell_pt * 0.18, color=colour,
-                markeredgecolor="white", markeredgewidth=0.8, linestyle="none", zorder=7)
+        ax.plot(
+            [xs[0]],
+            [ys[0]],
+            marker=start,
+            markersize=size,
+            color=colour,
+            markerfacecolor="white",
+            markeredgewidth=cell_pt * 0.05,
+            linestyle="none",
+            zorder=7,
+        )
+        ax.plot(
+            [xs[-1]],
+            [ys[-1]],
+            marker="s",
+            markersize=cell_pt * 0.18,
+            color=colour,
+            markeredgecolor="white",
+            markeredgewidth=0.8,
+            linestyle="none",
+            zorder=7,
+        )
 
 
 def _direction(x0: float, y0: float, x1: float, y1: float) -> str:
@@ -234,8 +325,7 @@ def _snapshot(run: Run, name: str, tick: int):
     return None
 
 
-def draw_badges(ax: Axes, grid: Grid, numbered: Sequence[tuple[int, Note]], cell_pt: float
-                ) -> None:
+def draw_badges(ax: Axes, grid: Grid, numbered: Sequence[tuple[int, Note]], cell_pt: float) -> None:
     """Numbered badges down the right edge of each note's cell, then along its top."""
     slots = [(0.82, 0.2), (0.82, 0.47), (0.82, 0.74), (0.58, 0.2), (0.34, 0.2)]
     used: dict[int, int] = {}
@@ -249,30 +339,62 @@ def draw_badges(ax: Axes, grid: Grid, numbered: Sequence[tuple[int, Note]], cell
         _badge(ax, col + sx, row + sy, number, note.colour, cell_pt * 0.17, zorder=8)
 
 
-def _badge(target: Any, x: float, y: float, number: int, colour: str, size: float, **kw: Any
-           ) -> None:
-    target.text(x, y, str(number), fontsize=size, ha="center", va="center", color="black",
-                fontweight="bold",
-                bbox={"boxstyle": "circle,pad=0.2", "facecolor": "white", "edgecolor": colour,
-                      "linewidth": 1.4}, **kw)
+def _badge(
+    target: Any, x: float, y: float, number: int, colour: str, size: float, **kw: Any
+) -> None:
+    target.text(
+        x,
+        y,
+        str(number),
+        fontsize=size,
+        ha="center",
+        va="center",
+        color="black",
+        fontweight="bold",
+        bbox={
+            "boxstyle": "circle,pad=0.2",
+            "facecolor": "white",
+            "edgecolor": colour,
+            "linewidth": 1.4,
+        },
+        **kw,
+    )
 
 
-def draw_note_list(fig: Figure, x: float, top: float, numbered: Sequence[tuple[int, Note]],
-                   size: tuple[float, float]) -> None:
+def draw_note_list(
+    fig: Figure,
+    x: float,
+    top: float,
+    numbered: Sequence[tuple[int, Note]],
+    size: tuple[float, float],
+) -> None:
     """The numbered event list at (x, top) inches from the figure's top-left corner."""
     w, h = size
     shown = list(numbered[:MAX_NOTES])
     if not shown:
-        fig.text(x / w, 1 - top / h, "no coordination events in these ticks", fontsize=FONT,
-                 va="top", color="#666666", style="italic")
+        fig.text(
+            x / w,
+            1 - top / h,
+            "no coordination events in these ticks",
+            fontsize=FONT,
+            va="top",
+            color="#666666",
+            style="italic",
+        )
     for i, (number, note) in enumerate(shown):
         y = 1 - (top + (i + 0.5) * LINE) / h
         _badge(fig, (x + 0.09) / w, y, number, note.colour, FONT * 0.85)
         fig.text((x + 0.24) / w, y, note.text, fontsize=FONT, va="center", ha="left")
     if len(numbered) > MAX_NOTES:
         y = 1 - (top + (MAX_NOTES + 0.5) * LINE) / h
-        fig.text((x + 0.24) / w, y, f"… and {len(numbered) - MAX_NOTES} more events",
-                 fontsize=FONT, va="center", color="#666666")
+        fig.text(
+            (x + 0.24) / w,
+            y,
+            f"… and {len(numbered) - MAX_NOTES} more events",
+            fontsize=FONT,
+            va="center",
+            color="#666666",
+        )
 
 
 def _note_lines(n: int) -> int:
@@ -315,15 +437,31 @@ def _draw_whole(run: Run) -> Picture:
     h = MARGIN + 0.4 + gh + 0.2 + bottom + MARGIN
     fig = Figure(figsize=(w, h), dpi=DPI)
     FigureCanvasAgg(fig)
-    fig.text(0.5, 1 - (MARGIN + 0.15) / h, _title(run), ha="center", va="center", fontsize=11,
-             fontweight="bold")
+    fig.text(
+        0.5,
+        1 - (MARGIN + 0.15) / h,
+        _title(run),
+        ha="center",
+        va="center",
+        fontsize=11,
+        fontweight="bold",
+    )
     top = MARGIN + 0.4
     ax = fig.add_axes(((w - gw) / 2 / w, 1 - (top + gh) / h, gw / w, gh / h))
     _draw_span(ax, run, whole_run(run), numbered, colours, c * 72)
     below = top + gh + 0.2
-    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(MARGIN / w, 1 - below / h),
-               ncol=2, fontsize=FONT, frameon=False, borderaxespad=0, handlelength=2.2,
-               columnspacing=1.2, labelspacing=(LINE * 72 - FONT) / FONT)
+    fig.legend(
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(MARGIN / w, 1 - below / h),
+        ncol=2,
+        fontsize=FONT,
+        frameon=False,
+        borderaxespad=0,
+        handlelength=2.2,
+        columnspacing=1.2,
+        labelspacing=(LINE * 72 - FONT) / FONT,
+    )
     draw_note_list(fig, w * 0.5, below, numbered, (w, h))
     return Picture(fig, (ax,), grid, DPI)
 
@@ -350,8 +488,15 @@ def _draw_panels(run: Run) -> Picture:
     h = MARGIN + 0.4 + 0.3 + gh + 0.15 + note_rows * LINE + 0.2 + 3 * LINE + MARGIN
     fig = Figure(figsize=(w, h), dpi=PANELS_DPI)
     FigureCanvasAgg(fig)
-    fig.text(0.5, 1 - (MARGIN + 0.15) / h, _title(run), ha="center", va="center", fontsize=11,
-             fontweight="bold")
+    fig.text(
+        0.5,
+        1 - (MARGIN + 0.15) / h,
+        _title(run),
+        ha="center",
+        va="center",
+        fontsize=11,
+        fontweight="bold",
+    )
     top = MARGIN + 0.4 + 0.3
     axes = []
     for i, (span, group) in enumerate(zip(spans, numbered, strict=True)):
@@ -362,9 +507,18 @@ def _draw_panels(run: Run) -> Picture:
         draw_note_list(fig, left, top + gh + 0.15, group, (w, h))
         axes.append(ax)
     below = top + gh + 0.15 + note_rows * LINE + 0.2
-    fig.legend(handles=handles, loc="upper left", bbox_to_anchor=(MARGIN / w, 1 - below / h),
-               ncol=legend_cols, fontsize=FONT, frameon=False, borderaxespad=0,
-               handlelength=2.2, columnspacing=1.5, labelspacing=(LINE * 72 - FONT) / FONT)
+    fig.legend(
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(MARGIN / w, 1 - below / h),
+        ncol=legend_cols,
+        fontsize=FONT,
+        frameon=False,
+        borderaxespad=0,
+        handlelength=2.2,
+        columnspacing=1.5,
+        labelspacing=(LINE * 72 - FONT) / FONT,
+    )
     return Picture(fig, tuple(axes), grid, PANELS_DPI)
 
 
