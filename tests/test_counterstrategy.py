@@ -25,10 +25,10 @@ from __future__ import annotations
 import itertools
 import random
 from collections.abc import Callable
-from pathlib import Path
 
 import pytest
 
+from support.corpus import CORPUS, require_corpus
 from support.explicit_gr1 import _scc, build_game, win_fixpoint
 from support.randspec import random_spec
 from support.registry import EXAMPLES
@@ -41,7 +41,6 @@ from teamsynth.synth.fixpoint import realizable, winning_set
 from teamsynth.synth.result import Semantics, Verdict
 from teamsynth.synth.symbolic import build
 
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
 State = tuple[int, ...]
 
 
@@ -344,9 +343,8 @@ CORPUS_CASES = [
 
 @pytest.mark.parametrize(("name", "robotics"), CORPUS_CASES, ids=[n for n, _ in CORPUS_CASES])
 def test_slugs_unrealizable_examples_have_winning_counterstrategies(name, robotics):
+    require_corpus()
     path = CORPUS / "slugs-examples" / name
-    if not path.exists():
-        pytest.skip(f"corpus absent: {path}")
     spec = parse_slugsin(path.read_text(), str(path))
     sym = build(spec)
     winning = winning_set(sym).winning

@@ -16,13 +16,13 @@ from dd import cudd
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from support.corpus import CORPUS, corpus_cases, require_corpus
 from teamsynth.errors import SpecSyntaxError
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured, is_structured, read_structured
 from teamsynth.synth.symbolic import formula_to_bdd
 
 SOURCE = "spec.structuredslugs"
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
 
 #: the variables of most tests: inputs a, b, c, x (6 values), outputs d, y (5 values from 3),
 #: z (the single value 4: no bits at all)
@@ -564,19 +564,14 @@ def test_round_trip_random_formula_means_what_it_says(formula, data):
 # --- the corpus: SLUGS's own translations --------------------------------------------
 
 
-def _corpus_files() -> list[Path | None]:
+def _corpus_files() -> list[Path]:
     if not CORPUS.is_dir():
-        return [None]
+        return []
     return sorted(CORPUS.rglob("*.structuredslugs")) + sorted(CORPUS.rglob("*.structureslugs"))
 
 
-def _with_slugs_translation() -> list[Path | None]:
-    files = [p for p in _corpus_files() if p is None or p.with_suffix(".slugsin").exists()]
-    return files or [None]
-
-
-def _name(p: Path | None) -> str:
-    return "no-corpus" if p is None else p.name
+def _name(p: Path) -> str:
+    return p.name
 
 
 @cache
@@ -584,10 +579,9 @@ def _ours(path: Path) -> Spec:
     return parse_slugsin(read_structured(path), str(path))
 
 
-@pytest.mark.parametrize("path", _corpus_files(), ids=_name)
+@pytest.mark.parametrize("path", corpus_cases(_corpus_files()), ids=_name)
 def test_corpus_structured_file_compiles_to_slugsin(path):
-    if path is None:
-        pytest.skip(f"corpus not found at {CORPUS}")
+    require_corpus()
     assert is_structured(path.read_text())
     spec = _ours(path)
     assert spec.inputs or spec.outputs
@@ -608,24 +602,26 @@ def _same(mgr: cudd.BDD, ours: tuple, theirs: tuple) -> bool:
     return u == v
 
 
-def _plain_slugsin_files() -> list[Path | None]:
+def _plain_slugsin_files() -> list[Path]:
     if not CORPUS.is_dir():
-        return [None]
+        return []
     small = [p for p in CORPUS.rglob("*") if p.suffix in (".slugsin", ".txt")]
-    return sorted(p for p in small if p.stat().st_size < 100_000) or [None]
+    return sorted(p for p in small if p.stat().st_size < 100_000)
 
 
-@pytest.mark.parametrize("path", _plain_slugsin_files(), ids=_name)
+@pytest.mark.parametrize("path", corpus_cases(_plain_slugsin_files()), ids=_name)
 def test_corpus_slugsin_file_needs_no_compiling(path):
-    if path is None:
-        pytest.skip(f"corpus not found at {CORPUS}")
+    require_corpus()
     assert not is_structured(path.read_text())
 
 
-@pytest.mark.parametrize("path", _with_slugs_translation(), ids=_name)
+@pytest.mark.parametrize(
+    "path",
+    corpus_cases(p for p in _corpus_files() if p.with_suffix(".slugsin").exists()),
+    ids=_name,
+)
 def test_corpus_translation_equals_slugs_compiler(path):
-    if path is None:
-        pytest.skip(f"corpus not found at {CORPUS}")
+    require_corpus()
     ours = _ours(path)
     ref = path.with_suffix(".slugsin")
     theirs = parse_slugsin(ref.read_text(), str(ref))

@@ -10,11 +10,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from support.corpus import require_corpus
+from support.corpus import CORPUS, corpus_cases, corpus_rows, require_corpus
 from teamsynth.slugs.automaton import Automaton, AutomatonNode, automaton_from_json
 from teamsynth.slugs.formula import evaluate
 from teamsynth.slugs.slugsin import Spec, parse_slugsin, read_slugsin
-from teamsynth.synth.result import Semantics
+from teamsynth.synth.builtin import BuiltinBackend
+from teamsynth.synth.result import Semantics, SynthOptions, Verdict
 from teamsynth.synth.verify import (
     MAX_PER_PART,
     Problem,
@@ -25,7 +26,6 @@ from teamsynth.synth.verify import (
 )
 
 STANDARD, ROBOTICS = Semantics.STANDARD, Semantics.ROBOTICS
-CORPUS = Path(__file__).resolve().parents[2] / "shared" / "corpus"
 
 
 def spec_of(text: str) -> Spec:
@@ -413,50 +413,44 @@ def test_a_long_ring_needs_no_recursion_and_problems_are_capped():
 # Strategies made by the built-in engine, on SLUGS's examples.
 
 
-def small_realizable_examples() -> list[tuple[Path, Semantics]]:
-    """SLUGS's small .slugsin examples with the semantics SLUGS finds them realizable under."""
-    table = CORPUS / "verdicts.tsv"
-    if not table.exists():
-        return []
-    rows = [line.split("\t") for line in table.read_text().splitlines()[1:]]
-    found = []
-    for name, semantics, verdict, *_ in rows:
-        path = CORPUS / "slugs-examples" / name
-        if path.suffix == ".slugsin" and path.exists() and path.stat().st_size <= SMALL:
-            if verdict == "realizable":
-                found.append((path, Semantics(semantics)))
-    return sorted(found, key=lambda ps: (ps[0].name, ps[1].value))
+#: SLUGS decides these in under QUICK seconds (verdicts.tsv), and so does the engine: the
+#: selection is by that record, not by a timeout that would turn a slow engine into a skip
+QUICK = 0.05
 
 
-#: "small" spec files (bytes): the engine solves these in well under a second
-SMALL = 4000
-EXAMPLES = small_realizable_examples()
+def quick_realizable_examples() -> list:
+    """SLUGS's .slugsin examples it finds realizable quickly, with the semantics it found."""
+    rows = [
+        r
+        for r in corpus_rows()
+        if r.file.endswith(".slugsin") and r.verdict == "realizable"
+        if r.slugs_check_s is not None and r.slugs_check_s < QUICK
+    ]
+    return [
+        pytest.param(r.path, Semantics(r.semantics), id=f"{r.path.stem}-{r.semantics}")
+        for r in sorted(rows, key=lambda r: (r.file, r.semantics))
+    ]
+
+
+EXAMPLES = quick_realizable_examples()
 
 
 def engine_strategy(path: Path, semantics: Semantics) -> tuple[Spec, Automaton]:
-    builtin = pytest.importorskip("teamsynth.synth.builtin")
-    from teamsynth.synth.result import SynthOptions, Verdict
-
     spec = read_slugsin(path)
-    result = builtin.BuiltinBackend().solve(spec, SynthOptions(semantics=semantics, timeout=10))
-    if result.verdict is Verdict.TIMEOUT:
-        pytest.skip(f"{path.name}: the engine takes longer than 10 s")
+    result = BuiltinBackend().solve(spec, SynthOptions(semantics=semantics))
     assert result.verdict is Verdict.REALIZABLE, f"SLUGS finds {path.name} realizable"
     assert result.strategy is not None
     return spec, result.strategy
 
 
-def test_slugs_small_examples_are_found():
-    # the parametrized test below has no cases without the corpus: CI must not pass so
+def test_slugs_quick_examples_are_found():
     require_corpus()
     assert len(EXAMPLES) >= 10, EXAMPLES
 
 
-@pytest.mark.skipif(not EXAMPLES, reason="../shared/corpus is not here")
-@pytest.mark.parametrize(
-    "path, semantics", EXAMPLES, ids=[f"{p.stem}-{s.value}" for p, s in EXAMPLES]
-)
+@pytest.mark.parametrize("path, semantics", corpus_cases(EXAMPLES, width=2))
 def test_the_engines_strategies_for_slugs_examples_verify(path, semantics):
+    require_corpus()
     spec, strategy = engine_strategy(path, semantics)
     report = verify(spec, strategy, semantics)
     assert report.ok, f"{path.name}: {report.summary()}\n{messages(report)}"
@@ -473,10 +467,8 @@ def _holds(spec: Spec, section: str, pre: dict[str, bool], post: dict[str, bool]
 
 
 def firefighting() -> tuple[Spec, Automaton]:
-    path = CORPUS / "slugs-examples" / "firefighting.slugsin"
-    if not path.exists():
-        pytest.skip("../shared/corpus is not here")
-    return engine_strategy(path, STANDARD)
+    require_corpus()
+    return engine_strategy(CORPUS / "slugs-examples" / "firefighting.slugsin", STANDARD)
 
 
 def breakable_transition(spec: Spec, strategy: Automaton) -> tuple[int, int, int]:
@@ -516,9 +508,8 @@ def test_dropping_one_successor_of_a_real_strategy_is_caught():
 
 
 def test_a_standard_strategy_fails_robotics_semantics_where_they_differ():
+    require_corpus()
     path = CORPUS / "slugs-examples" / "semantics_diference.slugsin"
-    if not path.exists():
-        pytest.skip("../shared/corpus is not here")
     spec, strategy = engine_strategy(path, STANDARD)
     problem = only(verify(spec, strategy, ROBOTICS), "initial coverage")
     assert "bit0=0" in str(problem)

@@ -2,19 +2,18 @@
 
 Where selenium, chromium or chromedriver is missing the browser tests skip and say which; with
 TEAMSYNTH_BROWSER_TESTS=required in the environment (`.ci/run` sets it, after installing both)
-a missing browser fails them instead, so CI cannot go green by skipping.
+a missing browser fails them instead, so CI cannot go green by skipping (support/required.py).
 """
 
 from __future__ import annotations
 
-import os
 import shutil
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, NoReturn
 
-import pytest
+from support.required import unavailable
 
 BROWSERS = ("chromium", "chromium-browser")
 #: as root (CI and the sessions here), with no network: no sandbox, nothing phoning home
@@ -32,10 +31,8 @@ FLAGS = (
 )
 
 
-def _unavailable(reason: str) -> None:
-    if os.environ.get("TEAMSYNTH_BROWSER_TESTS") == "required":
-        pytest.fail(f"browser tests are required here, but {reason}")
-    pytest.skip(f"no headless browser: {reason} (apt-get install chromium chromium-driver)")
+def _unavailable(reason: str) -> NoReturn:
+    unavailable("TEAMSYNTH_BROWSER_TESTS", reason, "apt-get install chromium chromium-driver")
 
 
 def find_browser() -> tuple[str, str]:

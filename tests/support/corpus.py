@@ -1,30 +1,43 @@
 """Where ../shared/corpus is (beside the clone), and SLUGS's verdicts for it.
 
-Tests that read the corpus skip where it is absent (a fresh clone elsewhere), but CI, which
-sets CI=true and always has ../shared, must run them: there `require_corpus` fails instead,
-so CI cannot go green by skipping (as tests/support/browser.py does for the browser).
+Every test that reads the corpus calls `require_corpus` first: it skips where the corpus is
+absent (a fresh clone elsewhere) and fails instead under TEAMSYNTH_CORPUS=required, which
+`.ci/run` sets, so CI cannot go green by skipping (support/required.py).
 """
 
 from __future__ import annotations
 
 import csv
-import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
+
+from support.required import unavailable
 
 CORPUS = Path(__file__).resolve().parents[3] / "shared" / "corpus"
 TRANSCRIPTS = CORPUS / "slugs-transcripts"
 
 
 def require_corpus(path: Path = CORPUS) -> None:
-    """Skip the calling test when `path` is absent; under CI=true, fail it."""
-    if path.exists():
-        return
-    if os.environ.get("CI") == "true":
-        pytest.fail(f"CI=true, but {path} is absent: the corpus tests must run here")
-    pytest.skip(f"no {path}")
+    """Skip the calling test when `path` is absent; under TEAMSYNTH_CORPUS=required, fail it."""
+    if not path.exists():
+        unavailable("TEAMSYNTH_CORPUS", f"{path} is absent", "the corpus lives beside the clone")
+
+
+def corpus_cases(cases: Iterable[Any], width: int = 1) -> list[Any]:
+    """Parametrize cases (of `width` values each) read from the corpus. Where it is absent, one
+    case, "no-corpus", so that the test runs and its `require_corpus()` skips or fails it:
+    pytest would skip an empty list whatever TEAMSYNTH_CORPUS says. An empty list with the
+    corpus present is a broken selection, and stops the collection."""
+    found = list(cases)
+    if found:
+        return found
+    if CORPUS.exists():
+        raise ValueError(f"no test case selected from {CORPUS}")
+    return [pytest.param(*[None] * width, id="no-corpus")]
 
 
 @dataclass(frozen=True)
