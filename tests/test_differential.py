@@ -24,6 +24,7 @@ from support.randspec import liveness_effect, random_spec
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
+from teamsynth.synth.verify import verify
 
 SEEDS = range(300)
 #: the recycle comparison runs on every RECYCLE_STRIDE-th seed
@@ -150,7 +151,6 @@ def test_builtin_engine_agrees_with_explicit_oracle(seed, semantics):
 @pytest.mark.parametrize("semantics", SEMANTICS, ids=lambda s: s.value)
 @pytest.mark.parametrize("seed", SEEDS)
 def test_verifier_accepts_builtin_strategies(seed, semantics):
-    verify = pytest.importorskip("teamsynth.synth.verify").verify
     result = engine(seed, semantics)
     if result.verdict is not Verdict.REALIZABLE:
         return

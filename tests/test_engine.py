@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
-
-import pytest
+from pathlib import Path
 
 from support.backend_contract import BackendContract
 from support.corpus import CORPUS, require_corpus
+from teamsynth.budget import Budget
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.load import load_spec
 from teamsynth.slugs.slugsin import parse_slugsin
@@ -16,6 +17,9 @@ from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.fixpoint import cpre, realizable, winning_set
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict
 from teamsynth.synth.symbolic import build
+
+ROOT = Path(__file__).resolve().parents[1]
+CORRIDOR = ROOT / "examples" / "corridor.structuredslugs"
 
 
 class TestBuiltinContract(BackendContract):
@@ -123,24 +127,27 @@ def test_initial_nodes_come_first_with_rank_zero_in_lexicographic_order() -> Non
     assert {n.rank for n in a.nodes} <= {0, 1}
 
 
-def test_strategy_file_is_identical_across_processes() -> None:
+def test_strategy_file_is_identical_across_processes(tmp_path) -> None:
     # Python's hash randomisation and CUDD's memory layout must not leak into the output.
     code = (
         "import sys; from teamsynth.synth.run import synthesize_file;"
         "from teamsynth.synth.result import SynthOptions;"
-        "synthesize_file('examples/corridor.structuredslugs', SynthOptions(), "
-        "strategy_path=sys.argv[1])"
+        "synthesize_file(sys.argv[1], SynthOptions(), strategy_path=sys.argv[2])"
     )
     outputs = []
-    for seed, name in (("1", "a.json"), ("2", "b.json")):
-        path = f"build/determinism-{name}"
-        subprocess.run(
-            [sys.executable, "-c", code, path], check=True, env={"PYTHONHASHSEED": seed}
-        )
-        with open(path) as f:
-            outputs.append(f.read())
+    for seed in ("1", "2"):
+        path = tmp_path / f"seed-{seed}.json"
+        # this interpreter, this checkout's teamsynth first on the path, the rest of the
+        # environment as it is: only the hash seed differs between the two processes
+        env = {**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": _this_checkout_first()}
+        subprocess.run([sys.executable, "-c", code, CORRIDOR, path], check=True, env=env)
+        outputs.append(path.read_text())
     assert outputs[0] == outputs[1]
     assert '"nodes"' in outputs[0]
+
+
+def _this_checkout_first() -> str:
+    return os.pathsep.join(filter(None, (str(ROOT / "src"), os.environ.get("PYTHONPATH"))))
 
 
 class StepClock:
@@ -156,10 +163,9 @@ class StepClock:
 
 
 def _solve_within_steps(steps: float | None) -> tuple[Verdict, str, int]:
-    budget = pytest.importorskip("teamsynth.budget", reason="no step-countable budget here")
-    spec = load_spec("examples/corridor.structuredslugs")
+    spec = load_spec(CORRIDOR)
     clock = StepClock()
-    with budget.Budget(steps, clock=clock).active():
+    with Budget(steps, clock=clock).active():
         result = BuiltinBackend().solve(spec, SynthOptions())
     return result.verdict, result.message, clock.readings
 
