@@ -57,6 +57,15 @@ class BackendContract:
             _SOLVED[key] = self.backend().solve(example.spec(), self.options(semantics))
         return _SOLVED[key]
 
+    def explicit_strategy(self, result: SynthResult, semantics: Semantics) -> Automaton:
+        """The automaton of a realizable result: the contract's options ask for it (explicit is
+        SynthOptions' default), so a backend that keeps only a symbolic strategy breaks it."""
+        assert self.options(semantics).explicit, "the contract's options must ask for it"
+        assert result.strategy is not None, (
+            f"{result.backend} was asked for an explicit strategy and kept it symbolic"
+        )
+        return result.strategy
+
     def test_backend_names_itself_and_its_semantics(self) -> None:
         backend = self.backend()
         assert backend.name
@@ -91,12 +100,11 @@ class BackendContract:
     ) -> None:
         result = self.solve(example, semantics)
         assert result.verdict is Verdict.REALIZABLE
-        assert result.strategy is not None or result.symbolic is not None
-        if result.strategy is not None:
-            spec = example.spec()
-            assert result.strategy.variables == spec.inputs + spec.outputs
-            assert result.sizes.strategy_nodes == len(result.strategy.nodes)
-            assert _bad_edges(spec, result.strategy) == []
+        strategy = self.explicit_strategy(result, semantics)
+        spec = example.spec()
+        assert strategy.variables == spec.inputs + spec.outputs
+        assert result.sizes.strategy_nodes == len(strategy.nodes)
+        assert _bad_edges(spec, strategy) == []
 
     @pytest.mark.parametrize(
         ("example", "semantics"),
@@ -106,9 +114,7 @@ class BackendContract:
         self, example: Example, semantics: Semantics
     ) -> None:
         result = self.solve(example, semantics)
-        if result.strategy is None:
-            pytest.skip(f"{result.backend} kept its strategy symbolic")
-        report = verify(example.spec(), result.strategy, semantics)
+        report = verify(example.spec(), self.explicit_strategy(result, semantics), semantics)
         assert report.ok, "\n".join(map(str, report.problems))
 
     @pytest.mark.parametrize(
