@@ -10,15 +10,18 @@ import sys
 from pathlib import Path
 
 import pytest
+from cogapp import Cog
 
 from support.cli_run import assert_one_error_line, run
-from teamsynth.cli import main
+from teamsynth.cli import command_paths, help_pages, main
 from teamsynth.slugs.automaton import automaton_from_json
 from teamsynth.slugs.slugsin import parse_slugsin
 
 ROOT = Path(__file__).parents[1]
 CORRIDOR = ROOT / "examples" / "corridor.structuredslugs"
+README = ROOT / "README.md"
 COMMANDS = sorted(main.commands)
+COMMAND_PATHS = command_paths()
 
 #: the system must keep x once it has it: realizable with a 2-node strategy
 KEEP_X = "[INPUT]\na\n\n[OUTPUT]\nx\n\n[SYS_INIT]\nx\n\n[SYS_TRANS]\nx'\n\n[SYS_LIVENESS]\nx\n"
@@ -52,19 +55,41 @@ def corridor_strategy(tmp_path_factory) -> Path:
 # --- help and README ------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("command", COMMANDS)
-def test_every_command_has_help_with_an_example(command):
-    result = run(command, "--help")
+@pytest.mark.parametrize("path", COMMAND_PATHS, ids=" ".join)
+def test_every_command_and_subcommand_has_help_with_an_example(path):
+    result = run(*path, "--help")
     assert result.exit_code == 0, result.output
+    assert result.stdout.startswith(f"Usage: main {' '.join(path)} ")
     examples = [line for line in result.stdout.splitlines() if "Example:" in line]
-    assert examples, f"`teamsynth {command} --help` has no 'Example:' line"
-    assert any(f"teamsynth {command}" in line for line in examples), examples
+    assert examples, f"`teamsynth {' '.join(path)} --help` has no 'Example:' line"
+    assert any(f"teamsynth {' '.join(path)}" in line for line in examples), examples
 
 
-@pytest.mark.parametrize("command", COMMANDS)
-def test_every_command_appears_in_the_readme(command):
-    readme = (ROOT / "README.md").read_text()
-    assert f"teamsynth {command}" in readme, f"README.md never shows `teamsynth {command}`"
+def test_the_walk_reaches_the_subcommands_of_a_group():
+    assert ("trace", "diff") in COMMAND_PATHS
+    assert ("synthesize",) in COMMAND_PATHS
+
+
+@pytest.mark.parametrize("path", COMMAND_PATHS, ids=" ".join)
+def test_every_command_appears_in_the_readme_prose(path):
+    # outside the generated reference, which names every command whatever the prose says
+    readme = README.read_text()
+    prose = readme[: readme.index("### Command reference")]
+    command = f"teamsynth {' '.join(path)}"
+    assert command in prose, f"README.md never shows `{command}` outside the reference"
+
+
+def test_the_readme_command_reference_is_what_help_says_now(capsys):
+    status = Cog().main(["cog", "--check", str(README)])
+    assert status == 0, capsys.readouterr().out + "\nrun `cog -r README.md`"
+
+
+def test_the_reference_has_every_help_page_and_no_machine_s_memory_figure():
+    reference = README.read_text().split("### Command reference", 1)[1]
+    for command, text in help_pages():
+        assert f"#### `{command} --help`" in reference
+        assert text in reference
+    assert not re.search(r"here\s+\d+\s+MiB", "".join(text for _, text in help_pages()))
 
 
 def test_the_group_help_lists_every_command_and_version_is_printed():
@@ -72,6 +97,7 @@ def test_the_group_help_lists_every_command_and_version_is_printed():
     assert result.exit_code == 0
     for command in COMMANDS:
         assert command in result.stdout
+    assert "--debug" in result.stdout
     version = run("--version")
     assert version.exit_code == 0
     assert version.stdout.startswith("teamsynth, version ")
@@ -259,17 +285,15 @@ def test_a_failed_write_leaves_no_partial_file(spec_file, tmp_path, monkeypatch)
     assert list(outdir.iterdir()) == []
 
 
-@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
-def test_output_into_a_read_only_directory_is_exit_2(spec_file, tmp_path):
-    outdir = tmp_path / "ro"
-    outdir.mkdir()
-    outdir.chmod(0o500)
-    try:
-        result = run("compile", CORRIDOR, "-o", outdir / "c.slugsin")
-        assert_one_error_line(result, r"error: .*c\.slugsin: cannot write file: .+")
-        assert list(outdir.iterdir()) == []
-    finally:
-        outdir.chmod(0o700)
+def test_output_into_a_folder_that_cannot_be_written_is_exit_2(tmp_path):
+    # a regular file where the output's folder should be: no user, root included, can
+    # create a file in it (a read-only folder would stop everyone but root, and CI is root)
+    blocker = tmp_path / "ro"
+    blocker.write_text("a file, not a folder")
+    result = run("compile", CORRIDOR, "-o", blocker / "c.slugsin")
+    assert_one_error_line(result, r"error: .*c\.slugsin: cannot write file: .+")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ro"]
+    assert blocker.read_text() == "a file, not a folder"
 
 
 # --- the slugs backend without a binary -----------------------------------------------------
