@@ -432,7 +432,7 @@ def test_get_backend_knows_slugs() -> None:
     backend = get_backend("slugs")
     assert isinstance(backend, SlugsBackend)
     assert backend.name == "slugs"
-    assert backend.semantics == frozenset(Semantics)
+    assert backend.capabilities.semantics == frozenset(Semantics)
 
 
 def test_registry_specs_round_trip_through_the_slugsin_writer() -> None:

@@ -12,7 +12,7 @@ import pytest
 from support.registry import EXAMPLES, Example
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.formula import evaluate
-from teamsynth.slugs.slugsin import Clause, Spec
+from teamsynth.slugs.slugsin import EXTRA_SECTIONS, Clause, Spec, parse_slugsin
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
 from teamsynth.synth.verify import verify
@@ -69,7 +69,34 @@ class BackendContract:
     def test_backend_names_itself_and_its_semantics(self) -> None:
         backend = self.backend()
         assert backend.name
-        assert backend.semantics and backend.semantics <= frozenset(Semantics)
+        can = backend.capabilities
+        assert can.semantics and can.semantics <= frozenset(Semantics)
+        assert can.extra_sections <= frozenset(EXTRA_SECTIONS)
+
+    @pytest.mark.parametrize("section", EXTRA_SECTIONS)
+    def test_a_section_it_does_not_read_is_unsupported_and_named(self, section: str) -> None:
+        backend = self.backend()
+        spec = parse_slugsin(f"[INPUT]\na\n[OUTPUT]\nx\n[{section}]\nb\n")
+        result = backend.solve(spec, self.options(Semantics.STANDARD))
+        if section in backend.capabilities.extra_sections:
+            assert result.verdict is not Verdict.UNSUPPORTED, result.message
+        else:
+            assert result.verdict is Verdict.UNSUPPORTED
+            assert f"[{section}]" in result.message
+            assert result.backend == backend.name
+
+    @pytest.mark.parametrize(
+        ("example", "semantics"),
+        [c for c in CASES if c.values[0].expected(c.values[1]) is Verdict.REALIZABLE],
+    )
+    def test_a_strategy_in_memory_comes_exactly_from_backends_that_declare_it(
+        self, example: Example, semantics: Semantics
+    ) -> None:
+        result = self.solve(example, semantics)
+        in_memory = self.backend().capabilities.in_memory
+        assert (result.symbolic is not None) is in_memory, (
+            f"{result.backend} declares in_memory={in_memory}"
+        )
 
     @pytest.mark.parametrize(("example", "semantics"), CASES)
     def test_verdict_is_the_registrys(self, example: Example, semantics: Semantics) -> None:

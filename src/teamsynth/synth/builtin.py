@@ -14,6 +14,7 @@ from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd
+from teamsynth.synth.backend import Capabilities, CheckedBackend
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
 from teamsynth.synth.order import adopt_if_smaller, static_order
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
@@ -29,22 +30,12 @@ class SymbolicStrategy:
     iterates: WinningIterates
 
 
-class BuiltinBackend:
+class BuiltinBackend(CheckedBackend):
     name = "builtin"
-    semantics = frozenset(Semantics)
+    capabilities = Capabilities(semantics=frozenset(Semantics), in_memory=True)
 
-    def solve(self, spec: Spec, options: SynthOptions) -> SynthResult:
+    def decide(self, spec: Spec, options: SynthOptions) -> SynthResult:
         sizes = Sizes(variables=len(spec.inputs) + len(spec.outputs))
-        if spec.extra:
-            names = ", ".join(f"[{name}]" for name, _ in spec.extra)
-            return SynthResult(
-                Verdict.UNSUPPORTED,
-                self.name,
-                options.semantics,
-                sizes,
-                message=f"the built-in engine does not solve specs with {names}; "
-                "use --backend slugs",
-            )
         start = time.monotonic()
         # the caller's budget may have started earlier (a command's covers its parsing)
         limits = budget.current().within(options.timeout, options.progress)

@@ -30,6 +30,7 @@ from tempfile import TemporaryDirectory
 from teamsynth.errors import AutomatonFormatError, BackendFailure, BackendNotFound
 from teamsynth.slugs.automaton import Automaton, automaton_from_json
 from teamsynth.slugs.slugsin import Spec, write_slugsin
+from teamsynth.synth.backend import Capabilities, CheckedBackend
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 
 #: environment variable naming the slugs binary (after `--slugs`, before PATH)
@@ -173,7 +174,7 @@ def _log(run: _Run) -> str:
     return f"{run.stderr}--- stdout ---\n{run.stdout}" if run.stdout.strip() else run.stderr
 
 
-class SlugsBackend:
+class SlugsBackend(CheckedBackend):
     """SLUGS as a subprocess. Both semantics; the strategy is always SLUGS's JSON automaton.
 
     The strategy is requested even when `options.explicit` is False: a realizable SynthResult
@@ -184,17 +185,12 @@ class SlugsBackend:
     """
 
     name = "slugs"
-    semantics = frozenset({Semantics.STANDARD, Semantics.ROBOTICS})
+    #: no extra sections: plain SLUGS stops at them ("Sorry. Didn't recognize category ...")
+    capabilities = Capabilities(semantics=frozenset({Semantics.STANDARD, Semantics.ROBOTICS}))
 
-    def solve(self, spec: Spec, options: SynthOptions) -> SynthResult:
+    def decide(self, spec: Spec, options: SynthOptions) -> SynthResult:
         binary = find_slugs(options.slugs_path)
         result = partial(self._result, spec, options)
-        if spec.extra:  # plain SLUGS stops at them ("Sorry. Didn't recognize category ...")
-            sections = ", ".join(f"[{name}]" for name, _ in spec.extra)
-            message = (
-                f"the slugs backend runs plain GR(1) synthesis, which does not read {sections}"
-            )
-            return result(Verdict.UNSUPPORTED, 0.0, message=message)
         with TemporaryDirectory(prefix="teamsynth-slugs-") as tmp:
             path = Path(tmp) / "spec.slugsin"
             path.write_text(write_slugsin(spec))
