@@ -9,8 +9,8 @@ import pytest
 
 from support.cli_run import assert_one_error_line, run
 from teamsynth.errors import SynthesisTimeout
-from teamsynth.runtime.executor import RunOptions, simulate
-from teamsynth.scenario.load import load_scenario
+from teamsynth.runtime.executor import Outcome, RunOptions, simulate
+from teamsynth.scenario.load import load_scenario, parse_scenario
 from teamsynth.synth.result import SynthOptions
 
 ROOT = Path(__file__).parents[1]
@@ -28,3 +28,65 @@ def test_a_synthesis_timeout_is_a_tool_failure_not_an_operator_call(coordination
 def test_simulate_with_a_tiny_timeout_exits_2_naming_what_timed_out():
     result = run("simulate", SCENARIOS / "door.yaml", "-q", "--timeout", "0.000001")
     assert_one_error_line(result, r"error: timed out after 1e-06 s while .*, synthesizing .*")
+
+
+OPEN_ROOM = "    #######\n    #.....#\n    #.....#\n    #.....#\n    #.....#\n    #######\n"
+
+
+def scenario(agents: str, hidden: str = "", map_: str = OPEN_ROOM, name: str = "t"):
+    return parse_scenario(
+        f"""\
+name: {name}
+grid:
+  map: |
+{map_}
+obstacle_types:
+  door:      {{action: push,  resolve_at: self}}
+  uncertain: {{action: sense, resolve_at: neighbours}}
+hidden: {hidden or "[]"}
+agents:
+{agents}
+""",
+        f"{name}.yaml",
+    )
+
+
+LONE_QUAD = "  quad: {capabilities: [fly, sense], motion: omni, start: 17, patrol: [8, 33]}\n"
+
+
+def test_reaching_the_tick_limit_is_its_own_outcome_and_not_a_success(monkeypatch):
+    from teamsynth.runtime.controller import Controller
+
+    monkeypatch.setattr(Controller, "successor", lambda self, observed={}: self.node)
+    result = simulate(scenario(LONE_QUAD), RunOptions(max_ticks=6, deadlock_ticks=50))
+    assert result.outcome is Outcome.TICK_LIMIT and result.outcome.exit_code != 0
+    assert result.trace.ticks[-1].tick == 6
+    assert result.trace.header["options"]["max_ticks"] == 6
+    # --steps asks for a number of ticks: running them is a success
+    asked = simulate(scenario(LONE_QUAD), RunOptions(steps=6))
+    assert asked.outcome is Outcome.STEP_LIMIT and asked.outcome.exit_code == 0
+
+
+def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
+    """The quadcopter steps off its start and back forever: it moves every tick (no
+    deadlock) but never reaches a patrol cell."""
+    from teamsynth.runtime.controller import Controller
+
+    def back_and_forth(self, observed=None):
+        if self.node != 0:
+            return 0
+        here = self.values(0)
+        return next(n for n in self.automaton.nodes[0].trans if self.values(n) != here)
+
+    monkeypatch.setattr(Controller, "successor", back_and_forth)
+    result = simulate(scenario(LONE_QUAD), RunOptions(livelock_ticks=9))
+    assert result.outcome is Outcome.LIVELOCK and result.outcome.exit_code == 1
+    assert result.trace.ticks[-1].tick == 9
+    assert len({t.agents["quad"].cell for t in result.trace.ticks}) == 2
+    assert "livelock" in result.message
+
+
+def test_simulate_max_ticks_ends_the_run_with_a_non_zero_exit():
+    result = run("simulate", SCENARIOS / "door.yaml", "-q", "--max-ticks", "3", "--json")
+    assert result.exit_code == 1, result.output
+    assert '"tick limit"' in result.stdout

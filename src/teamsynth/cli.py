@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import atexit
+import dataclasses
 import functools
 import gc
 import json
@@ -500,6 +501,12 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
     help="Declare a deadlock after N ticks in which nothing moves or is resolved.",
 )
 @click.option(
+    "--max-ticks",
+    type=int,
+    help="End a run that has not ended by itself after N ticks (default 10,000): a tick "
+    "limit, which is not a success (exit 1).",
+)
+@click.option(
     "--trace",
     "trace_path",
     type=click.Path(dir_okay=False),
@@ -542,6 +549,7 @@ def simulate(
     assign: str,
     coordination: str,
     deadlock_ticks: int,
+    max_ticks: int | None,
     trace_path: str | None,
     waypoints_path: str | None,
     html_path: str | None,
@@ -590,6 +598,9 @@ def simulate(
         graph,
         robotics_semantics,
     )
+    if max_ticks is not None:
+        _at_least("--max-ticks", max_ticks, 1)
+        options = dataclasses.replace(options, max_ticks=max_ticks)
     _at_least("--memory-limit", memory_limit, 1)
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)

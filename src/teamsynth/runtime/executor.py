@@ -54,15 +54,20 @@ from teamsynth.synth.result import SynthOptions
 
 COORDINATION = ("resynthesis", "assignable")
 
-#: a run without --steps still ends: after this many ticks, as a step limit
+#: a run still ends when nothing else ends it: after this many ticks (--max-ticks)
 MAX_TICKS = 10_000
 
 
 class Outcome(enum.Enum):
     COMPLETED = "completed"
+    #: the ticks asked for with --steps were run: a success
     STEP_LIMIT = "step limit"
     OPERATOR_NEEDED = "operator needed"
     DEADLOCK = "deadlock"
+    #: agents kept moving without getting nearer their objectives
+    LIVELOCK = "livelock"
+    #: --max-ticks reached: the run did not end by itself, which is not a success
+    TICK_LIMIT = "tick limit"
 
     @property
     def exit_code(self) -> int:
@@ -80,6 +85,11 @@ class RunOptions:
     coordination: str = "resynthesis"
     #: ticks without any agent moving or any obstacle resolved before a deadlock is declared
     deadlock_ticks: int = 20
+    #: ticks in which agents move but none progresses before a livelock is declared (None:
+    #: 8 per free cell, at least every pose of every cell a heading agent can be in)
+    livelock_ticks: int | None = None
+    #: the run ends, as not a success, after this many ticks
+    max_ticks: int = MAX_TICKS
     backend: str = "builtin"
     synth: SynthOptions = field(default_factory=SynthOptions)
 
@@ -91,6 +101,8 @@ class RunOptions:
             "assign": self.assign,
             "coordination": self.coordination,
             "deadlock_ticks": self.deadlock_ticks,
+            "livelock_ticks": self.livelock_ticks,
+            "max_ticks": self.max_ticks,
             "semantics": self.synth.semantics.value,
         }
 
@@ -146,6 +158,9 @@ class _Run:
             stack=ObjectiveStack(),
             progress={a.name: Progress() for a in agents},
         )
+        self.livelock_ticks = options.livelock_ticks
+        if self.livelock_ticks is None:
+            self.livelock_ticks = 8 * len(scenario.grid.free_cells)
         self.events: list[dict] = []
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
@@ -156,17 +171,27 @@ class _Run:
 
     # ---- the run ---------------------------------------------------------------------
     def run(self) -> RunResult:
-        limit = self.options.steps if self.options.steps is not None else MAX_TICKS
-        outcome, message, quiet = Outcome.STEP_LIMIT, f"stopped after {limit} ticks", 0
+        steps, max_ticks = self.options.steps, self.options.max_ticks
+        limit = max_ticks if steps is None else min(steps, max_ticks)
+        if steps is not None and steps <= max_ticks:
+            outcome, message = Outcome.STEP_LIMIT, f"stopped after {limit} ticks"
+        else:
+            outcome = Outcome.TICK_LIMIT
+            message = f"tick limit: the run did not end within {limit} ticks (--max-ticks)"
+        quiet = idle = 0
         try:
             self.apply(self.coordination.start(self.team))
             self.record(0)
             for t in range(1, limit + 1):
-                before = self.team.states, self.team.world.obstacles
+                before = self.team
                 for agent in self.scenario.agents:
                     self.turn(agent)
-                moved = (self.team.states, self.team.world.obstacles) != before
+                moved = (self.team.states, self.team.world.obstacles) != (
+                    before.states,
+                    before.world.obstacles,
+                )
                 quiet = 0 if moved else quiet + 1
+                idle = 0 if self.progressed(before) else idle + 1
                 if self.completed():
                     self.record(t)
                     outcome, message = Outcome.COMPLETED, self.completion_message()
@@ -177,12 +202,36 @@ class _Run:
                     outcome = Outcome.DEADLOCK
                     message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
                     break
+                if idle >= self.livelock_ticks:
+                    self.record(t)
+                    outcome = Outcome.LIVELOCK
+                    message = (
+                        f"livelock: agents moved but none got nearer its objective for {idle} "
+                        "ticks (no goal reached, nothing discovered or resolved, no objective "
+                        "changed)"
+                    )
+                    break
                 self.record(t)
         except _Stop as stop:
             self.note("operator_needed", **stop.decision.fields())
             self.record(len(self.ticks))
             outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {stop.decision.reason}"
         return RunResult(outcome, message, self.trace(outcome, message), tuple(self.syntheses))
+
+    def progressed(self, before: Team) -> bool:
+        """Whether the tick changed anything but positions: progress on an objective not yet
+        done, an obstacle discovered or resolved, an objective or the stack."""
+        now, cycles = self.team, self.options.cycles
+        return (
+            now.world.obstacles != before.world.obstacles
+            or now.objectives != before.objectives
+            or now.stack != before.stack
+            or any(
+                now.progress[a.name] != before.progress[a.name]
+                and not done(a.objective, before.progress[a.name], cycles)
+                for a in self.scenario.agents
+            )
+        )
 
     def trace(self, outcome: Outcome, message: str) -> Trace:
         header = {

@@ -66,13 +66,14 @@ class Progress:
         self._timer.start()
         return self
 
-    def __exit__(self, *exc: object) -> None:
+    def __exit__(self, failed: object, *exc: object) -> None:
         self._timer.cancel()
         with self._lock:
             if self._status is not None:
                 self._status.stop()
-            elif time.monotonic() - self.start > 1.0 and not self.console.quiet:
+            elif failed is None and time.monotonic() - self.start > 1.0 and not self.console.quiet:
                 # not a terminal: one plain line instead of a spinner, so logs show long work
+                # (only work that ended well is "done": not a failure, not a Ctrl-C)
                 self.console.print(f"{self.title} done in {time.monotonic() - self.start:.1f} s")
 
 
