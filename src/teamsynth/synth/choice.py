@@ -10,7 +10,8 @@ from collections.abc import Iterable
 
 from teamsynth.synth import cudd
 
-State = tuple[int, ...]
+#: a valuation as bits, one per variable in declaration order (not a motion state)
+BitValues = tuple[int, ...]
 
 
 def least_valuation(
@@ -27,12 +28,12 @@ def least_valuation(
     return values, u
 
 
-def sorted_valuations(mgr: cudd.BDD, u: cudd.Function, names: tuple[str, ...]) -> list[State]:
+def sorted_valuations(mgr: cudd.BDD, u: cudd.Function, names: tuple[str, ...]) -> list[BitValues]:
     """Every valuation of `names` satisfying u (u mentions only those), in lexicographic order."""
     return [decode(c, len(names)) for c in sorted_codes(mgr, u, names)]
 
 
-def decode(code: int, width: int) -> State:
+def decode(code: int, width: int) -> BitValues:
     """The valuation a code stands for: bit width-1-i holds variable i."""
     return tuple((code >> (width - 1 - i)) & 1 for i in range(width))
 

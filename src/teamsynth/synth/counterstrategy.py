@@ -48,10 +48,9 @@ from dataclasses import dataclass
 from teamsynth.errors import check
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.synth import cudd
-from teamsynth.synth.choice import least_valuation, sorted_valuations
+from teamsynth.synth.choice import BitValues, least_valuation, sorted_valuations
 from teamsynth.synth.symbolic import SymbolicSpec
 
-State = tuple[int, ...]
 TimeoutCheck = Callable[[], None] | None
 
 
@@ -190,7 +189,7 @@ def positional_counterstrategies(
 
 def _initial_states(
     sym: SymbolicSpec, losing: cudd.Function, robotics: bool, meta: dict
-) -> list[State]:
+) -> list[BitValues]:
     """The initial states the environment wins from (see the module docstring)."""
     mgr = sym.mgr
     if robotics:
@@ -224,11 +223,11 @@ def extract_counterstrategy(
     """Explicit counterstrategy from the dual fixpoint's iterates (module docstring)."""
     mover = _Mover(sym, it)
     meta: dict = {"kind": "counterstrategy"}
-    index: dict[tuple[State, int, int], int] = {}
-    nodes: list[tuple[State, int, int]] = []
+    index: dict[tuple[BitValues, int, int], int] = {}
+    nodes: list[tuple[BitValues, int, int]] = []
     todo: deque[int] = deque()
 
-    def node_for(state: State, memory: tuple[int, int] | None) -> int:
+    def node_for(state: BitValues, memory: tuple[int, int] | None) -> int:
         key = (state, *(memory or mover.fresh_memory(state)))
         if key not in index:
             index[key] = len(nodes)
@@ -262,7 +261,7 @@ def extract_counterstrategy(
     )
 
 
-Successor = tuple[State, tuple[int, int] | None]
+Successor = tuple[BitValues, tuple[int, int] | None]
 
 
 class _Mover:
@@ -275,10 +274,10 @@ class _Mover:
         self.strategies = positional_counterstrategies(sym, it)
         self.dead_end = sym.env_trans & ~self.mgr.exist(sym.post_outputs, sym.sys_trans)
 
-    def _valuation(self, state: State) -> dict[str, bool]:
+    def _valuation(self, state: BitValues) -> dict[str, bool]:
         return dict(zip(self.sym.pre, map(bool, state), strict=True))
 
-    def fresh_memory(self, state: State) -> tuple[int, int]:
+    def fresh_memory(self, state: BitValues) -> tuple[int, int]:
         """The first guarantee `state` blocks (at its round), heading for assumption 0."""
         here = self._valuation(state)
         blocks = [
@@ -287,7 +286,7 @@ class _Mover:
         check(bool(blocks), "every counterstrategy state is won by the environment")
         return blocks[0], 0
 
-    def move(self, state: State, j: int, i: int) -> tuple[State, list[Successor] | None]:
+    def move(self, state: BitValues, j: int, i: int) -> tuple[BitValues, list[Successor] | None]:
         """The chosen next input and every system answer with its memory (None: dead end)."""
         mgr = self.mgr
         here = self._valuation(state)
@@ -307,7 +306,7 @@ class _Mover:
             successors.append((inputs + outputs, self._next_memory(step, inputs + outputs, j, i)))
         return inputs, successors
 
-    def _next_memory(self, step: dict[str, bool], target: State, j: int, i: int):
+    def _next_memory(self, step: dict[str, bool], target: BitValues, j: int, i: int):
         """(j, i) after transition `step` into `target`, or None: reset (module docstring)."""
         mgr, sym = self.mgr, self.sym
         keep = (
