@@ -2,20 +2,16 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from support.golden_runs import golden
+from support.scenario_cases import RUNS, ScenarioRun, scenario_run
 from support.trace_checks import cells_of, check_trace, events
 from teamsynth.runtime.executor import Outcome, RunOptions, RunResult, simulate
-from teamsynth.scenario.load import load_scenario, parse_scenario
-
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+from teamsynth.scenario.load import parse_scenario
 
 
 def run(name: str) -> RunResult:
-    return golden(name).run()
+    return scenario_run(name).run()
 
 
 def kinds(result: RunResult, *wanted: str) -> list[tuple[str, dict]]:
@@ -32,16 +28,21 @@ COORDINATION = (
 )
 
 
-@pytest.mark.parametrize("name", ["door", "scouting", "chain", "door-flipped", "door-even"])
-def test_every_case_study_completes_safely_and_both_agents_finish_two_patrol_cycles(name):
-    result = run(name)
+COMPLETING = [r for r in RUNS if r.expected is Outcome.COMPLETED]
+
+
+@pytest.mark.parametrize("case", COMPLETING, ids=lambda r: r.name)
+def test_every_completing_run_is_safe_and_each_agent_finishes_its_patrol_cycles(
+    case: ScenarioRun,
+):
+    result = case.run()
     assert result.outcome is Outcome.COMPLETED, result.message
-    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    scenario = case.case.scenario()
     check_trace(scenario, result.trace)
     for agent in scenario.agents:
         cycles = [e["cycles"] for _, e in events(result.trace, "goal_reached", agent=agent.name)]
-        assert max(cycles) >= 2, f"{agent.name} completed {cycles}"
-    assert result.trace.ticks[-1].agents["quad"].stack == 0
+        assert max(cycles) >= case.options.cycles, f"{agent.name} completed {cycles}"
+        assert result.trace.ticks[-1].agents[agent.name].stack == 0
 
 
 def test_quadcopter_waits_outside_door_while_digit_opens_it():
@@ -150,13 +151,12 @@ def test_a_door_nobody_can_open_ends_with_operator_needed_naming_it():
 
 
 def assignable(name: str) -> RunResult:
-    return golden(f"{name}-assignable").run()
+    return run(f"{name}-assignable")
 
 
 def test_assignable_door_holds_the_quadcopter_and_sends_digit_without_resynthesis():
     result = assignable("door")
     assert result.outcome is Outcome.COMPLETED, result.message
-    check_trace(load_scenario(SCENARIOS / "door.yaml"), result.trace)
     # one synthesis per agent, at the start; the coordination layer only sets inputs
     assert [t for t, _ in events(result.trace, "synthesis")] == [0, 0]
     ((tick, found),) = events(result.trace, "discovered")
@@ -172,7 +172,6 @@ def test_assignable_door_holds_the_quadcopter_and_sends_digit_without_resynthesi
 def test_assignable_scouting_senses_both_regions_and_steers_digit_around_the_wall():
     result = assignable("scouting")
     assert result.outcome is Outcome.COMPLETED, result.message
-    check_trace(load_scenario(SCENARIOS / "scouting.yaml"), result.trace)
     assert [t for t, _ in events(result.trace, "synthesis")] == [0, 0]
     seen = [
         (k, e.get("agent"), e.get("cell"), e.get("outcome"))

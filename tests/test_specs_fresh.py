@@ -1,31 +1,30 @@
-"""scenarios/compiled/ holds the structured slugs of every scenario, checked in so spec
+"""scenarios/compiled/ holds the structured slugs of every scenario case, checked in so spec
 changes show in review; this fails when they are stale (run `make specs`)."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from teamsynth.scenario.load import load_scenario
+from support.scenario_cases import CASES, SCENARIOS, ScenarioCase
 from teamsynth.synth.team import compile_team
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = sorted((ROOT / "scenarios").glob("*.yaml"))
-COMPILED = ROOT / "scenarios" / "compiled"
+COMPILED = SCENARIOS / "compiled"
 
 
-def test_every_scenario_has_its_specs_folder_and_nothing_else_is_there() -> None:
-    assert SCENARIOS, "no scenarios"
-    assert sorted(p.name for p in (COMPILED).iterdir()) == sorted(p.stem for p in SCENARIOS)
+def test_every_scenario_file_is_a_case_of_the_registry() -> None:
+    assert sorted(p.stem for p in SCENARIOS.glob("*.yaml")) == sorted(c.name for c in CASES)
 
 
-@pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: p.stem)
-def test_checked_in_specs_equal_what_the_compiler_writes_now(path: Path) -> None:
-    expected = compile_team(load_scenario(path))
-    folder = COMPILED / path.stem
+def test_every_case_has_its_specs_folder_and_nothing_else_is_there() -> None:
+    assert sorted(p.name for p in COMPILED.iterdir()) == sorted(c.name for c in CASES)
+
+
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
+def test_checked_in_specs_equal_what_the_compiler_writes_now(case: ScenarioCase) -> None:
+    expected = compile_team(case.scenario())
+    folder = COMPILED / case.name
     assert sorted(f.stem for f in folder.glob("*.structuredslugs")) == sorted(expected)
     for agent, text in expected.items():
         on_disk = (folder / f"{agent}.structuredslugs").read_text()
-        stale = f"scenarios/compiled/{path.stem}/{agent}.structuredslugs is stale: make specs"
+        stale = f"scenarios/compiled/{case.name}/{agent}.structuredslugs is stale: make specs"
         assert on_disk == text, stale

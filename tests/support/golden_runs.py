@@ -1,54 +1,16 @@
-"""The golden runs: each case study (and each in assignable mode where that mode works) with
-the options its golden trace in tests/golden/ was made with. `make golden` runs this file to
-regenerate them; tests/test_golden.py compares fresh runs with them."""
+"""`make golden`: rewrite the golden trace of every run in the registry of scenario cases
+(support/scenario_cases.py) whose fresh run differs from it; tests/test_golden.py compares."""
 
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass, field
-from functools import cache
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-GOLDEN = ROOT / "tests" / "golden"
-sys.path.insert(0, str(ROOT / "src"))
+# this checkout's teamsynth, whatever else is installed (`make golden` runs from tests/)
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "src"))
 
-from teamsynth.runtime.executor import RunOptions, RunResult, simulate  # noqa: E402
+from support.scenario_cases import ROOT, RUNS  # noqa: E402
 from teamsynth.runtime.trace import diff, read_trace, write_trace  # noqa: E402
-from teamsynth.scenario.load import load_scenario  # noqa: E402
-
-
-@dataclass(frozen=True)
-class GoldenRun:
-    name: str
-    scenario: str
-    options: RunOptions = field(default_factory=RunOptions)
-
-    @property
-    def path(self) -> Path:
-        return GOLDEN / f"{self.name}.jsonl"
-
-    def run(self) -> RunResult:
-        """The run (made once per process: the tests share it)."""
-        return _run(self.scenario, self.options)
-
-
-@cache
-def _run(scenario: str, options: RunOptions) -> RunResult:
-    return simulate(load_scenario(ROOT / "scenarios" / f"{scenario}.yaml"), options)
-
-
-def golden(name: str) -> GoldenRun:
-    return next(r for r in RUNS if r.name == name)
-
-
-RUNS = (
-    *(GoldenRun(n, n) for n in ("door", "scouting", "chain", "door-flipped", "door-even")),
-    *(
-        GoldenRun(f"{n}-assignable", n, RunOptions(coordination="assignable"))
-        for n in ("door", "scouting")
-    ),
-)
 
 
 def main() -> None:
@@ -56,11 +18,11 @@ def main() -> None:
     timings alone never show up in review."""
     for run in RUNS:
         result = run.run()
-        name = run.path.relative_to(ROOT)
-        if run.path.exists() and not diff(read_trace(run.path), result.trace):
+        name = run.golden_path.relative_to(ROOT)
+        if run.golden_path.exists() and not diff(read_trace(run.golden_path), result.trace):
             print(f"{name}: unchanged")
             continue
-        write_trace(run.path, result.trace)
+        write_trace(run.golden_path, result.trace)
         print(f"{name}: written ({result.outcome.value}, {len(result.trace.ticks)} ticks)")
 
 

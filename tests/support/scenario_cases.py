@@ -1,0 +1,100 @@
+"""The one registry of scenario cases: each file in scenarios/, the options it runs with, the
+outcome expected in each coordination mode it is run in, and that run's golden trace.
+
+The golden tests (tests/test_golden.py, and `make golden` through support/golden_runs.py),
+the narratives (tests/test_runtime_narratives.py) and the checked-in specs
+(tests/test_specs_fresh.py) all iterate over it; a scenario file without a case fails there.
+A mode is listed only where its run is checked: each listed run has a golden trace. (Chain in
+assignable mode ends in a deadlock, as the README says; it is left out for the 12 s it costs.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from functools import cache
+from pathlib import Path
+
+from teamsynth.runtime.executor import Outcome, RunOptions, RunResult, simulate
+from teamsynth.scenario.load import load_scenario
+from teamsynth.scenario.model import Scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+GOLDEN = ROOT / "tests" / "golden"
+RESYNTHESIS, ASSIGNABLE = "resynthesis", "assignable"
+
+
+@dataclass(frozen=True)
+class ScenarioCase:
+    name: str
+    #: coordination mode -> the outcome its run ends with
+    outcomes: Mapping[str, Outcome]
+    options: RunOptions = field(default_factory=RunOptions)
+
+    @property
+    def path(self) -> Path:
+        return SCENARIOS / f"{self.name}.yaml"
+
+    def scenario(self) -> Scenario:
+        return load_scenario(self.path)
+
+    def runs(self) -> tuple[ScenarioRun, ...]:
+        return tuple(ScenarioRun(self, mode) for mode in self.outcomes)
+
+
+@dataclass(frozen=True)
+class ScenarioRun:
+    """One case in one coordination mode."""
+
+    case: ScenarioCase
+    mode: str
+
+    @property
+    def name(self) -> str:
+        """The golden trace's name: the scenario's, with the mode unless it is the paper's."""
+        return self.case.name if self.mode == RESYNTHESIS else f"{self.case.name}-{self.mode}"
+
+    @property
+    def expected(self) -> Outcome:
+        return self.case.outcomes[self.mode]
+
+    @property
+    def options(self) -> RunOptions:
+        return replace(self.case.options, coordination=self.mode)
+
+    @property
+    def golden_path(self) -> Path:
+        return GOLDEN / f"{self.name}.jsonl"
+
+    def run(self) -> RunResult:
+        """The run (made once per process: the tests share it)."""
+        return _run(self.case.path, self.options)
+
+
+@cache
+def _run(path: Path, options: RunOptions) -> RunResult:
+    return simulate(load_scenario(path), options)
+
+
+def _completes(*modes: str) -> dict[str, Outcome]:
+    return {mode: Outcome.COMPLETED for mode in modes}
+
+
+CASES: tuple[ScenarioCase, ...] = (
+    ScenarioCase("door", _completes(RESYNTHESIS, ASSIGNABLE)),
+    ScenarioCase("scouting", _completes(RESYNTHESIS, ASSIGNABLE)),
+    ScenarioCase("chain", _completes(RESYNTHESIS)),
+    ScenarioCase("door-flipped", _completes(RESYNTHESIS)),
+    ScenarioCase("door-even", _completes(RESYNTHESIS)),
+)
+RUNS: tuple[ScenarioRun, ...] = tuple(run for case in CASES for run in case.runs())
+
+
+def scenario_run(name: str) -> ScenarioRun:
+    """The run whose golden trace is `name` ("door", "door-assignable", …)."""
+    return next(r for r in RUNS if r.name == name)
+
+
+if len({r.name for r in RUNS}) != len(RUNS):
+    raise ValueError("scenario cases must have one run per name")
