@@ -332,6 +332,11 @@ class _Reader:
                         "use '#' for a wall and '.' for a free cell",
                         where(first + r, c),
                     )
+        free = len(rows) * cols - len(walls)
+        if free < 2:
+            # one free cell: nowhere to move, and an agent's cell a variable of zero bits,
+            # which no automaton carries for the runtime to read its state from
+            raise self.fail(node, f"grid map has {free} free cells; a team needs at least 2")
         return len(rows), cols, frozenset(walls)
 
     def obstacle_types(self, node: Node, grid: Grid) -> tuple[ObstacleType, ...]:

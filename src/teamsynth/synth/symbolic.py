@@ -79,10 +79,15 @@ class SymbolicSpec:
 
     def prime(self, u: cudd.Function) -> cudd.Function:
         """Rename pre variables to post (u must mention pre variables only)."""
-        return self.mgr.let(dict(zip(self.pre, self.post, strict=True)), u)
+        return self._rename(dict(zip(self.pre, self.post, strict=True)), u)
 
     def unprime(self, u: cudd.Function) -> cudd.Function:
-        return self.mgr.let(dict(zip(self.post, self.pre, strict=True)), u)
+        return self._rename(dict(zip(self.post, self.pre, strict=True)), u)
+
+    def _rename(self, names: dict[str, str], u: cudd.Function) -> cudd.Function:
+        # a spec without variables renames nothing, and dd logs a warning for every `let`
+        # with nothing to do ("Call to BDD.let with no effect") instead of returning u quietly
+        return self.mgr.let(names, u) if names else u
 
 
 def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
