@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import os
 import re
 import subprocess
@@ -14,11 +15,14 @@ from cogapp import Cog
 
 from support.cli_run import assert_one_error_line, run
 from teamsynth.cli import command_paths, help_pages, main
+from teamsynth.scenario.load import load_scenario
 from teamsynth.slugs.automaton import automaton_from_json
 from teamsynth.slugs.slugsin import parse_slugsin
+from teamsynth.synth.team import compile_team
 
 ROOT = Path(__file__).parents[1]
 CORRIDOR = ROOT / "examples" / "corridor.structuredslugs"
+DOOR = ROOT / "scenarios" / "door.yaml"
 README = ROOT / "README.md"
 COMMANDS = sorted(main.commands)
 COMMAND_PATHS = command_paths()
@@ -258,6 +262,139 @@ def test_compile_prints_slugsin_and_writes_the_same_text_with_o(tmp_path):
 def test_compile_of_a_missing_file_is_one_error_line(tmp_path):
     result = run("compile", tmp_path / "absent.structuredslugs")
     assert_one_error_line(result, r"error: .*absent\.structuredslugs: cannot read file: .+")
+
+
+# --- compile, check and synthesize a scenario ----------------------------------------------
+
+
+def test_compile_a_scenario_into_a_folder_writes_one_spec_per_agent(tmp_path):
+    # what `make specs` runs for every scenario
+    out = tmp_path / "compiled" / "door"
+    result = run("compile", DOOR, "-o", out)
+    assert result.exit_code == 0, result.output
+    assert result.stdout == ""
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["digit.structuredslugs", "quad.structuredslugs"]
+    for agent, text in compile_team(load_scenario(DOOR)).items():
+        written = (out / f"{agent}.structuredslugs").read_text()
+        assert written == text
+        assert written.startswith(f"# teamsynth: agent '{agent}' of scenario 'door'")
+
+
+def test_compile_a_scenario_without_a_folder_is_a_usage_error():
+    result = run("compile", DOOR)
+    assert result.exit_code == 2
+    assert "give -o FOLDER" in result.stderr
+
+
+def test_check_prints_the_warnings_on_stderr_and_valid_on_stdout():
+    result = run("check", DOOR)
+    assert result.exit_code == 0, result.output
+    assert result.stdout == f"{DOOR}: valid (2 warnings)\n"
+    warnings = result.stderr.splitlines()
+    assert len(warnings) == 2
+    assert all(w.startswith(f"warning: {DOOR}:") for w in warnings)
+    assert any("capability 'grab' of agent 'digit'" in w for w in warnings)
+
+
+def test_check_of_an_invalid_scenario_is_one_error_line_at_its_line(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(DOOR.read_text().replace("start: 14", "start: 0"))  # 0 is a wall
+    result = run("check", bad)
+    assert_one_error_line(result, re.escape(f"error: {bad}:") + r"\d+:\d+: .*\b0\b.*")
+
+
+@pytest.mark.parametrize("row, start", [(".", 0), ("#.", 1)], ids=["1x1", "one free cell"])
+def test_a_grid_with_one_free_cell_is_rejected_with_a_clear_message(tmp_path, row, start):
+    # it used to pass check, and simulate then failed: no automaton carries a cell variable
+    # of zero bits, so no node matched the agent's state
+    one = tmp_path / "one.yaml"
+    one.write_text(
+        f"name: one\ngrid:\n  map: |\n    {row}\nobstacle_types: {{}}\nagents:\n"
+        f"  quad: {{capabilities: [fly], motion: omni, start: {start}, stay: true}}\n"
+    )
+    for command in ("check", "simulate"):
+        result = run(command, one)
+        pattern = re.escape(f"error: {one}:") + r"\d+:\d+: grid map has 1 free cells; .+"
+        assert_one_error_line(result, pattern)
+
+
+def test_synthesize_a_scenario_writes_every_agent_s_files_and_verify_accepts_them(tmp_path):
+    out = tmp_path / "door"
+    result = run("synthesize", DOOR, "-o", out, "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["scenario"] == "door"
+    assert [row["agent"] for row in doc["agents"]] == ["quad", "digit"]
+    for row in doc["agents"]:
+        assert row["verdict"] == "realizable"
+        assert row["strategy_nodes"] > 0
+        spec, slugsin, strategy = (Path(f) for f in row["files"])
+        assert [spec.suffix, slugsin.suffix, strategy.suffix] == [
+            ".structuredslugs",
+            ".slugsin",
+            ".json",
+        ]
+        assert row["spec"] == str(spec)
+        verified = run("verify", spec, strategy)
+        assert verified.exit_code == 0, verified.output
+        assert parse_slugsin(slugsin.read_text(), str(slugsin)).outputs
+
+
+def test_synthesize_a_scenario_prints_a_table_naming_the_folder(tmp_path):
+    out = tmp_path / "door"
+    result = run("synthesize", DOOR, "-o", out)
+    assert result.exit_code == 0, result.output
+    assert re.search(r"quad\s+│ realizable", result.stdout)
+    assert re.search(r"digit\s+│ realizable", result.stdout)
+    assert f"files in {out}" in result.stdout.replace("\n", "")
+
+
+# --- synthesize --counterstrategy (builtin) -------------------------------------------------
+
+
+def test_builtin_counterstrategy_is_written_when_unrealizable(spec_file, tmp_path):
+    env = tmp_path / "env.json"
+    result = run("synthesize", spec_file(NO_MOVE), "--counterstrategy", env, "--json")
+    assert result.exit_code == 1, result.output
+    doc = json.loads(result.stdout)
+    assert doc["verdict"] == "unrealizable"
+    assert doc["counterstrategy"] == str(env)
+    written = json.loads(env.read_text())
+    assert written["teamsynth"]["kind"] == "counterstrategy"
+    assert written["variables"] == ["a", "x"]
+    assert automaton_from_json(env.read_text(), str(env)).nodes
+
+
+def test_builtin_counterstrategy_of_a_realizable_spec_writes_nothing(spec_file, tmp_path):
+    env = tmp_path / "env.json"
+    result = run("synthesize", spec_file(KEEP_X), "--counterstrategy", env, "--json")
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["message"] == "realizable: no counterstrategy to write"
+    assert not env.exists()
+
+
+def test_counterstrategy_of_a_scenario_is_a_usage_error(tmp_path):
+    result = run("synthesize", DOOR, "--counterstrategy", tmp_path / "env.json")
+    assert result.exit_code == 2
+    assert "--counterstrategy takes a single spec" in result.stderr
+
+
+# --- specs without variables ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "text, code", [("[SYS_TRANS]\n1\n", 0), ("[SYS_INIT]\n0\n", 1)], ids=["win", "lose"]
+)
+def test_a_spec_without_variables_is_solved_without_dd_warnings(
+    spec_file, tmp_path, caplog, text, code
+):
+    # dd logged "Call to `BDD.let` with no effect" for each renaming of no variables
+    result = run("synthesize", spec_file(text), "--counterstrategy", tmp_path / "env.json")
+    assert result.exit_code == code, result.output
+    assert re.search(r"variables\s+0\b", result.stdout)
+    assert [r.getMessage() for r in caplog.records if r.levelno >= logging.WARNING] == []
+    assert result.stderr == ""
 
 
 # --- output files that cannot be written ----------------------------------------------------

@@ -32,10 +32,7 @@ RANKS = {
 
 #: upward imports in files that others were changing when this test was written, each with
 #: its way down; `test_each_waiting_import_is_still_there` makes the entry go with the import
-WAITING = {
-    # synth/run.py: result.summary(spec_path) (SynthResult's own data) instead
-    "teamsynth.synth.run (synth) imports teamsynth.view.terminal (view)",
-}
+WAITING: set[str] = set()
 
 
 def module_name(path: Path, src: Path) -> str:

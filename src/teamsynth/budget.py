@@ -209,10 +209,12 @@ def headroom_bytes() -> int | None:
 
 
 def memory_exceeded(budget: Budget | None = None) -> MemoryLimitExceeded:
-    doing = (budget or current()).doing
+    work = budget or current()
+    # outside any budget nothing names the phase ("while starting" would be wrong)
+    doing = "" if work is _UNLIMITED else f" while {work.doing}"
     if _memory_limit_mib is None:
-        return MemoryLimitExceeded(f"out of memory while {doing}")
-    return MemoryLimitExceeded(f"memory limit of {_memory_limit_mib} MiB reached while {doing}")
+        return MemoryLimitExceeded(f"out of memory{doing}")
+    return MemoryLimitExceeded(f"memory limit of {_memory_limit_mib} MiB reached{doing}")
 
 
 @contextmanager

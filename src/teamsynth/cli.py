@@ -7,18 +7,20 @@ import dataclasses
 import functools
 import gc
 import json
+import math
 import sys
-from collections.abc import Callable
+import traceback
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import click
 
 from teamsynth import __version__, budget
 from teamsynth.budget import Budget
 from teamsynth.errors import Location, TeamsynthError
-from teamsynth.io import write_atomically
+from teamsynth.io import check_outputs, folder_atomically, write_all_atomically, write_atomically
 from teamsynth.scenario.paths import is_scenario_path
 from teamsynth.slugs.nogc import cyclic_gc_paused
 from teamsynth.synth.result import Semantics, SynthOptions
@@ -27,7 +29,6 @@ from teamsynth.view.terminal import (
     progress,
     render_result,
     render_team,
-    result_summary,
 )
 
 # At exit, the interpreter's last collections would scan every object still alive (the parse
@@ -36,21 +37,94 @@ from teamsynth.view.terminal import (
 atexit.register(gc.freeze)
 
 
+#: exit status of a run stopped by SIGINT (Ctrl-C), as shells report it: 128 + 2
+EXIT_INTERRUPTED = 130
+#: exit status of an unexpected exception: a bug in teamsynth, not in what the user gave it
+EXIT_BUG = 3
+_PACKAGE = Path(__file__).resolve().parent
+
+
 def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
-    """The one place a TeamsynthError becomes a single stderr line and an exit code."""
+    """The one place an exception becomes an exit code and at most one stderr line: a
+    TeamsynthError its own (2 unless it says so), RecursionError and MemoryError a tool
+    failure (2), Ctrl-C 130 and silence, anything else a bug (3, traceback under --debug).
+    Click's own exceptions (usage errors, --help) pass through to click."""
 
     @functools.wraps(command)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
             return command(*args, **kwargs)
-        except TeamsynthError as e:
-            click.echo(f"error: {e}", err=True)
-            code = e.exit_code
+        except (click.ClickException, click.exceptions.Exit, click.Abort):
+            raise
+        except BaseException as e:  # noqa: B036 -- SystemExit is re-raised by _exit_code
+            code = _exit_code(e)
         # exit outside the handler: SystemExit must not drag e's traceback (frames holding
         # BDDs) along as its __context__, where a collected cycle frees the manager too early
         sys.exit(code)
 
     return wrapper
+
+
+def _exit_code(e: BaseException) -> int:
+    """Say what went wrong on stderr, in one line; the exit code for it."""
+    if isinstance(e, SystemExit | GeneratorExit):
+        raise e
+    if isinstance(e, KeyboardInterrupt):
+        return EXIT_INTERRUPTED
+    if isinstance(e, RecursionError):
+        limit = sys.getrecursionlimit()
+        e = TeamsynthError(f"input nested too deeply (beyond Python's recursion limit, {limit})")
+    elif isinstance(e, MemoryError):
+        e = budget.memory_exceeded()
+    if isinstance(e, TeamsynthError):
+        click.echo(f"error: {e}", err=True)
+        return e.exit_code
+    if _debugging():
+        traceback.print_exception(e, file=sys.stderr)
+    click.echo(
+        f"error: internal error, a bug in teamsynth: {_where(e)}; please report it "
+        "with the command line, and its output with `teamsynth --debug`, to the "
+        "teamsynth issue tracker",
+        err=True,
+    )
+    return EXIT_BUG
+
+
+def _where(e: BaseException) -> str:
+    """`Type: message at teamsynth/FILE:LINE in FUNCTION`, the innermost frame of our own."""
+    what = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
+    ours = [
+        f
+        for f in traceback.extract_tb(e.__traceback__)
+        if Path(f.filename).resolve().is_relative_to(_PACKAGE)
+    ]
+    if not ours:
+        return what
+    f = ours[-1]
+    file = Path(f.filename).resolve().relative_to(_PACKAGE.parent).as_posix()
+    return f"{what} at {file}:{f.lineno} in {f.name}"
+
+
+def _debugging() -> bool:
+    ctx = click.get_current_context(silent=True)
+    return bool(ctx and ctx.find_root().params.get("debug"))
+
+
+class FiniteFloatRange(click.FloatRange):
+    """A FloatRange that also refuses nan (which passes every comparison) and infinity."""
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> Any:
+        number = super().convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        return number
+
+
+class Group(click.Group):
+    """Ctrl-C or a bug outside any command (while click parses, say) is reported as inside."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        return reports_errors(super().invoke)(ctx)
 
 
 def without_cyclic_gc(command: Callable[..., Any]) -> Callable[..., Any]:
@@ -104,12 +178,12 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
             click.option(
                 "--slugs",
                 "slugs_path",
-                type=click.Path(dir_okay=False),
+                type=click.Path(),
                 help="The slugs binary (else $TEAMSYNTH_SLUGS, else slugs on PATH).",
             ),
             click.option(
                 "--timeout",
-                type=click.FloatRange(min=0, min_open=True),
+                type=FiniteFloatRange(min=0, min_open=True),
                 metavar="S",
                 help="Give up after S seconds (exit 2): for synthesize the whole command, "
                 "reading and parsing included; for simulate each synthesis.",
@@ -147,9 +221,17 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
     return semantics_option(command)
 
 
+#: what --memory-limit's help adds about this machine (help_pages leaves it out)
+_MEMORY_HERE = (
+    ""
+    if budget.default_memory_limit_mib() is None
+    else f", here {budget.default_memory_limit_mib()} MiB"
+)
+
+
 def memory_option(command: Callable[..., Any]) -> Callable[..., Any]:
     default = budget.default_memory_limit_mib()
-    here = "" if default is None else f", here {default} MiB"
+    here = _MEMORY_HERE
     return click.option(
         "--memory-limit",
         type=int,
@@ -160,18 +242,25 @@ def memory_option(command: Callable[..., Any]) -> Callable[..., Any]:
     )(command)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.group(cls=Group, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="teamsynth")
-def main() -> None:
+@click.option(
+    "--debug", is_flag=True, help="On an internal error (exit 3), print the traceback too."
+)
+def main(debug: bool) -> None:
     """Correct-by-construction task planning for heterogeneous robot teams.
 
     Specifications are SLUGS's formats: structured slugs (.structuredslugs) or slugsin;
     scenarios (.yaml) describe a grid world and a team, compiled to one spec per agent.
+
+    Exit status: 0 success; 1 a negative answer (unrealizable, rejected, operator needed,
+    deadlock, traces differ); 2 bad input or a tool failure (timeouts included); 3 an
+    internal error (a bug in teamsynth); 130 interrupted (Ctrl-C).
     """
 
 
 @main.command()
-@click.argument("spec", type=click.Path(dir_okay=False))
+@click.argument("spec", type=click.Path())
 @click.option(
     "-o",
     "--output",
@@ -189,14 +278,17 @@ def compile(spec: str, output: str | None) -> None:
         from teamsynth.scenario.load import load_scenario
         from teamsynth.synth.team import compile_team
 
-        specs = compile_team(load_scenario(spec))
         if output is None:
             raise click.UsageError("a scenario compiles to one file per agent: give -o FOLDER")
-        for agent, text in specs.items():
-            write_atomically(Path(output) / f"{agent}.structuredslugs", text)
+        check_outputs({}, [spec], folders={"-o": output})
+        specs = compile_team(load_scenario(spec))
+        write_all_atomically(
+            {Path(output) / f"{agent}.structuredslugs": text for agent, text in specs.items()}
+        )
         return
     from teamsynth.slugs.structured import read_structured
 
+    check_outputs({"-o": output}, [spec])
     text = read_structured(spec)
     if output:
         write_atomically(Path(output), text)
@@ -205,7 +297,7 @@ def compile(spec: str, output: str | None) -> None:
 
 
 @main.command()
-@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.argument("scenario", type=click.Path())
 @reports_errors
 def check(scenario: str) -> None:
     """Validate SCENARIO and print its warnings (e.g. an obstacle no agent can resolve).
@@ -224,13 +316,11 @@ def check(scenario: str) -> None:
 
 
 @main.command()
-@click.argument("spec", type=click.Path(dir_okay=False))
-@click.option(
-    "-o", "--output", type=click.Path(dir_okay=False), help="Write the strategy (JSON) here."
-)
+@click.argument("spec", type=click.Path())
+@click.option("-o", "--output", type=click.Path(), help="Write the strategy (JSON) here.")
 @click.option(
     "--counterstrategy",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="If unrealizable, write the environment's winning strategy (JSON) here.",
 )
 @click.option(
@@ -303,6 +393,7 @@ def synthesize(
 def _synthesize_spec(spec, options, backend, output, counterstrategy, as_json, out, err) -> int:
     from teamsynth.synth.run import synthesize_file
 
+    check_outputs({"-o": output, "--counterstrategy": counterstrategy}, [spec])
     with progress(err, f"synthesizing {Path(spec).name}") as bar:
         result, summary = synthesize_file(
             spec, options, backend, output, counterstrategy, bar.update
@@ -311,6 +402,7 @@ def _synthesize_spec(spec, options, backend, output, counterstrategy, as_json, o
         click.echo(json.dumps(summary))
     else:
         render_result(out, summary)
+    _report_failure(spec, result)
     return result.verdict.exit_code
 
 
@@ -318,18 +410,28 @@ def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> i
     from teamsynth.scenario.load import load_scenario
     from teamsynth.synth.team import synthesize_team
 
+    check_outputs({}, [spec], folders={"-o": output})
     with progress(err, "synthesizing") as bar, Budget(options.timeout, bar.update).active():
         # the timeout counts from here, for the whole team (as for a single spec)
         scenario = load_scenario(spec)
         bar.title = f"synthesizing {scenario.name}"
         out_dir = Path(output) if output else Path("build") / scenario.name
-        outcomes = synthesize_team(scenario, out_dir, options, backend, bar.update)
+        if output is None:
+            check_outputs({}, [spec], folders={"-o": out_dir})
+        # a second run replaces the first one's files, a stale strategy included
+        own = [
+            f"{a.name}{suffix}"
+            for a in scenario.agents
+            for suffix in (".structuredslugs", ".slugsin", ".json")
+        ]
+        with folder_atomically(out_dir, own) as staging:
+            outcomes = synthesize_team(scenario, staging, options, backend, bar.update)
     rows = [
         {
             "agent": o.agent,
-            **result_summary(o.result, str(o.files[0])),
+            **o.result.summary(str(out_dir / o.files[0].name)),
             "seconds": round(o.seconds, 4),
-            "files": [str(f) for f in o.files],
+            "files": [str(out_dir / f.name) for f in o.files],
         }
         for o in outcomes
     ]
@@ -337,12 +439,21 @@ def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> i
         click.echo(json.dumps({"scenario": scenario.name, "agents": rows}))
     else:
         render_team(out, scenario.name, rows, out_dir)
+    for o in outcomes:
+        _report_failure(f"{spec} ({o.agent})", o.result)
     return max(o.result.verdict.exit_code for o in outcomes)
 
 
+def _report_failure(source: str, result) -> None:
+    """A backend that could not decide (timed out, failed, unsupported) is an error, said
+    on stderr too: the stdout table may go to a file nobody reads."""
+    if result.verdict.exit_code == 2:
+        click.echo(f"error: {source}: {result.verdict.value}: {result.message}", err=True)
+
+
 @main.command()
-@click.argument("spec", type=click.Path(dir_okay=False))
-@click.argument("automaton", type=click.Path(dir_okay=False))
+@click.argument("spec", type=click.Path())
+@click.argument("automaton", type=click.Path())
 @semantics_option
 @click.option("--json", "as_json", is_flag=True, help="The report as one JSON object on stdout.")
 @reports_errors
@@ -460,7 +571,7 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
 
 
 @main.command()
-@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.argument("scenario", type=click.Path())
 @click.option(
     "--cycles",
     type=int,
@@ -509,24 +620,24 @@ def _run_view(out, scenario, quiet: bool, as_json: bool, delay: float):
 @click.option(
     "--trace",
     "trace_path",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="Write the run's trace (JSON Lines) here, completely or not at all.",
 )
 @click.option(
     "--waypoints",
     "waypoints_path",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="Write each agent's cell centre in metres per tick (CSV) here.",
 )
 @click.option(
     "--html",
     "html_path",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="Write a self-contained HTML replay of the run here (as `teamsynth replay`).",
 )
 @click.option(
     "--delay",
-    type=click.FloatRange(min=0),
+    type=FiniteFloatRange(min=0),
     default=0.2,
     show_default=True,
     help="Seconds each frame of the live view stays up.",
@@ -577,8 +688,6 @@ def simulate(
     Example: teamsynth simulate scenarios/door.yaml --trace build/door.jsonl
     """
     from teamsynth.runtime.executor import simulate as run_scenario
-    from teamsynth.runtime.trace import write_trace
-    from teamsynth.runtime.waypoints import write_waypoints
     from teamsynth.scenario.load import load_scenario
     from teamsynth.view.terminal import render_run_summary, run_summary
 
@@ -602,6 +711,9 @@ def simulate(
         _at_least("--max-ticks", max_ticks, 1)
         options = dataclasses.replace(options, max_ticks=max_ticks)
     _at_least("--memory-limit", memory_limit, 1)
+    check_outputs(
+        {"--trace": trace_path, "--waypoints": waypoints_path, "--html": html_path}, [scenario]
+    )
     model = load_scenario(scenario)
     out, _ = consoles(no_color, as_json)
     # no deadline for the run (--timeout bounds each synthesis); the budget names the phase
@@ -612,14 +724,7 @@ def simulate(
         _run_view(out, model, quiet, as_json, delay) as on_tick,
     ):
         result = run_scenario(model, options, on_tick)
-    if trace_path:
-        write_trace(Path(trace_path), result.trace)
-    if waypoints_path:
-        write_waypoints(Path(waypoints_path), result.trace, model.grid)
-    if html_path:
-        from teamsynth.view.html import write_replay
-
-        write_replay(Path(html_path), result.trace, scenario)
+    _write_run(result.trace, model.grid, scenario, trace_path, waypoints_path, html_path)
     summary = run_summary(result)
     if as_json:
         click.echo(json.dumps(summary))
@@ -630,12 +735,25 @@ def simulate(
     sys.exit(code)
 
 
+def _write_run(trace, grid, source, trace_path, waypoints_path, html_path) -> None:
+    """The run's files, all of them or none (a failed or interrupted write changes none)."""
+    from teamsynth.runtime.waypoints import waypoints_csv
+    from teamsynth.view.html import replay_html
+
+    render = {
+        trace_path: trace.to_jsonl,
+        waypoints_path: lambda: waypoints_csv(trace, grid),
+        html_path: lambda: replay_html(trace, source),
+    }
+    write_all_atomically({Path(p): text() for p, text in render.items() if p})
+
+
 @main.command()
-@click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
+@click.argument("trace_path", metavar="TRACE", type=click.Path())
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).",
 )
 @click.option(
@@ -661,22 +779,23 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
     from teamsynth.view.plot import write_plot
 
     target = Path(output) if output else Path(trace_path).with_suffix(".png")
+    check_outputs({"-o": target}, [trace_path])
     picture = write_plot(trace_path, target, panels)
     if not quiet:
         click.echo(f"{target}: {len(picture.grids)} panel{'s' * (len(picture.grids) > 1)}")
 
 
 @main.command()
-@click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
+@click.argument("trace_path", metavar="TRACE", type=click.Path())
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="The animation to write, .gif, or .mp4 with ffmpeg on PATH (default: TRACE as .gif).",
 )
 @click.option(
     "--fps",
-    type=click.FloatRange(min=0.5, max=50),
+    type=FiniteFloatRange(min=0.5, max=50),
     default=4,
     show_default=True,
     help="Frames (ticks) per second.",
@@ -696,6 +815,7 @@ def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_col
     from teamsynth.view.animate import write_animation
 
     target = Path(output) if output else Path(trace_path).with_suffix(".gif")
+    check_outputs({"-o": target}, [trace_path])
     count = write_animation(trace_path, target, fps)
     if not quiet:
         click.echo(f"{target}: {count} frames at {fps:g} per second")
@@ -710,8 +830,8 @@ def trace() -> None:
 
 
 @trace.command("diff")
-@click.argument("a", type=click.Path(dir_okay=False))
-@click.argument("b", type=click.Path(dir_okay=False))
+@click.argument("a", type=click.Path())
+@click.argument("b", type=click.Path())
 @output_options(quiet="Print nothing; the exit status tells.")
 @reports_errors
 def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
@@ -736,11 +856,11 @@ def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
 
 
 @main.command()
-@click.argument("trace_path", metavar="TRACE", type=click.Path(dir_okay=False))
+@click.argument("trace_path", metavar="TRACE", type=click.Path())
 @click.option(
     "-o",
     "--output",
-    type=click.Path(dir_okay=False),
+    type=click.Path(),
     help="The HTML file to write (default: TRACE with the suffix .html).",
 )
 @output_options(quiet="Print nothing; the exit status tells.")
@@ -759,9 +879,63 @@ def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> 
     from teamsynth.view.html import replay_file
 
     target = Path(output) if output else Path(trace_path).with_suffix(".html")
+    check_outputs({"-o": target}, [trace_path])
     trace = replay_file(trace_path, target)
     if not quiet:
         click.echo(
             f"{target}: replay of {trace.header.get('scenario', '?')}, "
             f"ticks 0-{len(trace.ticks) - 1}"
         )
+
+
+def command_paths(group: click.Group = main) -> list[tuple[str, ...]]:
+    """Every command and subcommand, as the words after `teamsynth`, in help order."""
+    paths: list[tuple[str, ...]] = []
+    for name in group.list_commands(click.Context(group)):
+        command = group.commands[name]
+        paths.append((name,))
+        if isinstance(command, click.Group):
+            paths += [(name, *sub) for sub in command_paths(command)]
+    return paths
+
+
+def help_pages(width: int = 88) -> list[tuple[str, str]]:
+    """(`teamsynth COMMAND`, its --help) for the group and every command, at a fixed width
+    and without this machine's memory figure: the README's command reference, the same
+    text on every machine."""
+    pages = []
+    with _without_machine_figures():
+        for path in [(), *command_paths()]:
+            ctx = click.Context(
+                main,
+                info_name="teamsynth",
+                terminal_width=width,
+                max_content_width=width,
+                **main.context_settings,
+            )
+            command: click.Command = main
+            for word in path:  # every word but the last names a group (command_paths)
+                command = cast(click.Group, command).commands[word]
+                ctx = click.Context(command, info_name=word, parent=ctx)
+            pages.append((" ".join(("teamsynth", *path)), command.get_help(ctx)))
+    return pages
+
+
+@contextmanager
+def _without_machine_figures() -> Iterator[None]:
+    """--memory-limit's help without this machine's default while the block formats help
+    (taken out before wrapping, since its digits move every line break after it)."""
+    options = [
+        o
+        for command in main.commands.values()  # the top-level commands hold the option
+        for o in command.params
+        if isinstance(o, click.Option) and o.name == "memory_limit"
+    ]
+    saved = [o.help for o in options]
+    for o in options:
+        o.help = (o.help or "").replace(_MEMORY_HERE, "")
+    try:
+        yield
+    finally:
+        for o, text in zip(options, saved, strict=True):
+            o.help = text

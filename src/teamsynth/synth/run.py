@@ -10,7 +10,6 @@ from teamsynth.slugs.automaton import write_automaton
 from teamsynth.slugs.load import load_spec
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
-from teamsynth.view.terminal import result_summary
 
 
 def synthesize_file(
@@ -33,7 +32,7 @@ def synthesize_file(
         # what is left, for a backend that only takes a number (slugs' subprocess)
         solving = dataclasses.replace(options, timeout=limits.remaining(), progress=progress)
         result = engine.solve(spec, solving)
-    summary = result_summary(result, spec_path)
+    summary = result.summary(spec_path)
     if strategy_path and result.strategy is not None:
         write_automaton(strategy_path, result.strategy)
         summary["strategy"] = strategy_path
