@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from support.cli_run import assert_one_error_line, run
+from support.trace_checks import events
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.scenario.load import load_scenario, parse_scenario
@@ -90,3 +91,41 @@ def test_simulate_max_ticks_ends_the_run_with_a_non_zero_exit():
     result = run("simulate", SCENARIOS / "door.yaml", "-q", "--max-ticks", "3", "--json")
     assert result.exit_code == 1, result.output
     assert '"tick limit"' in result.stdout
+
+
+#: Digit's corridor (cells 10, 19, 28) runs through an uncertain region whose resolution
+#: states are the corridor's own cells; the quadcopter patrols a room walled off from it.
+CUT_OFF = "    #########\n    #.#.....#\n    #.#.....#\n    #.#.....#\n    #########\n"
+UNCERTAIN_19 = "[{cell: 19, type: uncertain, traversable: true}]"
+
+
+def cut_off(quad_capabilities: str):
+    return scenario(
+        "  digit: {capabilities: [push], motion: omni, start: 10, patrol: [10, 28]}\n"
+        f"  quad: {{capabilities: [{quad_capabilities}], motion: omni, start: 12,"
+        " patrol: [12, 34]}\n",
+        UNCERTAIN_19,
+        CUT_OFF,
+    )
+
+
+@pytest.mark.parametrize("rule", ["nearest", "first"])
+def test_a_capable_agent_that_cannot_reach_a_resolution_state_is_the_reason_given(rule):
+    result = simulate(cut_off("fly, sense"), RunOptions(assign=rule))
+    assert result.outcome is Outcome.OPERATOR_NEEDED
+    assert result.message == (
+        "operator needed: quad can sense the uncertain at cell 19 but it cannot reach any of "
+        "its resolution states [10, 28] with what is known now; it blocks digit's objective "
+        "patrol [10, 28]"
+    )
+    assert events(result.trace, "helper_assigned") == []
+    ((_, needed),) = events(result.trace, "operator_needed")
+    assert (needed["agent"], needed["cell"], needed["obstacle"]) == ("digit", 19, "uncertain")
+
+
+def test_no_agent_with_the_capability_is_the_reason_given_when_none_has_it():
+    result = simulate(cut_off("fly"), RunOptions())
+    assert result.outcome is Outcome.OPERATOR_NEEDED
+    assert result.message.startswith(
+        "operator needed: no other agent has the capability to sense the uncertain at cell 19"
+    )

@@ -354,8 +354,8 @@ class _Run:
             case Help(action=action, assignment=None):
                 self.help_requested(name, obstacle, action)
                 reason = (
-                    f"no agent can {action} the {obstacle.type} at cell {obstacle.cell}, which "
-                    f"blocks {name}'s objective {team.objectives[name].describe()}"
+                    f"{decision.why_not(team.world)}; it blocks {name}'s objective "
+                    f"{team.objectives[name].describe()}"
                 )
                 raise _Stop(team.operator_needed(name, reason, obstacle))
             case Help(action=action, assignment=chosen):

@@ -6,10 +6,12 @@ the way to resolve needs no second helper. Otherwise the helper is chosen by a r
 there is none an operator is needed.
 
 The candidates are the agents, other than the blocked one, whose capabilities contain the
-obstacle's action. Rule `nearest` (default): the candidate with the fewest moves, under its
-motion model and what is known now, to one of the obstacle's resolution states; ties go to
-the name that sorts first; candidates that cannot reach one are skipped. Rule `first`: the
-paper's Algorithm 1 literally, the first candidate in the scenario's order.
+obstacle's action and that can reach one of the obstacle's resolution states, under their
+motion models and what is known now. Rule `nearest` (default): the candidate with the fewest
+moves to one; ties go to the name that sorts first. Rule `first`: the paper's Algorithm 1,
+the first candidate in the scenario's order. With no candidate an operator is needed, told
+the true reason: no agent has the capability, or the capable ones cannot reach a resolution
+state.
 """
 
 from __future__ import annotations
@@ -46,6 +48,12 @@ def nearest(world: World, agent: Agent, start: State, targets: tuple[int, ...]) 
     return min((t for t in targets if t in best), key=lambda t: (best[t], t), default=None)
 
 
+def capable(world: World, obstacle: Obstacle, blocked: str) -> tuple[Agent, ...]:
+    """The agents other than `blocked` with the obstacle's action, in scenario order."""
+    agents = world.scenario.agents
+    return tuple(a for a in agents if a.name != blocked and world.can_resolve(a, obstacle))
+
+
 def assign(
     world: World,
     obstacle: Obstacle,
@@ -54,18 +62,16 @@ def assign(
     rule: str = "nearest",
 ) -> Assignment | None:
     """The helper for `obstacle` under `rule`, or None when no agent can resolve it."""
-    scenario = world.scenario
-    targets = scenario.resolution_states(obstacle.hidden)
-    able = [a for a in scenario.agents if a.name != blocked and world.can_resolve(a, obstacle)]
+    targets = world.scenario.resolution_states(obstacle.hidden)
     found = [
         Assignment(
             a.name, obstacle, targets, distance(world, a, states[a.name], frozenset(targets))
         )
-        for a in able
+        for a in capable(world, obstacle, blocked)
     ]
-    if rule == "first":
-        return found[0] if found else None
     reachable = [f for f in found if f.distance is not None]
+    if rule == "first":
+        return reachable[0] if reachable else None
     return min(reachable, key=lambda f: (f.distance, f.helper), default=None)
 
 
@@ -86,11 +92,28 @@ class Join:
 
 @dataclass(frozen=True)
 class Help:
-    """A helper is asked to resolve the obstacle (`assignment` None: no agent can)."""
+    """A helper is asked to resolve the obstacle (`assignment` None: no agent can, and
+    `capable` says why: empty, none has the action; else those that have it cannot reach a
+    resolution state)."""
 
     obstacle: Obstacle
     action: str
     assignment: Assignment | None
+    capable: tuple[str, ...] = ()
+
+    def why_not(self, world: World) -> str:
+        """Why no agent was assigned, naming the obstacle by type and cell."""
+        o, action = self.obstacle, self.action
+        what = f"the {o.type} at cell {o.cell}"
+        if not self.capable:
+            return f"no other agent has the capability to {action} {what}"
+        who = " and ".join(", ".join(self.capable).rsplit(", ", 1))
+        states = list(world.scenario.resolution_states(o.hidden))
+        cannot = "it cannot" if len(self.capable) == 1 else "none of them can"
+        return (
+            f"{who} can {action} {what} but {cannot} reach any of its resolution states "
+            f"{states} with what is known now"
+        )
 
 
 Decision = Avoid | Join | Help
@@ -110,4 +133,6 @@ def violation_resolution(
     frame = stack.frame_for(obstacle.cell)
     if frame is not None:
         return Join(obstacle, frame)
-    return Help(obstacle, world.action(obstacle), assign(world, obstacle, states, blocked, rule))
+    able = tuple(a.name for a in capable(world, obstacle, blocked))
+    chosen = assign(world, obstacle, states, blocked, rule)
+    return Help(obstacle, world.action(obstacle), chosen, able)
