@@ -21,7 +21,7 @@ import json
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar, overload
 
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import read_text, write_atomically
@@ -40,6 +40,9 @@ from teamsynth.scenario.model import (
 
 #: the event kinds, in the order summaries count them (the fields: runtime/events.py)
 EVENT_KINDS = tuple(EVENTS)
+
+
+E = TypeVar("E", bound=Event)
 
 
 class TraceError(TeamsynthError):
@@ -64,7 +67,13 @@ class AgentSnapshot:
 class Tick:
     tick: int
     agents: Mapping[str, AgentSnapshot]
+    #: the tick's events; JSON records given here are read (and checked) as events
     events: tuple[Event, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not all(isinstance(e, Event) for e in self.events):
+            typed = tuple(e if isinstance(e, Event) else event_from_json(e) for e in self.events)
+            object.__setattr__(self, "events", typed)
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -87,11 +96,21 @@ class Trace:
     def to_jsonl(self) -> str:
         return "".join(json.dumps(line, sort_keys=False) + "\n" for line in self.lines())
 
-    def events(self, kind: str | None = None) -> list[tuple[int, Event]]:
-        """(tick, event) pairs in order, of one kind or all."""
-        if kind is not None and kind not in EVENTS:
-            raise ValueError(f"unknown event kind '{kind}'; kinds are: {', '.join(EVENTS)}")
-        return [(t.tick, e) for t in self.ticks for e in t.events if kind in (None, e.kind)]
+    @overload
+    def events(self, kind: type[E]) -> list[tuple[int, E]]: ...
+
+    @overload
+    def events(self, kind: str | None = None) -> list[tuple[int, Event]]: ...
+
+    def events(self, kind: str | type[Event] | None = None) -> list[tuple[int, Any]]:
+        """(tick, event) pairs in order: all, or of one kind (its class or its name)."""
+        if isinstance(kind, str):
+            if kind not in EVENTS:
+                raise ValueError(f"unknown event kind '{kind}'; kinds are: {', '.join(EVENTS)}")
+            kind = EVENTS[kind]
+        return [
+            (t.tick, e) for t in self.ticks for e in t.events if kind is None or isinstance(e, kind)
+        ]
 
 
 def event(kind: str, **fields: Any) -> Event:

@@ -22,11 +22,12 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from teamsynth.errors import Location
+from teamsynth.runtime.events import Event
+from teamsynth.runtime.replay import Replay
 from teamsynth.runtime.trace import Tick
 from teamsynth.view.drawing import (
     STYLE,
     PictureError,
-    Run,
     agent_colours,
     agent_offsets,
     atomic_output,
@@ -40,21 +41,19 @@ from teamsynth.view.drawing import (
     view_limits,
 )
 from teamsynth.view.live import agent_letters
-from teamsynth.view.terminal import describe_event
+from teamsynth.view.terminal import LOG_QUIET, event_words
 
 FORMATS = ("gif", "mp4")
 DPI = 80
-#: event kinds the caption leaves out (the terminal log leaves synthesis out too)
-QUIET = frozenset({"synthesis"})
 CAPTION_LINES = 3
 MARKERS = {"N": "^", "E": ">", "S": "v", "W": "<"}
 FFMPEG_TIMEOUT_S = 300
 
 
-def caption(run: Run, tick: Tick) -> list[tuple[str, str]]:
+def caption(run: Replay, tick: Tick) -> list[tuple[str, str]]:
     """(text, colour) lines under the grid: the tick's events, else the latest earlier one
     in grey; then each agent's goal and stack depth."""
-    events = [e for e in tick.events if e.get("event") not in QUIET]
+    events = [e for e in tick.events if type(e) not in LOG_QUIET]
     lines: list[tuple[str, str]] = []
     if events:
         shown = events[:CAPTION_LINES]
@@ -63,7 +62,7 @@ def caption(run: Run, tick: Tick) -> list[tuple[str, str]]:
             lines[-1] = (lines[-1][0] + f"  (+{len(events) - len(shown)} more)", "black")
     else:
         earlier = [
-            (t, e) for t, e in run.trace.events() if t < tick.tick and e.get("event") not in QUIET
+            (t, e) for t, e in run.trace.events() if t < tick.tick and type(e) not in LOG_QUIET
         ]
         if earlier:
             t, e = earlier[-1]
@@ -73,8 +72,8 @@ def caption(run: Run, tick: Tick) -> list[tuple[str, str]]:
     return [*lines, (goals, "#333333")]
 
 
-def _event_line(e) -> str:
-    who, what = describe_event(dict(e))
+def _event_line(e: Event) -> str:
+    who, what = event_words(e)
     return f"{who}: {what}"
 
 
@@ -82,7 +81,7 @@ class Frames:
     """The animation's figure, built once: iterate for one RGB image per tick (all the same
     size); `pixel` says where a cell's centre is in them."""
 
-    def __init__(self, run: Run):
+    def __init__(self, run: Replay):
         self.run = run
         with rc_context(STYLE):
             self._build()
@@ -192,11 +191,7 @@ class Frames:
             canvas.restore_region(background)
             self.title.set_text(f"{run.scenario.name} · tick {tick.tick} / {end}")
             for n in run.agents:
-                snap = tick.agents.get(n)
-                if snap is None:
-                    self.bodies[n].set_data([], [])
-                    self.labels[n].set_text("")
-                    continue
+                snap = tick.agents[n]  # the replay checked every agent is in every tick
                 cx, cy = centre(grid, snap.cell)
                 point = (cx + self.offsets[n][0], cy + self.offsets[n][1])
                 path[n].append(point)
@@ -230,7 +225,7 @@ def write_animation(trace: str | Path, path: Path, fps: float = 4.0) -> int:
         return _write_mp4(run, tmp, fps, ffmpeg)
 
 
-def _write_gif(run: Run, tmp: Path, fps: float) -> int:
+def _write_gif(run: Replay, tmp: Path, fps: float) -> int:
     # Pillow's default (median cut) quantizer takes seconds a run; octree takes a tenth
     images = [im.quantize(colors=128, method=Image.Quantize.FASTOCTREE) for im in Frames(run)]
     durations = [round(1000 / fps)] * len(images)
@@ -241,7 +236,7 @@ def _write_gif(run: Run, tmp: Path, fps: float) -> int:
     return len(images)
 
 
-def _write_mp4(run: Run, tmp: Path, fps: float, ffmpeg: str) -> int:
+def _write_mp4(run: Replay, tmp: Path, fps: float, ffmpeg: str) -> int:
     with tempfile.TemporaryDirectory(prefix="teamsynth-frames-") as folder:
         count = 0
         for count, image in enumerate(Frames(run), 1):

@@ -1,6 +1,6 @@
-"""What `plot` and `animate` share: a run read back from its trace, the obstacles as the team
-knew them tick by tick, the grid's colours and geometry, and writing a picture whole or not
-at all.
+"""What `plot` and `animate` share: the grid's colours and geometry, the legend, and writing a
+picture whole or not at all. Both read their run through `teamsynth.runtime.replay`, as
+`replay` and `trace diff` do.
 
 Geometry: one data unit per cell, x = column, y = row, the y axis inverted so that row 0
 (north) is at the top as in the paper; a cell's centre is (col + 0.5, row + 0.5). Inside a
@@ -19,7 +19,6 @@ import os
 import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +28,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 
 from teamsynth.errors import Location, TeamsynthError
-from teamsynth.runtime.trace import Trace, TraceError, read_trace, scenario_from_header
+from teamsynth.runtime.replay import Replay, read_replay
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Grid, Scenario
 
@@ -75,79 +74,8 @@ class PictureError(TeamsynthError):
     """A picture that cannot be made: a format teamsynth does not write, a missing tool."""
 
 
-@dataclass(frozen=True)
-class Run:
-    """A trace with the scenario its header describes, and the team's knowledge per tick."""
-
-    trace: Trace
-    scenario: Scenario
-    source: str = "<trace>"
-    _worlds: dict[int, World] = field(default_factory=dict, compare=False, repr=False)
-
-    @property
-    def agents(self) -> tuple[str, ...]:
-        names = [a.name for a in self.scenario.agents]
-        for t in self.trace.ticks:
-            names += [n for n in t.agents if n not in names]
-        return tuple(names)
-
-    @property
-    def first(self) -> int:
-        return self.trace.ticks[0].tick
-
-    @property
-    def last(self) -> int:
-        return self.trace.ticks[-1].tick
-
-    def world_after(self, tick: int) -> World:
-        """The obstacles as the team knew them after the events of `tick` (before the
-        first tick: all hidden)."""
-        if not self._worlds:
-            world = World.initial(self.scenario)
-            self._worlds[self.first - 1] = world
-            for t in self.trace.ticks:
-                for e in t.events:
-                    world = _apply(world, e)
-                self._worlds[t.tick] = world
-        known = [t for t in self._worlds if t <= tick]
-        return self._worlds[max(known) if known else self.first - 1]
-
-    def cells(self, name: str, first: int, last: int) -> list[int]:
-        """`name`'s cell at every tick from `first` to `last` (ticks it is absent skipped)."""
-        return [
-            t.agents[name].cell
-            for t in self.trace.ticks
-            if first <= t.tick <= last and name in t.agents
-        ]
-
-
-def _apply(world: World, e: Mapping[str, Any]) -> World:
-    cell = e.get("cell")
-    if cell not in world.obstacles:
-        return world
-    if e.get("event") == "discovered" and world.obstacles[cell].status is Status.HIDDEN:
-        return world.discover(cell)
-    if e.get("event") == "resolved" and world.obstacles[cell].unresolved:
-        return world.resolve(cell)[0]
-    return world
-
-
-def load_run(path: str | Path) -> Run:
-    """A trace file with a world header and at least one tick, every agent inside the grid."""
-    trace = read_trace(path)
-    scenario = scenario_from_header(trace.header, str(path))
-    if not trace.ticks:
-        raise TraceError("the trace has no ticks to draw", Location(str(path)))
-    grid = scenario.grid
-    for t in trace.ticks:
-        for name, snap in t.agents.items():
-            if not 0 <= snap.cell < grid.rows * grid.cols:
-                raise TraceError(
-                    f"tick {t.tick}: {name} is at cell {snap.cell}, outside the "
-                    f"{grid.rows}x{grid.cols} grid (cells 0-{grid.rows * grid.cols - 1})",
-                    Location(str(path)),
-                )
-    return Run(trace, scenario, str(path))
+#: the one trace reader and replay (runtime/replay.py), by the name plot's callers know
+load_run = read_replay
 
 
 # --- output files --------------------------------------------------------------------------
@@ -327,7 +255,7 @@ def draw_targets(ax: Axes, scenario: Scenario, colours: Mapping[str, str], cell_
             )
 
 
-def legend_handles(run: Run, colours: Mapping[str, str], paths: bool = True) -> list[Any]:
+def legend_handles(run: Replay, colours: Mapping[str, str], paths: bool = True) -> list[Any]:
     """Swatches for what this scenario can show, one line per agent, then the marks (start
     and end only where `paths` are drawn)."""
     handles: list[Any] = [

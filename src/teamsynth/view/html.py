@@ -6,9 +6,9 @@ event list. Building the markup in Python keeps the page's script small (it only
 restyles what exists, so it needs no namespace URL and no network), lets the tests read the page
 without a browser, and opens the page at tick 0 even with scripts off.
 
-What the page shows of an obstacle is what the team knew at that tick, replayed through
-`World` from the trace's `discovered` and `resolved` events: hidden (drawn faintly), then a
-closed door or an unknown region, then an open door, a free region, or a wall.
+What the page shows of an obstacle is what the team knew at that tick, as the one replay of a
+trace (runtime/replay.py) has it: hidden (drawn faintly), then a closed door or an unknown
+region, then an open door, a free region, or a wall.
 """
 
 from __future__ import annotations
@@ -24,11 +24,12 @@ from typing import Any
 
 from teamsynth.errors import Location, check
 from teamsynth.io import write_atomically
-from teamsynth.runtime.trace import Trace, TraceError, read_trace, scenario_from_header
-from teamsynth.runtime.world import Status, World
+from teamsynth.runtime.replay import Replay, replay
+from teamsynth.runtime.trace import Trace, TraceError, read_trace
+from teamsynth.runtime.world import Status
 from teamsynth.scenario.model import Objective, Scenario
 from teamsynth.view.live import agent_letters
-from teamsynth.view.terminal import describe_event
+from teamsynth.view.terminal import event_words
 
 TEMPLATE = "replay.html"
 #: SVG user units per grid cell
@@ -67,74 +68,30 @@ class ObstacleTrack:
         }
 
 
-def obstacle_tracks(
-    trace: Trace, scenario: Scenario, source: str = "<trace>"
-) -> tuple[ObstacleTrack, ...]:
-    """Each hidden obstacle's look after each tick's events, replayed through `World`."""
-    world = World.initial(scenario)
-    looks: dict[int, list[str]] = {cell: [] for cell in world.obstacles}
-    for tick in trace.ticks:
-        for e in tick.events:
-            kind = e.get("event")
-            if kind not in ("discovered", "resolved"):
-                continue
-            cell = e.get("cell")
-            if cell not in world.obstacles:
-                raise TraceError(
-                    f"tick {tick.tick}: a {kind} event at cell {cell}, where the world record "
-                    f"has no hidden obstacle (hidden cells: {sorted(world.obstacles)})",
-                    Location(source),
-                )
-            if kind == "resolved":
-                world, _ = world.resolve(cell)
-            elif world.obstacles[cell].status is Status.HIDDEN:
-                world = world.discover(cell)
-        for cell, o in world.obstacles.items():
-            looks[cell].append(LOOKS[o.hidden.traversable is None, o.status])
+def obstacle_tracks(run: Replay) -> tuple[ObstacleTrack, ...]:
+    """Each hidden obstacle's look after each tick's events, as the replay has them."""
     return tuple(
-        ObstacleTrack(h.cell, h.type, h.traversable, tuple(looks[h.cell])) for h in scenario.hidden
+        ObstacleTrack(
+            h.cell,
+            h.type,
+            h.traversable,
+            tuple(
+                LOOKS[h.traversable is None, world.obstacles[h.cell].status] for world in run.worlds
+            ),
+        )
+        for h in run.scenario.hidden
     )
 
 
-def _check_ticks(trace: Trace, scenario: Scenario, source: str) -> None:
-    """What the page's script relies on: ticks 0, 1, 2, … and every agent on the grid."""
-    if not trace.ticks:
-        raise TraceError("the trace has no tick lines to replay", Location(source))
-    names = [a.name for a in scenario.agents]
-    size = scenario.grid.rows * scenario.grid.cols
-    for index, tick in enumerate(trace.ticks):
-        if tick.tick != index:
-            raise TraceError(
-                f"tick lines are numbered 0, 1, 2, … in order; tick line {index + 1} says "
-                f"tick {tick.tick}",
-                Location(source),
-            )
-        if sorted(tick.agents) != sorted(names):
-            raise TraceError(
-                f"tick {tick.tick} has agents {sorted(tick.agents)}; the world record's agents "
-                f"are: {', '.join(names)}",
-                Location(source),
-            )
-        for name, a in tick.agents.items():
-            if not 0 <= a.cell < size:
-                raise TraceError(
-                    f"tick {tick.tick}: {name} is at cell {a.cell}, off the "
-                    f"{scenario.grid.rows} x {scenario.grid.cols} grid",
-                    Location(source),
-                )
-
-
-def replay_data(trace: Trace, source: str = "<trace>") -> dict[str, Any]:
+def replay_data(run: Replay) -> dict[str, Any]:
     """What the page embeds: the trace's lines as they are, plus the obstacles' looks."""
-    scenario = scenario_from_header(trace.header, source)
-    _check_ticks(trace, scenario, source)
     return {
         "format": "teamsynth-replay",
         "version": 1,
         "cell": CELL,
-        "cols": scenario.grid.cols,
-        "obstacles": [t.to_json() for t in obstacle_tracks(trace, scenario, source)],
-        "trace": trace.lines(),
+        "cols": run.scenario.grid.cols,
+        "obstacles": [t.to_json() for t in obstacle_tracks(run)],
+        "trace": run.trace.lines(),
     }
 
 
@@ -288,35 +245,26 @@ def _agents_table(scenario: Scenario, trace: Trace, colours: Mapping[str, str]) 
 def _event_items(trace: Trace) -> str:
     items = []
     for tick, e in trace.events():
-        who, what = describe_event(dict(e))
-        kind = str(e.get("event", "?"))
+        who, what = event_words(e)
         items.append(
-            f"<li{_attrs(data_tick=tick, data_kind=kind, tabindex=0)}>"
+            f"<li{_attrs(data_tick=tick, data_kind=e.kind, tabindex=0)}>"
             f'<span class="t">{tick}</span><span class="who">{html.escape(who)}</span>'
             f'<span class="what">{html.escape(what)}</span></li>'
         )
     return "\n".join(items)
 
 
-def _outcome(trace: Trace) -> tuple[str, str]:
-    end = trace.end
-    if not end:
-        return "unfinished", "the trace has no end line: the run stopped early"
-    outcome = str(end.get("outcome", "?"))
-    return outcome, f"{outcome}: {end.get('message', '')}".rstrip(": ")
-
-
 def replay_html(trace: Trace, source: str = "<trace>") -> str:
-    """The whole replay page for `trace` (the header must carry its world record)."""
-    data = replay_data(trace, source)
-    scenario = scenario_from_header(trace.header, source)
-    tracks = tuple(
-        ObstacleTrack(o["cell"], o["type"], o["traversable"], tuple(o["looks"]))
-        for o in data["obstacles"]
-    )
-    names = [a.name for a in scenario.agents]
+    """The whole replay page for `trace` (the header must carry its world record, the
+    trace be a whole run: see runtime/replay.py)."""
+    run = replay(trace, source)
+    data = replay_data(run)
+    scenario = run.scenario
+    tracks = obstacle_tracks(run)
+    names = list(run.agents)
     colours = {n: COLOURS[i % len(COLOURS)] for i, n in enumerate(names)}
-    outcome, message = _outcome(trace)
+    outcome = str(trace.end.get("outcome", "?"))
+    message = f"{outcome}: {trace.end.get('message', '')}".rstrip(": ")
     options = trace.header.get("options") or {}
     facts = [
         f"backend {trace.header.get('backend', '?')}",

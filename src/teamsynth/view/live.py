@@ -17,6 +17,7 @@ from rich.live import Live
 from rich.table import Table
 from rich.text import Text
 
+from teamsynth.runtime.events import Event
 from teamsynth.runtime.trace import AgentSnapshot, Tick
 from teamsynth.runtime.world import Status, World
 from teamsynth.view.terminal import log_line
@@ -126,7 +127,7 @@ def frame(
     tick: Tick,
     world: World,
     letters: Mapping[str, str] | None = None,
-    earlier: Sequence[tuple[int, Mapping]] = (),
+    earlier: Sequence[tuple[int, Event]] = (),
 ) -> Group:
     """One tick as a renderable: title, grid, legend, agents, known obstacles, the tick's
     events, after `earlier` (tick, event) pairs shown dim so that news does not flash by."""
@@ -143,10 +144,10 @@ def frame(
     if earlier or tick.events:
         parts.append(Text(""))
     for t, e in earlier:
-        line = log_line(t, dict(e), width)
+        line = log_line(t, e, width)
         line.stylize("dim")
         parts.append(line)
-    parts.extend(log_line(tick.tick, dict(e), width) for e in tick.events)
+    parts.extend(log_line(tick.tick, e, width) for e in tick.events)
     return Group(*parts)
 
 
@@ -158,7 +159,7 @@ class LiveView:
         self.console = console
         self.delay = delay
         self.letters: dict[str, str] | None = None
-        self.earlier: deque[tuple[int, Mapping]] = deque(maxlen=keep)
+        self.earlier: deque[tuple[int, Event]] = deque(maxlen=keep)
         self._live = Live(
             console=console, auto_refresh=False, redirect_stdout=False, redirect_stderr=False
         )

@@ -30,12 +30,21 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from teamsynth.runtime.events import (
+    Deadlock,
+    Discovered,
+    HelperAssigned,
+    HelpRequested,
+    ObjectivesPopped,
+    OperatorNeeded,
+    Resolved,
+)
+from teamsynth.runtime.replay import Replay
 from teamsynth.scenario.model import Grid
 from teamsynth.view.drawing import (
     METADATA,
     STYLE,
     PictureError,
-    Run,
     agent_colours,
     agent_offsets,
     atomic_output,
@@ -108,28 +117,23 @@ class Picture:
 # --- what to draw --------------------------------------------------------------------------
 
 
-def whole_run(run: Run) -> Span:
+def whole_run(run: Replay) -> Span:
     return Span(run.first, run.last, run.last, run.first, run.last, "")
 
 
-def panel_spans(run: Run) -> tuple[Span, Span, Span]:
+def panel_spans(run: Replay) -> tuple[Span, Span, Span]:
     """The three panels (see the module's docstring), or a PictureError for a run without
     a discovery that needed help."""
-    requested = {(t, e.get("agent"), e.get("cell")) for t, e in run.trace.events("help_requested")}
+    requested = {(t, e.agent, e.cell) for t, e in run.trace.events(HelpRequested)}
     d = next(
-        (
-            t
-            for t, e in run.trace.events("discovered")
-            if (t, e.get("agent"), e.get("cell")) in requested
-        ),
-        None,
+        (t for t, e in run.trace.events(Discovered) if (t, e.agent, e.cell) in requested), None
     )
     if d is None:
         raise PictureError(
             "--panels splits a run at its coordination events, and this trace has none (no "
             "discovery led to a help request); plot it without --panels"
         )
-    pops = [t for t, e in run.trace.events("objectives_popped") if e.get("depth") == 0 and t >= d]
+    pops = [t for t, e in run.trace.events(ObjectivesPopped) if e.depth == 0 and t >= d]
     end = run.last
     before = Span(
         run.first, d, d - 1, run.first, d - 1, f"1 · before the violation (ticks {run.first}–{d})"
@@ -149,91 +153,88 @@ def panel_spans(run: Run) -> tuple[Span, Span, Span]:
     )
 
 
-def notes(run: Run, colours: Mapping[str, str]) -> list[Note]:
+def notes(run: Replay, colours: Mapping[str, str]) -> list[Note]:
     """The coordination events of the run as badges: discovered, waiting (from a help
     request to the end of the wait), helper assigned, resolved, operator needed, deadlock."""
     out = []
-    ticks = {t.tick: t for t in run.trace.ticks}
-    actions = {e.get("cell"): e.get("action") for _, e in run.trace.events("help_requested")}
+    actions = {e.cell: e.action for _, e in run.trace.events(HelpRequested)}
     for t, e in run.trace.events():
-        kind, who, cell = e.get("event"), e.get("agent"), e.get("cell")
-        here = ticks[t].agents.get(who).cell if who in ticks[t].agents else None
-        if kind == "discovered":
+        here = run.snapshot(e.actor, t).cell if e.actor is not None else None
+        if isinstance(e, Discovered):
             out.append(
                 Note(
                     t,
-                    cell,
-                    kind,
-                    f"t{t} {who} discovers {e.get('obstacle')} at {cell} (from {e.get('from')})",
-                    NOTE_COLOURS[kind],
+                    e.cell,
+                    e.kind,
+                    f"t{t} {e.agent} discovers {e.obstacle} at {e.cell} (from {e.from_cell})",
+                    NOTE_COLOURS["discovered"],
                 )
             )
-        elif kind == "help_requested":
-            until = _wait_end(run, who, t)
+        elif isinstance(e, HelpRequested):
+            until = _wait_end(run, e.agent, t)
             when = f"t{t}–{until}" if until > t else f"t{t}"
             out.append(
                 Note(
                     t,
                     here,
                     "waiting",
-                    f"{when} {who} waits at {here}: needs "
-                    f"{e.get('action')} on {e.get('obstacle')} at {cell}",
-                    colours.get(who, "black"),
+                    f"{when} {e.agent} waits at {here}: needs "
+                    f"{e.action} on {e.obstacle} at {e.cell}",
+                    colours.get(e.agent, "black"),
                 )
             )
-        elif kind == "helper_assigned":
-            states = ", ".join(str(s) for s in e.get("resolution_states") or [])
+        elif isinstance(e, HelperAssigned):
+            states = ", ".join(str(s) for s in e.resolution_states)
             out.append(
                 Note(
                     t,
                     here,
                     "assigned",
-                    f"t{t} {who} assigned: {actions.get(cell)} "
-                    f"{e.get('obstacle')} at {cell} from {states}",
-                    colours.get(who, "black"),
+                    f"t{t} {e.agent} assigned: "
+                    f"{actions.get(e.cell)} {e.obstacle} at {e.cell} from {states}",
+                    colours.get(e.agent, "black"),
                 )
             )
-        elif kind == "resolved":
+        elif isinstance(e, Resolved):
             out.append(
                 Note(
                     t,
-                    cell,
-                    kind,
-                    f"t{t} {who} resolves {e.get('obstacle')} at {cell}: {e.get('outcome')}",
-                    NOTE_COLOURS[kind],
+                    e.cell,
+                    e.kind,
+                    f"t{t} {e.agent} resolves {e.obstacle} at {e.cell}: {e.outcome}",
+                    NOTE_COLOURS["resolved"],
                 )
             )
-        elif kind == "operator_needed":
+        elif isinstance(e, OperatorNeeded):
             out.append(
                 Note(
                     t,
                     here,
                     "operator",
-                    f"t{t} {who}: operator needed ({e.get('reason')})",
+                    f"t{t} {e.agent}: operator needed ({e.reason})",
                     NOTE_COLOURS["operator"],
                 )
             )
-        elif kind == "deadlock":
+        elif isinstance(e, Deadlock):
             out.append(
                 Note(
                     t,
                     None,
-                    kind,
-                    f"t{t} deadlock: nothing moved for {e.get('ticks')} ticks",
-                    NOTE_COLOURS[kind],
+                    e.kind,
+                    f"t{t} deadlock: nothing moved for {e.ticks} ticks",
+                    NOTE_COLOURS["deadlock"],
                 )
             )
     return out
 
 
-def _wait_end(run: Run, name: str, start: int) -> int:
+def _wait_end(run: Replay, name: str, start: int) -> int:
     """The last tick of `name`'s wait that starts at `start` (its goal reads 'wait ...')."""
     end = start
     for t in run.trace.ticks:
         if t.tick < start:
             continue
-        snap = t.agents.get(name)
-        if snap is None or not snap.goal.startswith("wait"):
+        if not t.agents[name].goal.startswith("wait"):
             break
         end = t.tick
     return end
@@ -242,7 +243,7 @@ def _wait_end(run: Run, name: str, start: int) -> int:
 # --- drawing -------------------------------------------------------------------------------
 
 
-def draw_paths(ax: Axes, run: Run, span: Span, colours, offsets, cell_pt: float) -> None:
+def draw_paths(ax: Axes, run: Replay, span: Span, colours, offsets, cell_pt: float) -> None:
     """Each agent's path over the span at its own offset, an arrowhead per direction of
     travel on every step (placed past the middle, so a step back stays visible), a hollow
     start (a triangle for a heading agent, pointing its heading) and a filled end."""
@@ -284,8 +285,7 @@ def draw_paths(ax: Axes, run: Run, span: Span, colours, offsets, cell_pt: float)
                 linestyle="none",
                 zorder=5,
             )
-        first = _snapshot(run, name, span.first)
-        start = MARKERS.get(first.heading or "", "o") if first else "o"
+        start = MARKERS.get(run.snapshot(name, span.first).heading or "", "o")
         # a triangle's corner reaches further out than a circle of the same size
         size = cell_pt * (0.26 if start == "o" else 0.22)
         ax.plot(
@@ -316,13 +316,6 @@ def _direction(x0: float, y0: float, x1: float, y1: float) -> str:
     if abs(x1 - x0) >= abs(y1 - y0):
         return ">" if x1 > x0 else "<"
     return "v" if y1 > y0 else "^"  # y grows southwards
-
-
-def _snapshot(run: Run, name: str, tick: int):
-    for t in run.trace.ticks:
-        if t.tick >= tick and name in t.agents:
-            return t.agents[name]
-    return None
 
 
 def draw_badges(ax: Axes, grid: Grid, numbered: Sequence[tuple[int, Note]], cell_pt: float) -> None:
@@ -407,7 +400,7 @@ def _extent(grid: Grid) -> tuple[float, float]:
     return x1 - x0, y1 - y0
 
 
-def _title(run: Run) -> str:
+def _title(run: Replay) -> str:
     end = run.trace.end
     mode = run.trace.header.get("options", {}).get("coordination")
     parts = [f"{run.scenario.name}: {end.get('ticks', run.last)} ticks"]
@@ -418,13 +411,13 @@ def _title(run: Run) -> str:
     return ", ".join(parts)
 
 
-def draw_plot(run: Run, panels: bool = False) -> Picture:
+def draw_plot(run: Replay, panels: bool = False) -> Picture:
     """The run as a figure (not saved): one grid, or the three panels."""
     with rc_context(STYLE):
         return _draw_panels(run) if panels else _draw_whole(run)
 
 
-def _draw_whole(run: Run) -> Picture:
+def _draw_whole(run: Replay) -> Picture:
     grid = run.scenario.grid
     cols, rows = _extent(grid)
     c = min(0.7, 10 / cols, 8 / rows)
@@ -466,7 +459,7 @@ def _draw_whole(run: Run) -> Picture:
     return Picture(fig, (ax,), grid, DPI)
 
 
-def _draw_panels(run: Run) -> Picture:
+def _draw_panels(run: Replay) -> Picture:
     grid = run.scenario.grid
     spans = panel_spans(run)
     cols, rows = _extent(grid)
@@ -522,7 +515,7 @@ def _draw_panels(run: Run) -> Picture:
     return Picture(fig, tuple(axes), grid, PANELS_DPI)
 
 
-def _draw_span(ax: Axes, run: Run, span: Span, numbered, colours, cell_pt: float) -> None:
+def _draw_span(ax: Axes, run: Replay, span: Span, numbered, colours, cell_pt: float) -> None:
     offsets = agent_offsets(run.agents)
     draw_grid(ax, run.scenario, run.world_after(span.known_at), cell_pt)
     draw_targets(ax, run.scenario, colours, cell_pt)

@@ -12,6 +12,19 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
+from teamsynth.runtime.events import (
+    Deadlock,
+    Discovered,
+    Event,
+    GoalReached,
+    HelperAssigned,
+    HelpRequested,
+    InputsSet,
+    MoveReplaced,
+    OperatorNeeded,
+    Resolved,
+    Synthesis,
+)
 from teamsynth.synth.result import SynthResult, Verdict
 
 
@@ -154,83 +167,41 @@ def render_team(console: Console, scenario: str, rows: list[dict], out_dir) -> N
 TEAM = "team"
 
 
-def _objectives(objectives: object) -> str:
-    if isinstance(objectives, dict):
-        return "; ".join(f"{agent}: {goal}" for agent, goal in objectives.items())
-    return str(objectives)
-
-
-def describe_event(e: dict) -> tuple[str, str]:
-    """(who, what) for one trace event, e.g. ("quad", "discovered door at 47 from 46")."""
-    kind = e.get("event", "?")
-    who = str(e.get("agent") or TEAM)
-    g = e.get
-    if kind == "discovered":
-        return who, f"discovered {g('obstacle')} at {g('cell')} from {g('from')}"
-    if kind == "move_replaced":
-        why = f" ({g('obstacle')} at {g('cell')})" if "cell" in e else ""
-        return who, f"move to {g('planned')} replaced by {g('safe')}{why}"
-    if kind == "help_requested":
-        return who, f"requests help: {g('action')} the {g('obstacle')} at {g('cell')}"
-    if kind == "helper_assigned":
-        return who, (
-            f"assigned to the {g('obstacle')} at {g('cell')}: resolve from "
-            f"{list(g('resolution_states') or [])} (distance {g('distance')})"
-        )
-    if kind in ("objectives_pushed", "objectives_popped"):
-        verb = "pushed" if kind == "objectives_pushed" else "popped"
-        return who, f"objectives {verb}, stack depth {g('depth')}: {_objectives(g('objectives'))}"
-    if kind == "resolved":
-        return who, f"resolved the {g('obstacle')} at {g('cell')} from {g('from')}: {g('outcome')}"
-    if kind == "inputs_set":
-        goal = "its own objective" if g("goal") is None else f"goal {g('goal')}"
-        return who, f"inputs set: {'wait' if g('wait') else 'go'}, {goal}"
-    if kind == "goal_reached":
-        if g("targets") is not None:
-            return who, f"reached {g('cell')} (target {g('targets')} of {g('of')})"
-        return who, f"reached {g('cell')} (cycles {g('cycles')})"
-    if kind == "operator_needed":
-        return who, f"operator needed: {g('reason')}"
-    if kind == "deadlock":
-        return who, f"deadlock: nothing moved or was resolved for {g('ticks')} ticks"
-    if kind == "synthesis":
-        n = g("nodes")
-        nodes = "" if n is None else f", {n} node{'' if n == 1 else 's'}"
-        seconds = f", {g('time_s'):.2f} s" if isinstance(g("time_s"), int | float) else ""
-        return who, f"synthesized {g('objective')}: {g('verdict')}{nodes}{seconds}"
-    rest = ", ".join(f"{k} {v}" for k, v in e.items() if k not in ("event", "agent"))
-    return who, f"{kind.replace('_', ' ')}{': ' + rest if rest else ''}"
-
-
-_EVENT_STYLE = {
-    "discovered": "bold yellow",
-    "move_replaced": "yellow",
-    "help_requested": "yellow",
-    "helper_assigned": "cyan",
-    "inputs_set": "cyan",
-    "resolved": "bold green",
-    "goal_reached": "green",
-    "operator_needed": "bold red",
-    "deadlock": "bold red",
-    "synthesis": "dim",
+_EVENT_STYLE: dict[type[Event], str] = {
+    Discovered: "bold yellow",
+    MoveReplaced: "yellow",
+    HelpRequested: "yellow",
+    HelperAssigned: "cyan",
+    InputsSet: "cyan",
+    Resolved: "bold green",
+    GoalReached: "green",
+    OperatorNeeded: "bold red",
+    Deadlock: "bold red",
+    Synthesis: "dim",
 }
 
 
-def event_text(e: dict, width: int = 0) -> Text:
+def event_words(e: Event) -> tuple[str, str]:
+    """(who, what) for one event, e.g. ("quad", "discovered door at 47 from 46"); the team's
+    events (the stack, a deadlock) are the team's."""
+    return e.actor or TEAM, e.describe()
+
+
+def event_text(e: Event, width: int = 0) -> Text:
     """One event as `who  what`, `who` padded to `width`, styled by kind."""
-    who, what = describe_event(e)
+    who, what = event_words(e)
     text = Text(f"{who:<{width}}  ")
-    text.append(what, style=_EVENT_STYLE.get(e.get("event", ""), ""))
+    text.append(what, style=_EVENT_STYLE.get(type(e), ""))
     return text
 
 
-def log_line(tick: int, e: dict, width: int = 0) -> Text:
+def log_line(tick: int, e: Event, width: int = 0) -> Text:
     """A line of the plain event log: `tick 12  quad   discovered door at 47 from 46`."""
     return Text(f"tick {tick}  ").append_text(event_text(e, width))
 
 
-#: event kinds the plain log leaves out (the summary still counts them)
-LOG_QUIET = frozenset({"synthesis"})
+#: events the plain log and the animation's caption leave out (the summary still counts them)
+LOG_QUIET: frozenset[type[Event]] = frozenset({Synthesis})
 
 _OUTCOME_STYLE = {
     "completed": "bold green",
@@ -298,5 +269,5 @@ class EventLog:
 
     def __call__(self, tick, world) -> None:
         for e in tick.events:
-            if e.get("event") not in self.quiet_kinds:
-                self.console.print(log_line(tick.tick, dict(e), self.width))
+            if type(e) not in self.quiet_kinds:
+                self.console.print(log_line(tick.tick, e, self.width))
