@@ -162,6 +162,11 @@ def test_every_kind_describes_itself():
 def test_an_event_reads_as_its_record_and_a_name_no_event_has_is_a_key_error():
     e = Discovered("quad", 47, "door", 46)
     assert e["from"] == 46 and e["event"] == "discovered" and dict(e) == e.to_json()
+    assert e == {"event": "discovered", "agent": "quad", "cell": 47, "obstacle": "door", "from": 46}
+    assert (
+        e != Discovered("quad", 47, "door", 45)
+        and len({e, Discovered("quad", 47, "door", 46)}) == 1
+    )
     assert e.get("targets") is None  # a field other kinds have
     with pytest.raises(KeyError, match="no event kind has a field 'cel'"):
         e.get("cel")

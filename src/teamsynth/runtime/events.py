@@ -6,14 +6,16 @@ field's name and type, so a misspelt, missing or mistyped field fails where it i
 instead of rendering as "None" in a log, a picture or a page. A field's JSON name is its
 attribute's name except where `json_name` says otherwise (`from`, a Python keyword).
 
-An event also reads as its JSON record (`e["cell"]`, `e.get("targets")`), for scripts that
-treat a trace as data; asking for a name that no event kind has raises `KeyError`.
+An event also reads as its JSON record (`e["cell"]`, `e.get("targets")`, `e == {...}`), for
+scripts that treat a trace as data; asking for a name that no event kind has raises
+`KeyError`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import types
 import typing
 from collections.abc import Iterator, Mapping
@@ -31,7 +33,7 @@ def _optional() -> Any:
     return field(default=None, metadata={"omit_if_none": True})
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Event(Mapping[str, Any]):
     """What every event kind shares: its `kind`, its JSON record, a description in words."""
 
@@ -82,8 +84,17 @@ class Event(Mapping[str, Any]):
     def __len__(self) -> int:
         return len(self.to_json())
 
+    # equal to an event or a record with the same fields (so each event class has eq=False)
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Mapping):
+            return self.to_json() == dict(other)
+        return NotImplemented
 
-@dataclass(frozen=True)
+    def __hash__(self) -> int:
+        return hash(json.dumps(self.to_json(), sort_keys=True))
+
+
+@dataclass(frozen=True, eq=False)
 class Synthesis(Event):
     kind = "synthesis"
     agent: str
@@ -100,7 +111,7 @@ class Synthesis(Event):
         return f"synthesized {self.objective}: {self.verdict}{nodes}, {self.time_s:.2f} s"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Discovered(Event):
     kind = "discovered"
     agent: str
@@ -113,7 +124,7 @@ class Discovered(Event):
         return f"discovered {self.obstacle} at {self.cell} from {self.from_cell}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MoveReplaced(Event):
     kind = "move_replaced"
     agent: str
@@ -126,7 +137,7 @@ class MoveReplaced(Event):
         return f"move to {self.planned} replaced by {self.safe} ({self.obstacle} at {self.cell})"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class HelpRequested(Event):
     kind = "help_requested"
     agent: str
@@ -138,7 +149,7 @@ class HelpRequested(Event):
         return f"requests help: {self.action} the {self.obstacle} at {self.cell}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class HelperAssigned(Event):
     kind = "helper_assigned"
     #: the helper
@@ -155,7 +166,7 @@ class HelperAssigned(Event):
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ObjectivesPushed(Event):
     kind = "objectives_pushed"
     #: the stack's depth after the push
@@ -166,7 +177,7 @@ class ObjectivesPushed(Event):
         return f"objectives pushed, stack depth {self.depth}: {_objectives(self.objectives)}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ObjectivesPopped(Event):
     kind = "objectives_popped"
     #: the stack's depth after the pop
@@ -177,7 +188,7 @@ class ObjectivesPopped(Event):
         return f"objectives popped, stack depth {self.depth}: {_objectives(self.objectives)}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Resolved(Event):
     kind = "resolved"
     agent: str
@@ -191,7 +202,7 @@ class Resolved(Event):
         return f"resolved the {self.obstacle} at {self.cell} from {self.from_cell}: {self.outcome}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class InputsSet(Event):
     """Assignable mode: what the coordination layer set an agent's inputs to."""
 
@@ -206,7 +217,7 @@ class InputsSet(Event):
         return f"inputs set: {'wait' if self.wait else 'go'}, {goal}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class GoalReached(Event):
     """A patrol's target (`cycles` done so far) or a visit's (`targets` reached, `of` all)."""
 
@@ -233,7 +244,7 @@ class GoalReached(Event):
         return f"reached {self.cell} (cycles {self.cycles})"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class OperatorNeeded(Event):
     kind = "operator_needed"
     agent: str
@@ -247,7 +258,7 @@ class OperatorNeeded(Event):
         return f"operator needed: {self.reason}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Deadlock(Event):
     kind = "deadlock"
     #: how many ticks nothing moved or was resolved
