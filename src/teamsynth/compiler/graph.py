@@ -23,7 +23,7 @@ import numpy as np
 from teamsynth.compiler.compile import AgentEncoding, CompiledAgent
 from teamsynth.compiler.gr1 import Var
 from teamsynth.errors import check
-from teamsynth.scenario.model import Objective
+from teamsynth.scenario.model import Objective, Patrol, Stay, Visit, Wait
 from teamsynth.scenario.motion import MotionGraph, State, cell_of, motion_graph
 from teamsynth.slugs.integers import integer_variable
 
@@ -94,41 +94,49 @@ def _memory(enc: AgentEncoding, objective: Objective) -> tuple[int | bool | None
     return (None,)
 
 
+def _held(objective: Objective, here: int) -> int | None:
+    """The cell a Stay or a Wait holds the agent at (a Wait: where it starts); else None."""
+    match objective:
+        case Stay(cell=cell):
+            return cell
+        case Wait():
+            return here
+    return None
+
+
 def _step(
-    objective: Objective, here: int, memory: int | bool | None, cell: np.ndarray, there: np.ndarray
+    objective: Objective, here: int, mu: int, cell: np.ndarray, there: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """For moves from `cell` to `there` with `memory` (start `here`): whether the objective
-    allows each, and the memory after it (as an index into the memory values)."""
-    kind, cells = objective.kind, objective.cells
+    """For moves from `cell` to `there` with memory index `mu` (start `here`): whether the
+    objective allows each, and the memory index after it."""
     allowed = np.ones(len(cell), dtype=bool)
-    if kind == "patrol":
-        a, b = cells
-        after = np.where(there == a, 1, np.where(there == b, 0, int(bool(memory))))
-        return allowed, after
-    after = np.zeros(len(cell), dtype=np.int64)
-    if kind == "visit":
-        if memory == len(cells):
-            return there == cell, after + len(cells)
-        return allowed, np.where(there == cells[int(memory)], int(memory) + 1, int(memory))
-    if kind in ("stay", "wait"):  # wait: stay where the agent stands
-        goal = cells[0] if cells else here
-        if goal == here:
-            return there == here, after
-        return (cell != goal) | (there == goal), after
-    return allowed, after  # reach: no constraint on the move
+    same = np.full(len(cell), mu, dtype=np.int64)
+    held = _held(objective, here)
+    match objective:
+        case Patrol(a=a, b=b):
+            return allowed, np.where(there == a, 1, np.where(there == b, 0, mu))
+        case Visit(targets=targets):
+            if mu == len(targets):  # all visited: stay at the last
+                return there == cell, same
+            return allowed, np.where(there == targets[mu], mu + 1, mu)
+        case Stay() | Wait() if held == here:
+            return there == here, same
+        case Stay() | Wait():
+            return (cell != held) | (there == held), same
+    return allowed, same  # reach: no constraint on the move
 
 
 def _goals(objective: Objective, cell: np.ndarray, memory: np.ndarray, here: int) -> list:
     """Each J_j per state, in SYS_LIVENESS order (a single TRUE when there is none)."""
-    kind, cells = objective.kind, objective.cells
-    if kind == "patrol":
-        return [memory == 1, memory == 0]
-    if kind == "visit":
-        return [memory == len(cells)]
-    if kind in ("stay", "wait"):  # wait: stay where the agent stands
-        goal = cells[0] if cells else here
-        return [np.ones(len(cell), dtype=bool) if goal == here else cell == goal]
-    return [np.isin(cell, cells)]  # reach
+    held = _held(objective, here)
+    match objective:
+        case Patrol():
+            return [memory == 1, memory == 0]
+        case Visit(targets=targets):
+            return [memory == len(targets)]
+        case Stay() | Wait():
+            return [np.ones(len(cell), dtype=bool) if held == here else cell == held]
+    return [np.isin(cell, objective.cells)]  # reach
 
 
 def graph_game(compiled: CompiledAgent) -> GraphGame:
@@ -165,8 +173,8 @@ def graph_game(compiled: CompiledAgent) -> GraphGame:
     keep = ~np.isin(g.cell[dst], np.array(compiled.avoided, dtype=np.int64))
     src, dst = src[keep], dst[keep]
     from_state, to_state = [], []
-    for mu, mem in enumerate(memory):
-        allowed, after = _step(objective, here, mem, g.cell[src], g.cell[dst])
+    for mu in range(width):
+        allowed, after = _step(objective, here, mu, g.cell[src], g.cell[dst])
         from_state.append(src[allowed] * width + mu)
         to_state.append(dst[allowed] * width + after[allowed])
     frm, to = np.concatenate(from_state), np.concatenate(to_state)
