@@ -354,7 +354,7 @@ def synthesize(
 ) -> None:
     """Decide realizability of SPEC and, with -o, write its strategy. For a scenario
     (.yaml), synthesize every agent and write its .structuredslugs, .slugsin and .json into
-    the folder -o (default build/<scenario name>).
+    the folder -o (default build/<scenario name>), replacing an earlier run's files there.
 
     Exit status: 0 realizable (every agent), 1 unrealizable, 2 bad input or tool failure.
 
@@ -682,8 +682,8 @@ def simulate(
     can resolve them and returns to its tasks, resynthesizing controllers as it goes.
 
     On a terminal a live grid view; otherwise, or with -q, one line per event. Then a
-    summary. Exit status: 0 completed or step limit, 1 operator needed or deadlock, 2 bad
-    input.
+    summary. Exit status: 0 completed or the --steps limit; 1 operator needed, deadlock,
+    livelock or the --max-ticks limit; 2 bad input or a tool failure (a synthesis timed out).
 
     Example: teamsynth simulate scenarios/door.yaml --trace build/door.jsonl
     """
@@ -842,10 +842,12 @@ def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
 
     Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
     """
-    from teamsynth.runtime.trace import diff, read_trace
+    from teamsynth.runtime.replay import read_replay
+    from teamsynth.runtime.trace import diff
     from teamsynth.view.terminal import render_diff
 
-    lines = diff(read_trace(a), read_trace(b), (a, b))
+    # read as plot, animate and replay read a trace: what they refuse is refused here too
+    lines = diff(read_replay(a).trace, read_replay(b).trace, (a, b))
     out, _ = consoles(no_color, quiet)
     if not quiet:
         if lines:
