@@ -842,10 +842,12 @@ def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
 
     Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
     """
-    from teamsynth.runtime.trace import diff, read_trace
+    from teamsynth.runtime.replay import read_replay
+    from teamsynth.runtime.trace import diff
     from teamsynth.view.terminal import render_diff
 
-    lines = diff(read_trace(a), read_trace(b), (a, b))
+    # read as plot, animate and replay read a trace: what they refuse is refused here too
+    lines = diff(read_replay(a).trace, read_replay(b).trace, (a, b))
     out, _ = consoles(no_color, quiet)
     if not quiet:
         if lines:
