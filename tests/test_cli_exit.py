@@ -13,6 +13,7 @@ import pytest
 
 from support.cli_run import assert_one_error_line, run
 from teamsynth import cli, io
+from teamsynth.errors import check
 from teamsynth.scenario import validate
 
 ROOT = Path(__file__).parents[1]
@@ -40,6 +41,21 @@ def test_an_unexpected_exception_is_one_line_naming_the_bug_and_exit_3(monkeypat
         r"at teamsynth/cli\.py:\d+ in check; please report it .+`teamsynth --debug`.+",
         line,
     ), line
+
+
+def test_a_failed_invariant_is_a_bug_too_with_where_to_report_it(monkeypatch):
+    def broken(*args, **kwargs):
+        check(False, "a state outside the grid")
+
+    monkeypatch.setattr(validate, "check_scenario", broken)
+    result = run("check", DOOR)
+    assert result.exit_code == 3, result.output
+    (line,) = result.stderr.splitlines()
+    assert line.startswith(
+        "error: internal error, a bug in teamsynth: InvariantViolation: internal invariant "
+        "failed: a state outside the grid at teamsynth/errors.py:"
+    ), line
+    assert "please report it" in line
 
 
 def test_debug_adds_the_traceback_to_the_internal_error(monkeypatch):

@@ -98,7 +98,9 @@ def test_an_obstacle_nobody_can_resolve_exits_1_with_operator_needed(tmp_path):
     result = run("simulate", scenario, "--trace", tmp_path / "t.jsonl")
     assert result.exit_code == 1, result.output
     assert re.search(
-        r"quad\s+operator needed: no agent can push the door at cell 47", result.stdout
+        r"quad\s+operator needed: no other agent has the capability to push the door at cell 47; "
+        r"it blocks quad's objective patrol \[54, 49\]",
+        result.stdout,
     )
     assert read_trace(tmp_path / "t.jsonl").end["outcome"] == "operator needed"
 

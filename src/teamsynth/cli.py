@@ -54,9 +54,9 @@ def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
             return command(*args, **kwargs)
-        except (click.ClickException, click.exceptions.Exit, click.Abort):
+        except (click.ClickException, click.exceptions.Exit, click.Abort, SystemExit):
             raise
-        except BaseException as e:  # noqa: B036 -- SystemExit is re-raised by _exit_code
+        except BaseException as e:  # noqa: B036 -- Ctrl-C too, which is not an Exception
             code = _exit_code(e)
         # exit outside the handler: SystemExit must not drag e's traceback (frames holding
         # BDDs) along as its __context__, where a collected cycle frees the manager too early
@@ -67,8 +67,6 @@ def reports_errors(command: Callable[..., Any]) -> Callable[..., Any]:
 
 def _exit_code(e: BaseException) -> int:
     """Say what went wrong on stderr, in one line; the exit code for it."""
-    if isinstance(e, SystemExit | GeneratorExit):
-        raise e
     if isinstance(e, KeyboardInterrupt):
         return EXIT_INTERRUPTED
     if isinstance(e, RecursionError):
@@ -76,9 +74,10 @@ def _exit_code(e: BaseException) -> int:
         e = TeamsynthError(f"input nested too deeply (beyond Python's recursion limit, {limit})")
     elif isinstance(e, MemoryError):
         e = budget.memory_exceeded()
-    if isinstance(e, TeamsynthError):
+    if isinstance(e, TeamsynthError) and e.exit_code != EXIT_BUG:
         click.echo(f"error: {e}", err=True)
         return e.exit_code
+    # a bug: an unexpected exception, or an invariant of ours that failed (InvariantViolation)
     if _debugging():
         traceback.print_exception(e, file=sys.stderr)
     click.echo(
