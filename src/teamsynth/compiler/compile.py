@@ -73,7 +73,7 @@ from teamsynth.scenario.model import (
     Visit,
     Wait,
 )
-from teamsynth.scenario.motion import HEADINGS, Pose, State
+from teamsynth.scenario.motion import HEADINGS, Pose, State, cell_of
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured
 
@@ -381,7 +381,7 @@ def compile_agent(
     enc = _encoding(scenario, agent, objective)
     begin = _start(scenario, agent, start)
     notes, avoided = _avoided(scenario, agent, known)
-    here = begin.cell if isinstance(begin, Pose) else begin
+    here = cell_of(begin)
     if here in avoided:
         raise SpecCompileError(f"agent '{agent.name}' starts at {here}, on an obstacle it avoids")
     # everything but the motion lines now: errors surface here, and only the motion lines
@@ -439,7 +439,7 @@ def _other_agents(
         if o.name == agent.name:
             continue
         at = cells.get(o.name, o.start)
-        cell = at.cell if isinstance(at, Pose) else int(at)
+        cell = cell_of(at)
         if not scenario.grid.free(cell):
             raise SpecCompileError(f"others: agent '{o.name}' at {cell}, not a free cell")
         out.append(_Other(o, cell, objectives.get(o.name, o.objective)))

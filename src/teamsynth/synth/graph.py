@@ -29,7 +29,7 @@ from teamsynth.errors import SynthesisTimeout, check
 from teamsynth.graphs import distances, reverse
 from teamsynth.scenario.motion import State
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
-from teamsynth.synth.builtin import with_provenance
+from teamsynth.synth.builtin import BuiltinBackend, with_provenance
 from teamsynth.synth.choice import decode
 from teamsynth.synth.result import Sizes, SynthOptions, SynthResult, Timings, Verdict
 
@@ -154,7 +154,7 @@ def solve_graph(game: GraphGame, options: SynthOptions, text: str | None = None)
             done = time.monotonic()
             if not solved.winning[game.initial]:
                 return SynthResult(
-                    Verdict.UNREALIZABLE, "builtin", options.semantics, sizes,
+                    Verdict.UNREALIZABLE, BuiltinBackend.name, options.semantics, sizes,
                     Timings(done - start), log=log,
                 )  # fmt: skip
             strategy = None
@@ -164,11 +164,11 @@ def solve_graph(game: GraphGame, options: SynthOptions, text: str | None = None)
                 sizes = Sizes(sizes.variables, strategy_nodes=len(strategy.nodes))
     except SynthesisTimeout as e:
         return SynthResult(
-            Verdict.TIMEOUT, "builtin", options.semantics, sizes,
+            Verdict.TIMEOUT, BuiltinBackend.name, options.semantics, sizes,
             Timings(time.monotonic() - start), message=e.message, log=log,
         )  # fmt: skip
     return SynthResult(
-        Verdict.REALIZABLE, "builtin", options.semantics, sizes,
+        Verdict.REALIZABLE, BuiltinBackend.name, options.semantics, sizes,
         Timings(done - start, time.monotonic() - done), strategy=strategy, symbolic=solved,
         log=log,
     )  # fmt: skip
