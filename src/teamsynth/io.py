@@ -12,7 +12,8 @@ from pathlib import Path
 
 from teamsynth.errors import Location, TeamsynthError
 
-Text = str | Iterable[str]
+#: a file's contents: text, whole or in pieces, or bytes (a picture, an animation)
+Text = str | bytes | Iterable[str]
 
 
 def write_atomically(path: Path, text: Text) -> None:
@@ -48,11 +49,15 @@ def _stage(path: Path, text: Text) -> str:
     except OSError as e:
         raise _cannot_write(path, e) from e
     try:
-        with os.fdopen(fd, "w") as f:
-            if isinstance(text, str):
-                f.write(text)
-            else:
-                f.writelines(text)
+        if isinstance(text, bytes):
+            with os.fdopen(fd, "wb") as binary:
+                binary.write(text)
+        else:
+            with os.fdopen(fd, "w") as f:
+                if isinstance(text, str):
+                    f.write(text)
+                else:
+                    f.writelines(text)
         # mkstemp makes the file private (0600); give it the mode open() would have
         os.chmod(tmp, 0o666 & ~_umask())
     except BaseException as e:

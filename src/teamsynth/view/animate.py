@@ -5,10 +5,12 @@ closed or unknown, then open, sensed free or sensed wall), and the tick's events
 The grid and legend are drawn once; each frame only moves the agents, recolours the
 obstacles and rewrites the caption, then the canvas is read back as an image. GIF frames go
 to Pillow; MP4 needs ffmpeg on PATH, fed the frames as PNG files from a temporary folder.
+Either way the file is written whole or not at all, by teamsynth.io.write_atomically.
 """
 
 from __future__ import annotations
 
+import io
 import shutil
 import subprocess
 import tempfile
@@ -21,7 +23,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image
 
-from teamsynth.errors import Location
+from teamsynth.errors import Location, check
+from teamsynth.io import write_atomically
 from teamsynth.runtime.events import Event
 from teamsynth.runtime.replay import Replay
 from teamsynth.runtime.trace import Tick
@@ -30,7 +33,6 @@ from teamsynth.view.drawing import (
     PictureError,
     agent_colours,
     agent_offsets,
-    atomic_output,
     centre,
     draw_grid,
     draw_targets,
@@ -219,37 +221,42 @@ def write_animation(trace: str | Path, path: Path, fps: float = 4.0) -> int:
             Location(str(path)),
         )
     run = load_run(trace)
-    with atomic_output(path) as tmp:
-        if fmt == "gif":
-            return _write_gif(run, tmp, fps)
-        return _write_mp4(run, tmp, fps, ffmpeg)
+    video, count = _gif(run, fps) if fmt == "gif" else _mp4(run, fps, ffmpeg)
+    write_atomically(path, video)
+    return count
 
 
-def _write_gif(run: Replay, tmp: Path, fps: float) -> int:
+def _gif(run: Replay, fps: float) -> tuple[bytes, int]:
+    """The GIF's bytes and its number of frames."""
     # Pillow's default (median cut) quantizer takes seconds a run; octree takes a tenth
     images = [im.quantize(colors=128, method=Image.Quantize.FASTOCTREE) for im in Frames(run)]
     durations = [round(1000 / fps)] * len(images)
     durations[-1] = max(durations[-1], 2000)  # hold the last frame
+    out = io.BytesIO()
     images[0].save(
-        tmp, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0
+        out, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0
     )
-    return len(images)
+    return out.getvalue(), len(images)
 
 
-def _write_mp4(run: Replay, tmp: Path, fps: float, ffmpeg: str) -> int:
+def _mp4(run: Replay, fps: float, ffmpeg: str | None) -> tuple[bytes, int]:
+    """The MP4's bytes, made by ffmpeg from one PNG per frame, and the number of frames."""
+    check(ffmpeg is not None, "write_animation found ffmpeg before drawing")
     with tempfile.TemporaryDirectory(prefix="teamsynth-frames-") as folder:
+        frames, video = Path(folder) / "frames", Path(folder) / "video.mp4"
+        frames.mkdir()
         count = 0
         for count, image in enumerate(Frames(run), 1):
-            image.save(Path(folder) / f"{count:05d}.png")
+            image.save(frames / f"{count:05d}.png")
         command = [
-            ffmpeg,
+            str(ffmpeg),
             "-y",
             "-loglevel",
             "error",
             "-framerate",
             f"{fps:g}",
             "-i",
-            str(Path(folder) / "%05d.png"),
+            str(frames / "%05d.png"),
             "-vf",
             "pad=ceil(iw/2)*2:ceil(ih/2)*2",
             "-c:v",
@@ -258,7 +265,7 @@ def _write_mp4(run: Replay, tmp: Path, fps: float, ffmpeg: str) -> int:
             "yuv420p",
             "-f",
             "mp4",
-            str(tmp),
+            str(video),
         ]
         try:
             done = subprocess.run(command, capture_output=True, text=True, timeout=FFMPEG_TIMEOUT_S)
@@ -267,4 +274,4 @@ def _write_mp4(run: Replay, tmp: Path, fps: float, ffmpeg: str) -> int:
         if done.returncode != 0:
             said = (done.stderr.strip().splitlines() or ["no message"])[-1]
             raise PictureError(f"ffmpeg failed (exit {done.returncode}): {said}")
-    return count
+        return video.read_bytes(), count

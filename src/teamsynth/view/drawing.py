@@ -1,6 +1,6 @@
-"""What `plot` and `animate` share: the grid's colours and geometry, the legend, and writing a
-picture whole or not at all. Both read their run through `teamsynth.runtime.replay`, as
-`replay` and `trace diff` do.
+"""What `plot` and `animate` share: the grid's colours and geometry, the legend and the output
+formats. Both read their run through `teamsynth.runtime.replay`, as `replay` and `trace diff`
+do, and write their file with teamsynth.io.write_atomically, whole or not at all.
 
 Geometry: one data unit per cell, x = column, y = row, the y axis inverted so that row 0
 (north) is at the top as in the paper; a cell's centre is (col + 0.5, row + 0.5). Inside a
@@ -15,10 +15,7 @@ team does not know it yet, the viewer is shown where it is.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
-from collections.abc import Iterator, Mapping, Sequence
-from contextlib import contextmanager
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -91,31 +88,6 @@ def output_format(path: Path, formats: Sequence[str]) -> str:
             f"cannot tell the picture format from {what}; formats are: {valid}", Location(str(path))
         )
     return fmt
-
-
-@contextmanager
-def atomic_output(path: Path) -> Iterator[Path]:
-    """A temporary path beside `path`, renamed over it when the block succeeds and removed
-    when it fails (as teamsynth.io.write_atomically does for text)."""
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        os.close(fd)
-    except OSError as e:
-        raise TeamsynthError(f"cannot write file: {e.strerror}", Location(str(path))) from e
-    tmp = Path(name)
-    try:
-        yield tmp
-        mask = os.umask(0)
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, path)
-    except OSError as e:
-        tmp.unlink(missing_ok=True)
-        raise TeamsynthError(f"cannot write file: {e.strerror}", Location(str(path))) from e
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 # --- colours and geometry ------------------------------------------------------------------

@@ -19,6 +19,7 @@ such a discovery has no panels to split into: `PictureError`, plot it whole inst
 
 from __future__ import annotations
 
+import io
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -30,6 +31,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from teamsynth.io import write_atomically
 from teamsynth.runtime.events import (
     Deadlock,
     Discovered,
@@ -47,7 +49,6 @@ from teamsynth.view.drawing import (
     PictureError,
     agent_colours,
     agent_offsets,
-    atomic_output,
     centre,
     draw_grid,
     draw_targets,
@@ -529,8 +530,10 @@ def _draw_span(ax: Axes, run: Replay, span: Span, numbered, colours, cell_pt: fl
 def save_picture(picture: Picture, path: Path) -> None:
     """PNG, SVG or PDF by `path`'s extension, written whole or not at all."""
     fmt = output_format(path, FORMATS)
-    with rc_context(STYLE), atomic_output(path) as tmp:
-        picture.figure.savefig(tmp, format=fmt, dpi=picture.dpi, metadata=METADATA[fmt])
+    out = io.BytesIO()
+    with rc_context(STYLE):
+        picture.figure.savefig(out, format=fmt, dpi=picture.dpi, metadata=METADATA[fmt])
+    write_atomically(path, out.getvalue())
 
 
 def write_plot(trace: str | Path, path: Path, panels: bool = False) -> Picture:
