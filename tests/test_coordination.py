@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from support.cli_run import assert_one_error_line, run
-from support.trace_checks import events
+from support.trace_checks import check_trace, events
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.scenario.load import load_scenario, parse_scenario
@@ -129,3 +129,43 @@ def test_no_agent_with_the_capability_is_the_reason_given_when_none_has_it():
     assert result.message.startswith(
         "operator needed: no other agent has the capability to sense the uncertain at cell 19"
     )
+
+
+#: two rooms that share no cell, each with a door only a pusher opens; the left conflict is
+#: pushed first, the right one on top of it, and the left door opens first
+TWO_ROOMS = """\
+    #################
+    #...#...#...#...#
+    #...#...#...#...#
+    #.......#.......#
+    #...#...#...#...#
+    #################
+"""
+TWO_DOORS = "[{cell: 55, type: door}, {cell: 63, type: door}]"
+TWO_PAIRS = """\
+  quadL: {capabilities: [fly], motion: omni, start: 52, patrol: [52, 58]}
+  pushL: {capabilities: [push], motion: omni, start: 18, stay: true}
+  quadR: {capabilities: [fly], motion: omni, start: 60, patrol: [60, 66]}
+  pushR: {capabilities: [push], motion: omni, start: 32, stay: true}
+"""
+
+
+def test_an_agent_resumes_as_soon_as_its_own_obstacle_is_resolved():
+    s = scenario(TWO_PAIRS, TWO_DOORS, TWO_ROOMS)
+    result = simulate(s, RunOptions(cycles=1))
+    assert result.outcome is Outcome.COMPLETED, result.message
+    check_trace(s, result.trace)
+    pushed = [(t, e["depth"]) for t, e in events(result.trace, "objectives_pushed")]
+    assert [depth for _, depth in pushed] == [1, 2]  # the left conflict is below
+    ((opened_left, _),) = events(result.trace, "resolved", cell=55)
+    ((opened_right, _),) = events(result.trace, "resolved", cell=63)
+    assert opened_left < opened_right
+    pops = events(result.trace, "objectives_popped")
+    (t, first), (_, second) = pops
+    assert t == opened_left and first["depth"] == 1
+    assert first["objectives"]["quadL"] == "patrol [52, 58]"
+    assert first["objectives"]["quadR"] == "wait"
+    assert second["depth"] == 0
+    # from that tick on quadL pursues its patrol again, while quadR still waits
+    at_pop = result.trace.ticks[opened_left].agents
+    assert at_pop["quadL"].goal.startswith("patrol") and at_pop["quadR"].goal.startswith("wait")

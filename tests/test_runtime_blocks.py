@@ -221,13 +221,34 @@ def test_a_controller_refuses_a_state_its_automaton_does_not_have():
     del Path
 
 
-def test_resolved_frames_pop_from_the_top_only():
-    stack = ObjectiveStack()
-    stack = stack.push(Frame(43, "digit", "quad", {})).push(Frame(47, "quad", "digit", {}))
-    stack, popped = stack.mark_resolved(43).pop_resolved()
-    assert popped == [] and stack.depth == 2  # 43 is below 47: it waits for 47
+def test_a_resolved_frame_waits_for_the_frames_above_that_share_its_agents():
+    patrol, wait = Objective("patrol", (1, 2)), Objective("stay")
+    chained = ObjectiveStack()
+    chained = chained.push(Frame(43, "digit", "quad", {"digit": patrol, "quad": patrol}))
+    chained = chained.push(
+        Frame(47, "quad", "digit", {"quad": Objective("reach", (42,)), "digit": wait})
+    )
+    stack, popped = chained.mark_resolved(43).pop_resolved()
+    assert popped == [] and stack.depth == 2  # 43 is below 47, and they share agents
     stack, popped = stack.mark_resolved(47).pop_resolved()
-    assert [f.obstacle for f in popped] == [47, 43] and stack.depth == 0
+    assert [(f.obstacle, depth) for f, depth in popped] == [(47, 1), (43, 0)]
+
+
+def test_conflicts_that_share_no_agent_pop_independently_and_each_pop_tells_its_depth():
+    from teamsynth.runtime.task_replanning import after_resolution
+
+    mine = {"a": Objective("patrol", (1, 2)), "b": Objective("patrol", (3, 4))}
+    theirs = {"c": Objective("patrol", (5, 6)), "d": Objective("patrol", (7, 8))}
+    stack = ObjectiveStack().push(Frame(10, "a", "b", mine)).push(Frame(20, "c", "d", theirs))
+    now = {"a": Objective("stay"), "b": Objective("reach", (10,))}
+    now |= {"c": Objective("stay"), "d": Objective("reach", (20,))}
+    replan = after_resolution(now, stack, [10])
+    assert [f.obstacle for f in replan.stack.frames] == [20]
+    assert replan.objectives == {**now, **mine}
+    assert [(e["depth"], e["objectives"]["a"]) for e in replan.events] == [(1, "patrol [1, 2]")]
+    both = after_resolution(now, stack, [20, 10])
+    assert [e["depth"] for e in both.events] == [1, 0]
+    assert both.events[-1]["objectives"] == {n: o.describe() for n, o in (mine | theirs).items()}
 
 
 def test_a_run_on_slugs_json_automata_equals_the_builtin_run(tmp_path):

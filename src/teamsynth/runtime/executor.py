@@ -350,7 +350,7 @@ class _Run:
             case Avoid():
                 pass
             case Join():
-                self.replanned(wait_with_others(team.objectives, team.stack, name))
+                self.replanned(wait_with_others(team.objectives, team.stack, obstacle.cell, name))
             case Help(action=action, assignment=None):
                 self.help_requested(name, obstacle, action)
                 reason = (

@@ -1,10 +1,13 @@
 """Task replanning: the objective stack, and the objectives it hands out.
 
-When an agent is blocked, every agent's objectives are pushed (one frame per conflict); the
-blocked agent waits where it stands and the helper heads for the obstacle's resolution states
-(the paper's eq. 8/10). When a frame's obstacle is resolved the frame is marked; resolved
-frames are popped from the top, each restoring the objectives it saved, so a chain of
-conflicts (the helper itself blocked) unwinds in order.
+When an agent is blocked, a frame is pushed for the conflict: it saves the objectives of the
+agents it concerns (the blocked agent, the helper, and any agent that later waits for the same
+obstacle); the blocked agent waits where it stands and the helper heads for the obstacle's
+resolution states (the paper's eq. 8/10). When a frame's obstacle is resolved the frame is
+marked, and it pops, restoring the objectives it saved, as soon as no frame above it concerns
+one of its agents. So a chain of conflicts (the helper itself blocked) unwinds in order, while
+conflicts that share no agent are resolved independently: each agent resumes as soon as the
+obstacle blocking it is resolved.
 """
 
 from __future__ import annotations
@@ -31,9 +34,12 @@ class Frame:
     obstacle: int
     blocked: str
     helper: str
-    #: every agent's objective before this frame was pushed
+    #: the objective each agent this frame concerns had before it took part
     saved: Mapping[str, Objective]
     resolved: bool = False
+
+    def shares_agents(self, other: Frame) -> bool:
+        return not self.saved.keys().isdisjoint(other.saved.keys())
 
 
 @dataclass(frozen=True)
@@ -58,12 +64,28 @@ class ObjectiveStack:
             )
         )
 
-    def pop_resolved(self) -> tuple[ObjectiveStack, list[Frame]]:
-        """The stack without its resolved top frames, and those frames, top first."""
+    def joined(self, obstacle: int, agent: str, objective: Objective) -> ObjectiveStack:
+        """`agent`, whose objective was `objective`, waits for the frame of `obstacle` too."""
+        return ObjectiveStack(
+            tuple(
+                dataclasses.replace(f, saved={agent: objective, **f.saved})
+                if f.obstacle == obstacle and not f.resolved
+                else f
+                for f in self.frames
+            )
+        )
+
+    def pop_resolved(self) -> tuple[ObjectiveStack, list[tuple[Frame, int]]]:
+        """The stack without the resolved frames that no frame above concerns (looked at from
+        the top, so a chain unwinds at once), and each popped frame with the depth left after
+        it popped."""
         frames = list(self.frames)
         popped = []
-        while frames and frames[-1].resolved:
-            popped.append(frames.pop())
+        for i in reversed(range(len(frames))):
+            frame = frames[i]
+            if frame.resolved and not any(frame.shares_agents(f) for f in frames[i + 1 :]):
+                del frames[i]
+                popped.append((frame, len(frames)))
         return ObjectiveStack(tuple(frames)), popped
 
 
@@ -90,30 +112,33 @@ def wait_for_help(
 ) -> Replan:
     """A new conflict: save everyone's objectives; `blocked` waits, `helper` heads for the
     obstacle's resolution states."""
-    stack = stack.push(Frame(obstacle, blocked, helper, dict(objectives)))
+    saved = {name: objectives[name] for name in (blocked, helper)}
+    stack = stack.push(Frame(obstacle, blocked, helper, saved))
     now = {**objectives, blocked: WAIT, helper: helping(resolution_states)}
     pushed = event("objectives_pushed", depth=stack.depth, objectives=labels(now))
     return Replan(now, stack, (pushed,))
 
 
 def wait_with_others(
-    objectives: Mapping[str, Objective], stack: ObjectiveStack, blocked: str
+    objectives: Mapping[str, Objective], stack: ObjectiveStack, obstacle: int, blocked: str
 ) -> Replan:
-    """A conflict someone is already resolving: `blocked` waits for it too."""
+    """A conflict someone is already resolving: `blocked` waits for it too, and resumes what
+    it did when the frame pops."""
+    stack = stack.joined(obstacle, blocked, objectives[blocked])
     return Replan({**objectives, blocked: WAIT}, stack)
 
 
 def after_resolution(
     objectives: Mapping[str, Objective], stack: ObjectiveStack, resolved: Iterable[int]
 ) -> Replan:
-    """Mark the frames of the resolved obstacles and pop the resolved top frames, each
-    restoring the objectives it saved."""
+    """Mark the frames of the resolved obstacles and pop those that can pop, each restoring
+    the objectives it saved; each pop's event gives the depth and objectives it left."""
     for cell in resolved:
         stack = stack.mark_resolved(cell)
     stack, popped = stack.pop_resolved()
     now = dict(objectives)
     events = []
-    for frame in popped:
+    for frame, depth in popped:
         now.update(frame.saved)
-        events.append(event("objectives_popped", depth=stack.depth, objectives=labels(now)))
+        events.append(event("objectives_popped", depth=depth, objectives=labels(now)))
     return Replan(now, stack, tuple(events))
