@@ -104,18 +104,34 @@ def test_a_number_that_is_not_finite_or_is_negative_is_bad_input(command, value,
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_slugs_failure_is_reported_on_stderr_not_only_in_the_table(tmp_path):
+@pytest.fixture
+def crashing_slugs(tmp_path) -> Path:
     slugs = tmp_path / "slugs"
     slugs.write_text("#!/bin/sh\necho 'Segmentation fault' >&2\nexit 139\n")
     slugs.chmod(slugs.stat().st_mode | stat.S_IXUSR)
+    return slugs
+
+
+def test_a_slugs_failure_is_reported_on_stderr_not_only_in_the_table(tmp_path, crashing_slugs):
     spec = tmp_path / "keep.structuredslugs"
     spec.write_text(KEEP_X)
-    result = run("synthesize", spec, "--backend", "slugs", "--slugs", slugs)
+    result = run("synthesize", spec, "--backend", "slugs", "--slugs", crashing_slugs)
     assert result.exit_code == 2, result.output
     assert "backend error" in result.stdout  # the table still says it
     (line,) = result.stderr.splitlines()
-    assert line.startswith(f"error: {spec}: backend error: ")
-    assert "139" in line
+    assert line == (
+        f"error: {spec}: backend error: slugs exited with status 139: Segmentation fault"
+    )
+
+
+def test_each_agent_s_slugs_failure_is_a_line_on_stderr(tmp_path, crashing_slugs):
+    out = tmp_path / "door"
+    result = run("synthesize", DOOR, "-o", out, "--backend", "slugs", "--slugs", crashing_slugs)
+    assert result.exit_code == 2, result.output
+    assert result.stderr.splitlines() == [
+        f"error: {DOOR} ({agent}): backend error: slugs exited with status 139: Segmentation fault"
+        for agent in ("quad", "digit")
+    ]
 
 
 @pytest.mark.parametrize(

@@ -23,7 +23,7 @@ from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import check_outputs, folder_atomically, write_all_atomically, write_atomically
 from teamsynth.scenario.paths import is_scenario_path
 from teamsynth.slugs.nogc import cyclic_gc_paused
-from teamsynth.synth.result import Semantics, SynthOptions
+from teamsynth.synth.result import Semantics, SynthOptions, SynthResult
 from teamsynth.view.terminal import (
     consoles,
     progress,
@@ -443,7 +443,7 @@ def _synthesize_scenario(spec, options, backend, output, as_json, out, err) -> i
     return max(o.result.verdict.exit_code for o in outcomes)
 
 
-def _report_failure(source: str, result) -> None:
+def _report_failure(source: str, result: SynthResult) -> None:
     """A backend that could not decide (timed out, failed, unsupported) is an error, said
     on stderr too: the stdout table may go to a file nobody reads."""
     if result.verdict.exit_code == 2:
