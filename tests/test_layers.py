@@ -30,11 +30,6 @@ RANKS = {
 }
 
 
-#: upward imports in files that others were changing when this test was written, each with
-#: its way down; `test_each_waiting_import_is_still_there` makes the entry go with the import
-WAITING: set[str] = set()
-
-
 def module_name(path: Path, src: Path) -> str:
     parts = path.relative_to(src).with_suffix("").parts
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
@@ -95,13 +90,8 @@ def test_every_part_of_the_package_has_a_rank() -> None:
 
 
 def test_imports_only_go_down() -> None:
-    problems = [p for p in upward_imports() if p.split(": ", 1)[1] not in WAITING]
+    problems = upward_imports()
     assert problems == [], "imports that go up a layer:\n" + "\n".join(problems)
-
-
-def test_each_waiting_import_is_still_there() -> None:
-    found = {p.split(": ", 1)[1] for p in upward_imports()}
-    assert WAITING <= found, f"gone, so take them out of WAITING: {sorted(WAITING - found)}"
 
 
 @pytest.mark.parametrize(
