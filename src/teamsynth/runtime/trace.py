@@ -257,7 +257,7 @@ def world_record(scenario: Scenario) -> dict[str, Any]:
                 "motion": a.motion.value,
                 "start": a.start,
                 "heading": a.heading.value if a.heading else None,
-                "objective": {"kind": a.objective.kind, "cells": list(a.objective.cells)},
+                "objective": a.objective.to_json(),
                 "others": a.others,
             }
             for a in scenario.agents
@@ -289,7 +289,7 @@ def scenario_from_header(header: Mapping[str, Any], source: str = "<trace>") -> 
                 Motion(a["motion"]),
                 a["start"],
                 Heading(a["heading"]) if a["heading"] else None,
-                Objective(a["objective"]["kind"], tuple(a["objective"]["cells"])),
+                Objective.from_json(a["objective"]),
                 a.get("others", "ignore"),
             )
             for a in w["agents"]

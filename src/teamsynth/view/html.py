@@ -27,7 +27,7 @@ from teamsynth.io import write_atomically
 from teamsynth.runtime.replay import Replay, replay
 from teamsynth.runtime.trace import Trace, TraceError, read_trace
 from teamsynth.runtime.world import Status
-from teamsynth.scenario.model import Objective, Scenario
+from teamsynth.scenario.model import Scenario
 from teamsynth.view.live import agent_letters
 from teamsynth.view.terminal import event_words
 
@@ -120,10 +120,6 @@ def _attrs(**values: object) -> str:
 def _centre(scenario: Scenario, cell: int) -> tuple[float, float]:
     row, col = scenario.grid.row_col(cell)
     return (col + 0.5) * CELL, (row + 0.5) * CELL
-
-
-def _objective_text(objective: Objective) -> str:
-    return f"{objective.kind} {list(objective.cells)}" if objective.cells else objective.kind
 
 
 def _svg(
@@ -234,7 +230,7 @@ def _agents_table(scenario: Scenario, trace: Trace, colours: Mapping[str, str]) 
             ("heading", html.escape(snap.heading or "–")),
             ("goal", html.escape(snap.goal)),
             ("stack", str(snap.stack)),
-            ("objective", html.escape(_objective_text(a.objective))),
+            ("objective", html.escape(a.objective.describe())),
             ("capabilities", html.escape(", ".join(sorted(a.capabilities)))),
         ]
         tds = "".join(f'<td data-field="{f}">{v}</td>' for f, v in cells)
