@@ -48,8 +48,11 @@ figures: $(STAMP)
 	done
 	$(BIN)/teamsynth animate tests/golden/door.jsonl -o docs/door.gif
 
+## ruff (lint and format) over everything, and mypy over src/ (pyproject.toml's [tool.mypy]).
 lint: $(STAMP)
 	$(BIN)/ruff check src tests bench
+	$(BIN)/ruff format --check src tests bench
+	$(BIN)/mypy
 
 clean:
 	rm -rf $(VENV) build .pytest_cache
