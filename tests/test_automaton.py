@@ -1,9 +1,13 @@
-"""JSON automata in SLUGS's schema: write → read round trips, SLUGS's own layout, bad files."""
+"""JSON automata in SLUGS's schema: write → read round trips, SLUGS's own layout, bad files;
+the windowed reader gives the arrays json.loads gives, whatever the layout, whichever route
+(teamsynth's line layout on arrays, or node by node) each node took, wherever a window cuts."""
 
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
+import random
 
 import numpy as np
 import pytest
@@ -11,6 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from teamsynth.errors import AutomatonFormatError
+from teamsynth.slugs import automaton_reader
 from teamsynth.slugs.automaton import (
     Automaton,
     AutomatonNode,
@@ -19,6 +24,7 @@ from teamsynth.slugs.automaton import (
     read_automaton,
     write_automaton,
 )
+from teamsynth.slugs.automaton_reader import read_node_arrays
 
 #: an automaton exactly as SLUGS 0.0.1 prints it with --explicitStrategy --jsonOutput
 SLUGS_TEXT = """{"version": 0,
@@ -351,3 +357,205 @@ def test_write_automaton_streams_the_same_bytes(tmp_path):
     a = small_automaton()
     write_automaton(tmp_path / "a.json", dataclasses.replace(a, nodes=ColumnNodes(a.nodes)))
     assert (tmp_path / "a.json").read_text() == automaton_to_json(a)
+
+
+# --- the windowed reader: the arrays json.loads gives ------------------------------------
+
+
+def reference_arrays(text: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """bits, ranks, offsets, targets made straight from json.loads, node by node."""
+    doc = json.loads(text)
+    width, nodes = len(doc["variables"]), doc["nodes"]
+    ordered = [nodes[str(i)] for i in range(len(nodes))]
+    bits = np.array([n["state"] for n in ordered], dtype=np.uint8).reshape(len(ordered), width)
+    degrees = [len(n["trans"]) for n in ordered]
+    return (
+        bits.T,
+        np.array([n["rank"] for n in ordered], dtype=np.int64),
+        np.concatenate(([0], np.cumsum(degrees, dtype=np.int64))),
+        np.array([t for n in ordered for t in n["trans"]], dtype=np.int64),
+    )
+
+
+def read(text: str, source: str = "a.json"):
+    return read_node_arrays(io.BytesIO(text.encode("utf-8")), source)
+
+
+def assert_same_arrays(text: str, expected_text: str | None = None) -> None:
+    got = read(text)
+    for have, want in zip(
+        (got.bits, got.ranks, got.offsets, got.targets),
+        reference_arrays(expected_text or text),
+        strict=True,
+    ):
+        assert np.array_equal(have, want), (have, want)
+
+
+def other_layout(text: str, seed: int) -> str:
+    """The same automaton in another valid layout: indented, keys and nodes shuffled, an
+    escaped key, numbers where the line layout has none of them."""
+    rng = random.Random(seed)
+    doc = json.loads(text)
+    nodes = list(doc.pop("nodes").items())
+    rng.shuffle(nodes)
+    shuffled = {}
+    for key, node in nodes:
+        fields = list(node.items()) + [("extra", [1.5, None])]
+        rng.shuffle(fields)
+        shuffled[key] = dict(fields)
+    doc["nodes"] = shuffled
+    top = list(doc.items())
+    rng.shuffle(top)
+    out = json.dumps(dict(top), indent=rng.choice([None, 1, "\t"]), ensure_ascii=True)
+    return out.replace('"rank"', '"\\u0072ank"', 1)
+
+
+@pytest.fixture
+def small_window(monkeypatch):
+    """Windows and blocks of a few characters, so that every cut falls inside some line."""
+    monkeypatch.setattr(automaton_reader, "CHUNK", 7)
+    monkeypatch.setattr(automaton_reader, "_FAST_BLOCK", 150)
+    monkeypatch.setattr(automaton_reader, "_PENDING", 2)
+
+
+# --- the same arrays ------------------------------------------------------------------------
+
+
+@settings(max_examples=80, deadline=None)
+@given(automata())
+def test_teamsynth_layout_reads_as_json_loads_does(a):
+    assert_same_arrays(automaton_to_json(a))
+
+
+@settings(max_examples=60, deadline=None)
+@given(automata(), st.integers(0, 10**6))
+def test_any_valid_layout_reads_as_json_loads_does(a, seed):
+    text = automaton_to_json(a)
+    assert_same_arrays(other_layout(text, seed), text)
+    assert automaton_from_json(other_layout(text, seed)) == automaton_from_json(text)
+
+
+@settings(max_examples=60, deadline=None)
+@given(automata(), st.integers(0, 10**6))
+def test_windows_that_cut_lines_anywhere_read_the_same(a, seed):
+    text = automaton_to_json(a)
+    with pytest.MonkeyPatch.context() as m:
+        m.setattr(automaton_reader, "CHUNK", random.Random(seed).randint(1, 40))
+        m.setattr(automaton_reader, "_FAST_BLOCK", random.Random(seed).randint(2, 300))
+        m.setattr(automaton_reader, "_PENDING", 3)
+        assert_same_arrays(text)
+        assert_same_arrays(other_layout(text, seed), text)
+
+
+def test_slugs_layout_reads_as_json_loads_does():
+    assert_same_arrays(SLUGS_TEXT)
+
+
+def test_a_node_outside_the_line_layout_is_read_between_layout_lines(small_window):
+    lines = [
+        f'  "{i}": {{"rank": {i}, "state": [{i % 2}, 1], "trans": [{(i + 1) % 9}, 0]}},'
+        for i in range(9)
+    ]
+    lines[4] = '  "4": {"trans": [5, 0], "rank": 4, "state": [0,1]},'  # other key order
+    lines[6] = '  "6": {"rank": 6, "state": [0, 1], "trans": [7, 0]} ,'  # a space more
+    text = '{"variables": ["a", "b"], "nodes": {\n' + "\n".join(lines)[:-1] + "\n}}\n"
+    assert_same_arrays(text)
+
+
+def test_the_line_layout_route_takes_teamsynths_lines_in_blocks(monkeypatch):
+    calls = []
+    add = automaton_reader._Nodes.add
+    monkeypatch.setattr(
+        automaton_reader._Nodes, "add", lambda self, *a: calls.append(a) or add(self, *a)
+    )
+    nodes = "".join(f'  "{i}": {{"rank": 0, "state": [1], "trans": [{i}]}},\n' for i in range(500))
+    text = (
+        '{"variables": ["a"], "nodes": {\n'
+        + nodes
+        + '  "500": {"rank": 0, "state": [0], "trans": []}\n}}\n'
+    )
+    assert_same_arrays(text)
+    assert len(calls) == 1  # only the last node, which has no comma, goes node by node
+
+
+def test_read_automaton_reads_a_file_in_windows(tmp_path, small_window):
+    text = other_layout(SLUGS_TEXT, 3)
+    (tmp_path / "a.json").write_text(text)
+    assert read_automaton(tmp_path / "a.json") == automaton_from_json(SLUGS_TEXT)
+
+
+# --- broken files: one clear error ----------------------------------------------------------
+
+
+def unreadable(text: str | bytes) -> str:
+    data = text.encode("utf-8") if isinstance(text, str) else text
+    with pytest.raises(AutomatonFormatError) as e:
+        read_node_arrays(io.BytesIO(data), "a.json")
+    return str(e.value)
+
+
+LINES = (
+    '{"variables": ["a", "b"], "nodes": {\n'
+    '  "0": {"rank": 0, "state": [0, 1], "trans": [1]},\n'
+    '  "1": {"rank": 1, "state": [STATE], "trans": [TRANS]},\n'
+    '  "2": {"rank": 2, "state": [1, 1], "trans": []}\n'
+    "}}\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("state", "trans", "message"),
+    [
+        ("0, 2", "0", "a.json: node 1: 'state' must hold 2 values 0/1"),
+        ("0, 01", "0", "a.json:3:34: not JSON: Expecting ',' delimiter"),  # as json.loads
+        ("0", "0", "a.json: node 1: 'state' must hold 2 values 0/1"),
+        ("0, 1", "3", "a.json: node 1: 'trans' must list node ids 0..2"),
+        ("0, 1", "-1", "a.json: node 1: 'trans' must list node ids 0..2"),
+        ("0, 1", "1" * 30, "a.json: node 1: 'trans' must list node ids 0..2"),
+        ("0, 1", "1.0", "a.json: node 1: 'trans' must list node ids 0..2"),
+    ],
+)
+def test_a_bad_node_among_layout_lines_is_named(state, trans, message):
+    assert unreadable(LINES.replace("STATE", state).replace("TRANS", trans)) == message
+
+
+def test_a_file_cut_short_is_an_error_at_its_end():
+    text = LINES.replace("STATE", "0, 1").replace("TRANS", "0")
+    message = unreadable(text[:-10])
+    assert message.startswith("a.json:4:") and "not JSON" in message
+
+
+def test_a_trailing_comma_after_the_last_node_is_an_error():
+    text = LINES.replace("STATE", "0, 1").replace("TRANS", "0").replace("[]}\n", "[]},\n")
+    assert (
+        unreadable(text)
+        == "a.json:5:1: not JSON: Expecting property name enclosed in double quotes"
+    )
+
+
+def test_text_after_the_automaton_is_an_error():
+    text = LINES.replace("STATE", "0, 1").replace("TRANS", "0") + "{}"
+    assert unreadable(text) == "a.json:6:1: not JSON: Extra data"
+
+
+def test_a_node_id_given_twice_is_an_error():
+    text = LINES.replace("STATE", "0, 1").replace("TRANS", "0").replace('"2":', '"0":')
+    assert unreadable(text) == "a.json: node id '0' appears twice"
+
+
+def test_a_leading_zero_id_is_read_as_its_number_and_named_as_written():
+    text = LINES.replace("STATE", "0, 1").replace("TRANS", "0").replace('"2":', '"02":')
+    assert np.array_equal(read(text).ranks, [0, 1, 2])
+    assert unreadable(text.replace('"02":', '"05":')) == "a.json: node id '05' is not in 0..2"
+
+
+def test_bytes_that_are_not_utf8_are_an_error_naming_the_byte():
+    data = LINES.replace("STATE", "0, 1").replace("TRANS", "0").encode()
+    at = data.index(b'"b"')
+    assert unreadable(data[:at] + b"\xff" + data[at + 1 :]) == (
+        f"a.json: not a text file (byte {at} is not UTF-8)"
+    )
+
+
+def test_empty_input_is_not_json():
+    assert unreadable("") == "a.json:1:1: not JSON: Expecting value"

@@ -8,6 +8,7 @@ own files simply find it absent.
 
 from __future__ import annotations
 
+import io
 import json
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -17,7 +18,8 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from teamsynth.errors import AutomatonFormatError, Location
-from teamsynth.io import read_text, write_atomically
+from teamsynth.io import write_atomically
+from teamsynth.slugs.automaton_reader import NodeArrays, read_node_arrays
 
 
 @dataclass(frozen=True)
@@ -162,64 +164,75 @@ def _states_text(codes: np.ndarray, width: int) -> str:
     return chars[:, : 3 * width - 2].tobytes().decode("ascii")
 
 
-def _is_int(v: object) -> bool:
-    """A JSON integer: not a bool (True == 1 in Python) and not a float like 1.0."""
-    return type(v) is int
+class ColumnNodes(Sequence[AutomatonNode]):
+    """Nodes held as the reader fills them, in arrays (see automaton_reader.NodeArrays:
+    `bits` one row per variable, successors as offsets and targets); an AutomatonNode is
+    made when one is asked for, so a large strategy costs a few bytes a node, not a few
+    hundred."""
+
+    def __init__(self, bits: np.ndarray, ranks: np.ndarray, offsets: np.ndarray, targets):
+        self.bits = bits
+        self.ranks = ranks
+        self.offsets = offsets
+        self.targets = targets
+
+    def __len__(self) -> int:
+        return len(self.ranks)
+
+    def __getitem__(self, i):  # type: ignore[override]
+        if isinstance(i, slice):
+            return tuple(self[j] for j in range(*i.indices(len(self))))
+        if i < 0:
+            i += len(self)
+        if not 0 <= i < len(self):
+            raise IndexError(i)
+        succ = self.targets[self.offsets[i] : self.offsets[i + 1]]
+        return AutomatonNode(
+            int(self.ranks[i]), tuple(self.bits[:, i].tolist()), tuple(succ.tolist())
+        )
+
+    def __iter__(self) -> Iterator[AutomatonNode]:
+        for begin in range(0, len(self), 1 << 12):
+            end = min(len(self), begin + (1 << 12))
+            states = self.bits[:, begin:end].T.tolist()
+            first = int(self.offsets[begin])
+            succ = self.targets[first : self.offsets[end]].tolist()
+            bounds = (self.offsets[begin : end + 1] - first).tolist()
+            for k, rank in enumerate(self.ranks[begin:end].tolist()):
+                yield AutomatonNode(rank, tuple(states[k]), tuple(succ[bounds[k] : bounds[k + 1]]))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence) or len(other) != len(self):
+            return False
+        return all(a == b for a, b in zip(self, other, strict=True))
+
+    __hash__ = None  # type: ignore[assignment]
 
 
 def automaton_from_json(text: str, source: str = "<automaton>") -> Automaton:
     """Read SLUGS's or teamsynth's JSON automaton; errors name the offending node."""
-    loc = Location(source)
+    return _automaton(read_node_arrays(io.BytesIO(text.encode("utf-8")), source))
+
+
+def read_automaton(path: str | Path) -> Automaton:
+    """`automaton_from_json` of a file, read a window at a time (see automaton_reader)."""
     try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise AutomatonFormatError(f"not JSON: {e.msg}", Location(source, e.lineno, e.colno)) from e
-    if not isinstance(doc, dict):
-        raise AutomatonFormatError("expected a JSON object at the top", loc)
-    for key in ("variables", "nodes"):
-        if key not in doc:
-            raise AutomatonFormatError(f"missing key '{key}' (SLUGS's schema)", loc)
-    variables = doc["variables"]
-    if not isinstance(variables, list) or not all(isinstance(v, str) for v in variables):
-        raise AutomatonFormatError("'variables' must be a list of names", loc)
-    raw_nodes = doc["nodes"]
-    if not isinstance(raw_nodes, dict):
-        raise AutomatonFormatError("'nodes' must be an object keyed by node id", loc)
-    count = len(raw_nodes)
-    by_id: dict[int, AutomatonNode] = {}
-    for key, n in raw_nodes.items():
-        if not (key.isascii() and key.isdigit()) or int(key) >= count:
-            raise AutomatonFormatError(f"node id '{key}' is not in 0..{count - 1}", loc)
-        where = f"node {key}"
-        if not isinstance(n, dict) or not {"rank", "state", "trans"} <= n.keys():
-            raise AutomatonFormatError(f"{where}: needs 'rank', 'state' and 'trans'", loc)
-        state, trans = n["state"], n["trans"]
-        if (
-            not isinstance(state, list)
-            or len(state) != len(variables)
-            or any(not _is_int(v) or v not in (0, 1) for v in state)
-        ):
-            raise AutomatonFormatError(
-                f"{where}: 'state' must hold {len(variables)} values 0/1", loc
-            )
-        if not isinstance(trans, list) or any(not _is_int(t) or not 0 <= t < count for t in trans):
-            raise AutomatonFormatError(f"{where}: 'trans' must list node ids 0..{count - 1}", loc)
-        if not _is_int(n["rank"]):
-            raise AutomatonFormatError(f"{where}: 'rank' must be an integer", loc)
-        by_id[int(key)] = AutomatonNode(n["rank"], tuple(state), tuple(trans))
+        stream = open(path, "rb")
+    except OSError as e:
+        raise AutomatonFormatError(f"cannot read file: {e.strerror}", Location(str(path))) from e
+    with stream:
+        return _automaton(read_node_arrays(stream, str(path)))
+
+
+def _automaton(read: NodeArrays) -> Automaton:
+    doc = read.header
     meta = doc.get("teamsynth", {})
-    if not isinstance(meta, dict):
-        raise AutomatonFormatError("'teamsynth' must be an object", loc)
     initial = meta.get("initial_nodes")
     return Automaton(
-        variables=tuple(variables),
-        nodes=tuple(by_id[i] for i in range(count)),
+        variables=tuple(doc["variables"]),
+        nodes=ColumnNodes(read.bits, read.ranks, read.offsets, read.targets),
         initial=initial if isinstance(initial, int) else None,
         version=doc.get("version", 0),
         slugs=doc.get("slugs", ""),
         meta={k: v for k, v in meta.items() if k != "initial_nodes"},
     )
-
-
-def read_automaton(path: str | Path) -> Automaton:
-    return automaton_from_json(read_text(path, AutomatonFormatError), str(path))
