@@ -57,15 +57,17 @@ valuation. SCCs come from an iterative Tarjan (no recursion limit).
 from __future__ import annotations
 
 import time
+from array import array
 from collections import deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from itertools import chain
 
 import numpy as np
 
 from teamsynth.errors import check
-from teamsynth.slugs.automaton import Automaton
+from teamsynth.graphs import distances
+from teamsynth.slugs.automaton import Automaton, AutomatonNode, ColumnNodes, NodeBlocks
 from teamsynth.slugs.formula import Formula
 from teamsynth.slugs.slugsin import Clause, Spec
 from teamsynth.synth import cudd
@@ -75,6 +77,8 @@ from teamsynth.synth.result import Semantics
 MAX_PER_PART = 20
 #: clause text longer than this is shortened in messages
 _TEXT_WIDTH = 72
+#: transitions evaluated at a time (what is made per transition stays a few times this)
+_BATCH = 1 << 22
 
 
 @dataclass(frozen=True)
@@ -359,48 +363,69 @@ class _Verifier:
         return False
 
     def load(self) -> bool:
-        """The automaton as arrays (states, edges src → dst); False on a malformed one."""
-        aut, n, width = self.aut, len(self.aut.nodes), len(self.names)
-        nodes = aut.nodes
+        """The automaton as arrays (see _graph); False on a malformed one."""
+        aut, n = self.aut, len(self.aut.nodes)
         ok = True
         if aut.initial is not None and not 0 <= aut.initial <= n:
             self.report(None, "structure", f"{aut.initial} initial nodes, but only {n} nodes")
             ok = False
-        lengths = np.fromiter((len(nd.state) for nd in nodes), dtype=np.int64, count=n)
-        bad_nodes = set(np.flatnonzero(lengths != width).tolist())
-        if not bad_nodes:
-            flat = np.fromiter(
-                chain.from_iterable(nd.state for nd in nodes), dtype=np.int64, count=n * width
-            )
-            self.states = flat.reshape(n, width)
-            bad_nodes = set(np.flatnonzero(((self.states != 0) & (self.states != 1)).any(1)))
-        for i in sorted(bad_nodes):
-            self.report(int(i), "structure", f"state must hold {width} values 0/1")
-        degree = np.fromiter((len(nd.trans) for nd in nodes), dtype=np.int64, count=n)
-        self.transitions = int(degree.sum())
-        self.src = np.repeat(np.arange(n, dtype=np.int64), degree)
-        self.dst = np.fromiter(
-            chain.from_iterable(nd.trans for nd in nodes), dtype=np.int64, count=self.transitions
-        )
-        bad_edges = np.flatnonzero((self.dst < 0) | (self.dst >= n))
+        graph = _graph(aut.nodes, len(self.names))
+        for i in graph.bad_states:
+            self.report(i, "structure", f"state must hold {len(self.names)} values 0/1")
+        self.n = n
+        self.bits, self.ranks = graph.bits, graph.ranks
+        self.offsets, self.targets = graph.offsets, graph.targets
+        self.transitions = len(self.targets)
+        bad_edges = np.flatnonzero((self.targets < 0) | (self.targets >= n))
         seen: set[int] = set()
         for e in bad_edges.tolist():
-            u = int(self.src[e])
+            u = self.source_of(e)
             if u not in seen:
                 seen.add(u)
-                self.report(u, "structure", f"successor {self.dst[e]} is not a node (0..{n - 1})")
-        if not ok or bad_nodes or len(bad_edges):
-            return False
-        self.states = self.states.astype(np.uint8)
-        self.states_t = np.ascontiguousarray(self.states.T)
-        self.edges = _Columns(self.index, self.states_t, self.src, self.dst)
-        return True
+                self.report(
+                    u, "structure", f"successor {self.targets[e]} is not a node (0..{n - 1})"
+                )
+        return ok and not graph.bad_states and not len(bad_edges)
+
+    def source_of(self, edge: int) -> int:
+        return int(np.searchsorted(self.offsets, edge, side="right")) - 1
+
+    def successors(self, u: int) -> np.ndarray:
+        return self.targets[self.offsets[u] : self.offsets[u + 1]]
+
+    def edge_batches(self) -> Iterator[tuple[int, np.ndarray, np.ndarray]]:
+        """(first edge, sources, targets) for runs of whole nodes of about _BATCH edges,
+        so that what is made per edge (columns, truth values) stays small."""
+        n, offsets = self.n, self.offsets
+        u = 0
+        while u < n:
+            w = int(np.searchsorted(offsets, offsets[u] + _BATCH, side="right")) - 1
+            w = min(max(w, u + 1), n)
+            first, last = int(offsets[u]), int(offsets[w])
+            src = np.repeat(np.arange(u, w, dtype=np.int64), np.diff(offsets[u : w + 1]))
+            yield first, src, self.targets[first:last]
+            u = w
+
+    def edge_truth(self, clauses: Sequence[Clause]) -> list[np.ndarray]:
+        """Each clause's truth value on every transition (one bool per transition)."""
+        programs = [_compile(c.formula) for c in clauses]
+        out = [np.empty(self.transitions, dtype=bool) for _ in programs]
+        for first, src, dst in self.edge_batches():
+            cols = _Columns(self.index, self.bits, src, dst)
+            for truth, program in zip(out, programs, strict=True):
+                truth[first : first + len(src)] = cols.run(program)
+        return out
+
+    def rows(self, variables: Sequence[int], nodes: np.ndarray | None = None) -> np.ndarray:
+        """Node × variable matrix of the given variables' values (all nodes, or `nodes`)."""
+        picked = self.bits[list(variables)]
+        return (picked if nodes is None else picked[:, nodes]).T
 
     def init_truth(self) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], list[np.ndarray]]:
         """Per node: ENV_INIT, SYS_INIT, and each clause of both, evaluated on its state."""
-        n = len(self.aut.nodes)
+        n = self.n
         ids = np.arange(n, dtype=np.int64)
-        cols = _Columns(self.index, self.states_t, ids, ids)
+        cols = _Columns(self.index, self.bits, ids, ids)
         env = [cols.run(_compile(c.formula)) for c in self.spec.env_init]
         sys = [cols.run(_compile(c.formula)) for c in self.spec.sys_init]
         all_env = np.logical_and.reduce(env) if env else np.ones(n, dtype=bool)
@@ -414,8 +439,7 @@ class _Verifier:
         if aut.initial is not None:
             k = aut.initial
         else:
-            ranks = np.fromiter((nd.rank for nd in aut.nodes), dtype=np.int64, count=len(legal))
-            prefix = np.flatnonzero(~(legal & (ranks == 0)))
+            prefix = np.flatnonzero(~(legal & (self.ranks == 0)))
             k = int(prefix[0]) if len(prefix) else len(legal)
         self.initial = k
         for i in np.flatnonzero(~legal[:k]):
@@ -442,7 +466,7 @@ class _Verifier:
             target = env_init & self.bdd("SYS_INIT")
             demand = "a state allowed by ENV_INIT ∧ SYS_INIT"
             rule = "robotics semantics: every such state must be an initial node"
-        rows, _ = _rows(self.states[good, :width])
+        rows, _ = _rows(self.rows(range(width), good))
         if len(rows) == _count(mgr, target, width):
             return  # the initial nodes' distinct rows, all inside `target`, fill it
         covered = mgr.false
@@ -460,42 +484,43 @@ class _Verifier:
         )
 
     def check_transitions(self) -> None:
-        for section in ("SYS_TRANS", "ENV_TRANS"):
-            clauses = self.spec.section(section)
-            first_bad = np.full(self.transitions, -1, dtype=np.int64)
-            for k, c in enumerate(clauses):
-                fails = ~self.edges.run(_compile(c.formula)) & (first_bad < 0)
-                first_bad[fails] = k
-            if section == "ENV_TRANS":
-                self.env_legal = first_bad < 0
-            failing = np.flatnonzero(first_bad >= 0)
-            listed = failing[:MAX_PER_PART]
-            self.omitted += len(failing) - len(listed)
-            for e in listed.tolist():
+        """SYS_TRANS and ENV_TRANS on every transition, a batch of transitions at a time;
+        each failing transition is named with its first failing clause."""
+        sections = [(s, self.spec.section(s)) for s in ("SYS_TRANS", "ENV_TRANS")]
+        programs = [[_compile(c.formula) for c in clauses] for _, clauses in sections]
+        failing: list[list[tuple[int, int, int]]] = [[], []]  # (source, target, clause)
+        self.env_legal = np.empty(self.transitions, dtype=bool)
+        for first, src, dst in self.edge_batches():
+            cols = _Columns(self.index, self.bits, src, dst)
+            for s, progs in enumerate(programs):
+                first_bad = np.full(len(src), -1, dtype=np.int64)
+                for k, program in enumerate(progs):
+                    first_bad[~cols.run(program) & (first_bad < 0)] = k
+                if s == 1:
+                    self.env_legal[first : first + len(src)] = first_bad < 0
+                bad = np.flatnonzero(first_bad >= 0)
+                room = MAX_PER_PART - len(failing[s])
+                self.omitted += max(len(bad) - room, 0)
+                failing[s] += zip(
+                    src[bad[:room]].tolist(),
+                    dst[bad[:room]].tolist(),
+                    first_bad[bad[:room]].tolist(),
+                    strict=True,
+                )
+        for (section, clauses), listed in zip(sections, failing, strict=True):
+            for u, v, k in listed:
                 why = " (a strategy should only take inputs the environment may give)"
                 self.report(
-                    int(self.src[e]),
+                    u,
                     section,
-                    f"transition to node {self.dst[e]} violates {section} "
-                    f"({_cite(clauses[first_bad[e]])})" + (why if section == "ENV_TRANS" else ""),
+                    f"transition to node {v} violates {section} "
+                    f"({_cite(clauses[k])})" + (why if section == "ENV_TRANS" else ""),
                 )
 
     def reachable_nodes(self) -> np.ndarray:
-        n = len(self.aut.nodes)
-        seen = np.zeros(n, dtype=bool)
-        seen_list = [False] * n
-        todo = deque(range(self.initial))
-        for i in todo:
-            seen_list[i] = True
-        nodes = self.aut.nodes
-        while todo:
-            u = todo.popleft()
-            for v in nodes[u].trans:
-                if not seen_list[v]:
-                    seen_list[v] = True
-                    todo.append(v)
-        seen[:] = seen_list
-        return seen
+        initial = np.zeros(self.n, dtype=bool)
+        initial[: self.initial] = True
+        return distances(self.offsets, self.targets, initial) >= 0
 
     def check_input_coverage(self, reachable: np.ndarray) -> None:
         """ENV_TRANS at u, minus the successors' next inputs, must be empty (u reachable).
@@ -515,7 +540,7 @@ class _Verifier:
         # ENV_TRANS restricted to u depends only on u's values of its pre variables
         support = env_trans.support
         pre_support = [v for v in self.names if v in support]
-        proj, proj_id = _rows(self.states[nodes_r][:, [self.index[v] for v in pre_support]])
+        proj, proj_id = _rows(self.rows([self.index[v] for v in pre_support], nodes_r))
         allowed = [
             mgr.let(dict(zip(pre_support, map(bool, row), strict=True)), env_trans)
             if pre_support
@@ -527,19 +552,19 @@ class _Verifier:
             if u not in counts:
                 counts[u] = _count(mgr, u, len(inputs))
         expected = np.array([counts[u] for u in allowed], dtype=float)
-        in_rows, in_id = _rows(self.states[:, : len(inputs)])
-        legal = np.flatnonzero(self.env_legal & reachable[self.src])
-        pairs = np.sort(self.src[legal] * len(in_rows) + in_id[self.dst[legal]])
-        distinct = pairs[np.concatenate(([True], pairs[1:] != pairs[:-1]))] if len(pairs) else pairs
-        have = np.bincount(distinct // len(in_rows), minlength=len(self.aut.nodes))
+        in_rows, in_id = _rows(self.rows(range(len(inputs))))
+        have = np.zeros(self.n, dtype=np.int64)
+        for first, src, dst in self.edge_batches():  # a batch holds whole nodes
+            legal = self.env_legal[first : first + len(src)] & reachable[src]
+            pairs = np.unique(src[legal] * len(in_rows) + in_id[dst[legal]])
+            have += np.bincount(pairs // len(in_rows), minlength=self.n)
         short = np.flatnonzero(have[nodes_r] != expected[proj_id])
-        nodes = self.aut.nodes
         for k in short.tolist():
             if self.full("ENV_TRANS coverage"):
                 continue
             u = int(nodes_r[k])
             covered = mgr.false
-            for i in {int(in_id[t]) for t in nodes[u].trans}:
+            for i in np.unique(in_id[self.successors(u)]).tolist():
                 covered |= self.cube(post_inputs, in_rows[i].tolist())
             missing = allowed[proj_id[k]] & ~covered
             check(missing != mgr.false, "a short count means a missing input")
@@ -553,61 +578,130 @@ class _Verifier:
             )
 
     def check_liveness(self, reachable: np.ndarray) -> None:
-        n = len(self.aut.nodes)
-        internal_src = reachable[self.src] if self.transitions else np.zeros(0, dtype=bool)
-        assumptions = [self.edges.run(_compile(c.formula)) for c in self.spec.env_liveness]
+        if not self.spec.sys_liveness:
+            return  # an empty SYS_LIVENESS is one TRUE guarantee: every edge meets it
+        n = self.n
+        src = np.repeat(np.arange(n, dtype=np.int64), np.diff(self.offsets))
+        internal_src = reachable[src]
+        assumptions = self.edge_truth(self.spec.env_liveness)
         if not assumptions:
             assumptions = [np.ones(self.transitions, dtype=bool)]
-        guarantees: list[tuple[str, np.ndarray]] = [
-            (f"SYS_LIVENESS {j} ({_cite(c)})", self.edges.run(_compile(c.formula)))
-            for j, c in enumerate(self.spec.sys_liveness)
-        ]
-        # an empty SYS_LIVENESS is one TRUE guarantee: every edge meets it, nothing to check
+        guarantees = self.edge_truth(self.spec.sys_liveness)
         roots = np.flatnonzero(reachable).tolist()
-        for j, (name, meets) in enumerate(guarantees):
+        for j, (c, meets) in enumerate(zip(self.spec.sys_liveness, guarantees, strict=True)):
             keep = internal_src & ~meets
             kept = np.flatnonzero(keep)
-            targets = self.dst[kept]
-            offsets = np.concatenate(([0], np.cumsum(np.bincount(self.src[kept], minlength=n))))
-            comp = np.asarray(_tarjan(n, offsets.tolist(), targets.tolist(), roots), np.int64)
+            targets = self.targets[kept]
+            offsets = np.concatenate(([0], np.cumsum(np.bincount(src[kept], minlength=n))))
+            comp = np.frombuffer(_tarjan(n, _ints(offsets), _ints(targets), roots), np.int64)
             inside = np.zeros(self.transitions, dtype=bool)
-            inside[kept] = comp[self.src[kept]] == comp[targets]
+            inside[kept] = comp[src[kept]] == comp[targets]
             bad = np.ones(int(comp.max()) + 1 if n else 0, dtype=bool)
             for a in assumptions:
                 has = np.zeros_like(bad)
-                has[comp[self.src[inside & a]]] = True
+                has[comp[src[inside & a]]] = True
                 bad &= has
             part = f"SYS_LIVENESS {j}"
-            for c in np.flatnonzero(bad).tolist():
+            for b in np.flatnonzero(bad).tolist():
                 if self.full(part):
                     continue
-                cycle = self.witness_cycle(c, comp, inside, assumptions)
+                cycle = self.witness_cycle(src, comp == b, inside, assumptions)
                 shown = " → ".join(map(str, cycle[:12])) + (" → …" if len(cycle) > 12 else "")
                 self.report(
                     cycle[0],
                     part,
                     f"reachable cycle {shown} → {cycle[0]} meets every ENV_LIVENESS assumption"
-                    f" but never {name}",
+                    f" but never SYS_LIVENESS {j} ({_cite(c)})",
                 )
 
     def witness_cycle(
-        self, c: int, comp: np.ndarray, inside: np.ndarray, assumptions: list[np.ndarray]
+        self,
+        src: np.ndarray,
+        members: np.ndarray,
+        inside: np.ndarray,
+        assumptions: list[np.ndarray],
     ) -> list[int]:
-        """A cycle inside component c through one edge of every assumption (nodes, in order)."""
-        edges = np.flatnonzero(inside & (comp[self.src] == c))
+        """A cycle among `members` (one component) through one edge of every assumption,
+        using `inside` edges only (nodes, in order)."""
+        edges = np.flatnonzero(inside & members[src])
         adj: dict[int, list[int]] = {}
         for e in edges.tolist():
-            adj.setdefault(int(self.src[e]), []).append(int(self.dst[e]))
+            adj.setdefault(int(src[e]), []).append(int(self.targets[e]))
         picks = [int(edges[np.flatnonzero(a[edges])[0]]) for a in assumptions]
-        start = int(self.src[picks[0]])
+        start = int(src[picks[0]])
         path = [start]
         at = start
         for e in picks:
-            path += _bfs_path(adj, at, int(self.src[e]))[1:]
-            at = int(self.dst[e])
+            path += _bfs_path(adj, at, int(src[e]))[1:]
+            at = int(self.targets[e])
             path.append(at)
         path += _bfs_path(adj, at, start)[1:]
         return path[:-1]
+
+
+@dataclass(frozen=True)
+class _Graph:
+    """An automaton's nodes as arrays: `bits[v, i]` variable v's value at node i; node i's
+    successors targets[offsets[i]:offsets[i + 1]]; nodes whose state is malformed."""
+
+    bits: np.ndarray
+    ranks: np.ndarray
+    offsets: np.ndarray
+    targets: np.ndarray
+    bad_states: tuple[int, ...] = ()
+
+
+def _graph(nodes: Sequence[AutomatonNode], width: int) -> _Graph:
+    """The arrays of `nodes`, taken as they are from a file's reader, from the blocks of
+    a strategy just extracted, or else made node by node."""
+    if isinstance(nodes, ColumnNodes):
+        return _Graph(nodes.bits, nodes.ranks, nodes.offsets, nodes.targets)
+    if isinstance(nodes, NodeBlocks) and width <= 62:
+        return _graph_of_blocks(nodes, width)
+    n = len(nodes)
+    lengths = np.fromiter((len(nd.state) for nd in nodes), dtype=np.int64, count=n)
+    bad = set(np.flatnonzero(lengths != width).tolist())
+    states = np.zeros((n, width), dtype=np.int64)
+    if not bad:
+        flat = chain.from_iterable(nd.state for nd in nodes)
+        states = np.fromiter(flat, dtype=np.int64, count=n * width).reshape(n, width)
+        bad = set(np.flatnonzero(((states != 0) & (states != 1)).any(1)).tolist())
+    degree = np.fromiter((len(nd.trans) for nd in nodes), dtype=np.int64, count=n)
+    targets = np.fromiter(
+        chain.from_iterable(nd.trans for nd in nodes), dtype=np.int64, count=int(degree.sum())
+    )
+    return _Graph(
+        bits=np.ascontiguousarray(states.T.astype(np.uint8)),
+        ranks=np.fromiter((nd.rank for nd in nodes), dtype=np.int64, count=n),
+        offsets=np.concatenate(([0], np.cumsum(degree))),
+        targets=targets,
+        bad_states=tuple(sorted(bad)),
+    )
+
+
+def _graph_of_blocks(nodes: NodeBlocks, width: int) -> _Graph:
+    """From the blocks of a strategy held as state codes (first variable most significant)."""
+    n = len(nodes)  # type: ignore[arg-type]
+    bits = np.empty((width, n), dtype=np.uint8)
+    ranks = np.empty(n, dtype=np.int64)
+    offsets = np.empty(n + 1, dtype=np.int64)
+    offsets[0] = 0
+    parts = []
+    shifts = np.arange(width - 1, -1, -1, dtype=np.int64)[:, None]
+    for first, codes, block_ranks, block_offsets, trans in nodes.blocks():
+        end = first + len(block_ranks)
+        bits[:, first:end] = (np.asarray(codes, dtype=np.int64)[None, :] >> shifts) & 1
+        ranks[first:end] = block_ranks
+        offsets[first + 1 : end + 1] = block_offsets[1:]
+        parts.append(np.asarray(trans, dtype=np.int64 if n >= 2**31 else np.int32))
+    targets = np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+    return _Graph(bits, ranks, offsets - offsets[0], targets)
+
+
+def _ints(values: np.ndarray) -> array:
+    """A compact int64 sequence that plain Python code indexes fast (a list of Python ints
+    would take 36 bytes an entry)."""
+    return array("q", np.ascontiguousarray(values, dtype=np.int64).tobytes())
 
 
 def _rows(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -658,15 +752,16 @@ def _bfs_path(adj: dict[int, list[int]], a: int, b: int) -> list[int]:
     raise AssertionError("unreachable: both ends lie in one strongly connected component")
 
 
-def _tarjan(n: int, offsets: list[int], targets: list[int], roots: Iterable[int]) -> list[int]:
+def _tarjan(n: int, offsets: Sequence[int], targets: Sequence[int], roots: Iterable[int]) -> array:
     """Component id of every node reached from `roots` (-1 elsewhere); iterative Tarjan.
 
     A visited node is on Tarjan's stack exactly while it has no component yet, so
-    `comp[w] < 0` stands in for the usual on-stack flag.
+    `comp[w] < 0` stands in for the usual on-stack flag. The per-node tables are int64
+    arrays (8 bytes a node, where lists of ints would take up to 36).
     """
-    index = [-1] * n
-    low = [0] * n
-    comp = [-1] * n
+    index = array("q", [-1]) * n
+    low = array("q", [0]) * n
+    comp = array("q", [-1]) * n
     stack: list[int] = []
     counter = 0
     components = 0
