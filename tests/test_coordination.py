@@ -169,3 +169,34 @@ def test_an_agent_resumes_as_soon_as_its_own_obstacle_is_resolved():
     # from that tick on quadL pursues its patrol again, while quadR still waits
     at_pop = result.trace.ticks[opened_left].agents
     assert at_pop["quadL"].goal.startswith("patrol") and at_pop["quadR"].goal.startswith("wait")
+
+
+def test_an_obstacle_known_from_afar_that_blocks_an_objective_goes_to_violation_resolution():
+    """Digit senses region 60 from 59 and keeps out of it; once 34 turns out to be a wall,
+    60 is what stands between Digit and its patrol: the quadcopter is sent to sense it."""
+    scouting = load_scenario(SCENARIOS / "scouting.yaml")
+    result = simulate(scouting, RunOptions(sensing_range=1, cycles=1))
+    assert result.outcome is Outcome.COMPLETED, result.message
+    check_trace(scouting, result.trace)
+    ((found, _),) = events(result.trace, "discovered", cell=60)
+    asked = [(t, e["cell"]) for t, e in events(result.trace, "help_requested", agent="digit")]
+    assert [cell for _, cell in asked] == [34, 60]
+    assert asked[1][0] > found  # not when it was seen, but when it blocks the objective
+    assert [e["agent"] for _, e in events(result.trace, "resolved", cell=60)] == ["quad"]
+
+
+def test_operator_needed_for_an_obstacle_known_from_afar_names_it_and_the_objective():
+    text = (SCENARIOS / "scouting.yaml").read_text()
+    text = text.replace(
+        "  uncertain: {action: sense, resolve_at: neighbours}",
+        "  uncertain: {action: sense, resolve_at: neighbours}\n"
+        "  rubble:    {action: lift, resolve_at: neighbours}",
+    ).replace("{cell: 60, type: uncertain, traversable: true}", "{cell: 60, type: rubble}")
+    result = simulate(parse_scenario(text, "rubble.yaml"), RunOptions(sensing_range=1))
+    assert result.outcome is Outcome.OPERATOR_NEEDED
+    assert result.message == (
+        "operator needed: no other agent has the capability to lift the rubble at cell 60; "
+        "it blocks digit's objective patrol [41, 49]"
+    )
+    ((_, needed),) = events(result.trace, "operator_needed")
+    assert (needed["cell"], needed["obstacle"]) == (60, "rubble")

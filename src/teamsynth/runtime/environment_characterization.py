@@ -4,11 +4,14 @@ the team now knows (the augmented specification, the paper's eq. 3).
 An agent discovers a hidden obstacle when it is about to enter the obstacle's cell, or,
 with a sensing range N > 0, when the obstacle is within N steps (Manhattan distance) of the
 cell it stands in. A planned move violates when its cell holds a discovered obstacle the agent
-cannot occupy: one whose action it lacks, or a wall.
+cannot occupy: one whose action it lacks, or a wall. A discovery can also violate an agent's
+objective without blocking its next move: the objective is then unrealizable with what is
+known, and `blocking` finds the obstacle that, once resolved, would make it realizable again.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from teamsynth.runtime.world import Obstacle, Status, World
@@ -55,3 +58,14 @@ def violation(world: World, agent: Agent, planned: int) -> Obstacle | None:
     """The known obstacle that makes moving into `planned` a violation for `agent`, if any."""
     o = world.blocks(agent, planned)
     return o if o is not None and o.status is not Status.HIDDEN else None
+
+
+def blocking(world: World, agent: Agent, realizable: Callable[[World], bool]) -> Obstacle | None:
+    """The known, unresolved obstacle `agent` keeps out of that, were it open, would make its
+    objective `realizable` again (the first by cell), or None: nothing a teammate could
+    resolve stands between the agent and its objective."""
+    for cell in world.avoided(agent):
+        o = world.obstacles[cell]
+        if o.status is Status.KNOWN and realizable(world.with_status(cell, Status.OPEN)):
+            return o
+    return None

@@ -293,6 +293,8 @@ class _Run:
         if found.violation is None:
             controller = self.team.controllers[name].moved_to(node)
             self.team = self.team.moved(name, planned, controller)
+            if found.discovered:
+                self.refresh()  # what the team now knows may block an objective from afar
         else:
             self.replace_move(agent, found.violation, planned)
             self.resolve_violation(agent, found.violation)
@@ -488,6 +490,10 @@ class _Run:
         self.events.extend(update.events)
         if update.operator_needed is not None:
             raise _Stop(update.operator_needed)
+        if update.blocked is not None:
+            # an obstacle known from afar that blocks an objective: as if met at the next step
+            name, obstacle = update.blocked
+            self.resolve_violation(self.scenario.agent(name), obstacle)
 
     def note(self, kind: str, **fields: object) -> None:
         """An event of this tick."""

@@ -7,13 +7,15 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any, Protocol
 
 from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, State, compile_agent
 from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
 from teamsynth.runtime.controller import Controller
+from teamsynth.runtime.environment_characterization import blocking
 from teamsynth.runtime.team import OperatorNeeded, Team
-from teamsynth.runtime.world import World
+from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
 from teamsynth.scenario.motion import cell_of
 from teamsynth.synth.agent import solve_agent
@@ -113,6 +115,9 @@ class Update:
     fresh: frozenset[str] = frozenset()
     events: tuple[dict[str, Any], ...] = ()
     operator_needed: OperatorNeeded | None = None
+    #: an agent whose objective a known obstacle makes unrealizable, and that obstacle: for
+    #: violation resolution, as if the agent had met it at its next step
+    blocked: tuple[str, Obstacle] | None = None
 
 
 class Coordination(Protocol):
@@ -128,6 +133,17 @@ class Coordination(Protocol):
     def refresh(self, team: Team) -> Update: ...
 
     def inputs(self, team: Team, agent: Agent) -> dict[str, int | bool]: ...
+
+
+def _kept_out(world: World, agent: Agent) -> str:
+    """The known obstacles an agent keeps out of, for a message, e.g. " (it keeps out of the
+    uncertain at 34, sensed not traversable)"."""
+    said = [
+        f"the {o.type} at {o.cell}"
+        + (", sensed not traversable" if o.status is Status.WALL else "")
+        for o in (world.obstacles[c] for c in world.avoided(agent))
+    ]
+    return f" (it keeps out of {'; '.join(said)})" if said else ""
 
 
 class ResynthesisCoordination:
@@ -152,8 +168,11 @@ class ResynthesisCoordination:
         made: list[Synthesis] = []
         fresh: set[str] = set()
 
-        def update(operator_needed: OperatorNeeded | None = None) -> Update:
-            return Update(controllers, tuple(made), frozenset(fresh), (), operator_needed)
+        def update(
+            operator_needed: OperatorNeeded | None = None,
+            blocked: tuple[str, Obstacle] | None = None,
+        ) -> Update:
+            return Update(controllers, tuple(made), frozenset(fresh), (), operator_needed, blocked)
 
         for agent in self.scenario.agents:
             name = agent.name
@@ -189,17 +208,34 @@ class ResynthesisCoordination:
             if s.controller is not None:
                 controllers[name] = s.controller
                 fresh.add(name)
-            elif current is not None and current.objective == objective and not stale:
+                continue
+            obstacle = blocking(team.world, agent, partial(self.realizable, team, agent))
+            if obstacle is not None:
+                return update(blocked=(name, obstacle))
+            if current is not None and current.objective == objective and not stale:
                 # new knowledge made the objective impossible, but the old plan may never meet
                 # it; environment characterization stops the agent if it does
                 continue
-            else:
-                return update(
-                    team.operator_needed(
-                        name,
-                        f"{name}'s objective {objective.describe()} is "
-                        f"{s.result.verdict.value} from cell {cell_of(team.states[name])} with "
-                        f"what is known now",
-                    )
+            return update(
+                team.operator_needed(
+                    name,
+                    f"{name}'s objective {objective.describe()} is {s.result.verdict.value} "
+                    f"from cell {cell_of(team.states[name])} with what is known now"
+                    f"{_kept_out(team.world, agent)}",
                 )
+            )
         return update()
+
+    def realizable(self, team: Team, agent: Agent, world: World) -> bool:
+        """Whether the agent's objective is realizable from where it stands in `world` (a
+        check, not one of the run's syntheses)."""
+        others, other_objectives = team.others(agent.name)
+        name = agent.name
+        objective = team.objectives[name]
+        scout = team.progress[name].scout if isinstance(objective, Patrol) else False
+        s = synthesize(
+            world, name, objective, team.states[name], scout, self.backend, self.options,
+            others=others, other_objectives=other_objectives,
+        )  # fmt: skip
+        undecided(s)
+        return s.controller is not None
