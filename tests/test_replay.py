@@ -201,7 +201,7 @@ def test_replay_refuses_to_write_over_its_own_trace(tmp_path):
     trace.write_text(DOOR.read_text())
     result = run("replay", trace)
     assert result.exit_code == 2
-    assert "would overwrite its own trace" in result.stderr
+    assert f"-o would overwrite the input {trace}" in result.stderr  # checked before reading
     assert trace.read_text() == DOOR.read_text()
 
 
