@@ -23,6 +23,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
+from matplotlib.typing import LineStyleType, RcKeyType
 
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.runtime.replay import Replay, read_replay
@@ -52,7 +53,7 @@ AGENT_COLOURS = (
 
 #: matplotlib settings every picture is drawn and saved under: the bundled font, no
 #: random ids in SVG, so the same trace gives the same bytes
-STYLE: dict[str, Any] = {
+STYLE: dict[RcKeyType, Any] = {
     "font.family": "DejaVu Sans",
     "svg.hashsalt": "teamsynth",
     "svg.fonttype": "path",
@@ -132,7 +133,7 @@ def is_door_like(obstacle: Obstacle) -> bool:
     return obstacle.hidden.traversable is None
 
 
-def obstacle_style(obstacle: Obstacle) -> tuple[str, str, str]:
+def obstacle_style(obstacle: Obstacle) -> tuple[str, str, LineStyleType]:
     """(face colour, edge colour, line style) of an obstacle cell as the team knows it."""
     door = is_door_like(obstacle)
     if obstacle.status is Status.HIDDEN:

@@ -12,7 +12,7 @@ import time
 from collections import deque
 from collections.abc import Iterable, Mapping, Sequence
 
-from rich.console import Console, Group
+from rich.console import Console, Group, RenderableType
 from rich.live import Live
 from rich.table import Table
 from rich.text import Text
@@ -133,7 +133,7 @@ def frame(
     events, after `earlier` (tick, event) pairs shown dim so that news does not flash by."""
     letters = letters or agent_letters(tick.agents)
     width = max((len(n) for n in tick.agents), default=0)
-    parts = [
+    parts: list[RenderableType] = [
         Text(f"{world.scenario.name}  tick {tick.tick}", style="bold"),
         grid_text(world, tick.agents, letters),
         legend(letters),

@@ -471,11 +471,11 @@ def _draw_panels(run: Replay) -> Picture:
     handles = legend_handles(run, colours)
     all_notes = notes(run, colours)
     per_panel = [[n for n in all_notes if s.notes_from <= n.tick <= s.notes_to] for s in spans]
-    numbered = []
+    numbered: list[list[tuple[int, Note]]] = []
     number = 1
-    for group in per_panel:
-        numbered.append(list(enumerate(group, number)))
-        number += len(group)
+    for panel in per_panel:
+        numbered.append(list(enumerate(panel, number)))
+        number += len(panel)
     note_rows = max(_note_lines(len(g)) for g in numbered)
     legend_cols = math.ceil(len(handles) / 3)
     w = 3 * gw + 2 * gap + 2 * MARGIN

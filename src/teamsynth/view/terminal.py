@@ -7,8 +7,10 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import Literal
 
 from rich.console import Console
+from rich.status import Status
 from rich.table import Table
 from rich.text import Text
 
@@ -32,7 +34,7 @@ def consoles(no_color: bool, quiet: bool) -> tuple[Console, Console]:
     """(stdout, stderr) consoles; NO_COLOR in the environment is honoured as --no-color."""
     plain = no_color or bool(os.environ.get("NO_COLOR"))  # no-color.org: set and non-empty
     # rich's no_color drops colours but still writes bold/dim escapes; no colour system, none
-    system = None if plain else "auto"
+    system: Literal["auto"] | None = None if plain else "auto"
     out = Console(no_color=plain, color_system=system, highlight=False, soft_wrap=True)
     err = Console(
         stderr=True,
@@ -53,7 +55,7 @@ class Progress:
         self.title = title
         self.note = ""
         self.start = time.monotonic()
-        self._status = None
+        self._status: Status | None = None
         self._lock = threading.Lock()
         self._timer = threading.Timer(delay, self._show)
         self._timer.daemon = True
