@@ -22,10 +22,10 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from teamsynth.errors import Location, check
+from teamsynth.errors import check
 from teamsynth.io import write_atomically
 from teamsynth.runtime.replay import Replay, replay
-from teamsynth.runtime.trace import Trace, TraceError, read_trace
+from teamsynth.runtime.trace import Trace, read_trace
 from teamsynth.runtime.world import Status
 from teamsynth.scenario.model import Scenario
 from teamsynth.view.live import agent_letters
@@ -295,12 +295,9 @@ def write_replay(path: Path, trace: Trace, source: str = "<trace>") -> None:
 
 
 def replay_file(trace_path: str | Path, html_path: Path) -> Trace:
-    """Read a trace file and write its replay page; the trace, for the caller's summary."""
+    """Read a trace file and write its replay page; the trace, for the caller's summary.
+    (The caller checks `html_path` first, as the CLI's teamsynth.io.check_outputs does: not
+    the trace itself, not a folder, writable.)"""
     trace = read_trace(trace_path)
-    if html_path.resolve() == Path(trace_path).resolve():
-        raise TraceError(
-            "the replay would overwrite its own trace; give another file with -o",
-            Location(str(trace_path)),
-        )
     write_replay(html_path, trace, str(trace_path))
     return trace
