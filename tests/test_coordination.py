@@ -70,7 +70,7 @@ def test_reaching_the_tick_limit_is_its_own_outcome_and_not_a_success(monkeypatc
 
 def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
     """The quadcopter steps off its start and back forever: it moves every tick (no
-    deadlock) but never reaches a patrol cell."""
+    deadlock) but never reaches a patrol cell; at tick 2 it is back where tick 0 had it."""
     from teamsynth.runtime.controller import Controller
 
     def back_and_forth(self, observed=None):
@@ -80,11 +80,19 @@ def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
         return next(n for n in self.automaton.nodes[0].trans if self.values(n) != here)
 
     monkeypatch.setattr(Controller, "successor", back_and_forth)
-    result = simulate(scenario(LONE_QUAD), RunOptions(livelock_ticks=9))
+    result = simulate(scenario(LONE_QUAD), RunOptions())
     assert result.outcome is Outcome.LIVELOCK and result.outcome.exit_code == 1
-    assert result.trace.ticks[-1].tick == 9
+    assert result.trace.ticks[-1].tick == 2
     assert len({t.agents["quad"].cell for t in result.trace.ticks}) == 2
-    assert "livelock" in result.message
+    assert result.message.startswith("livelock: the team is where it was at tick 0")
+
+
+def test_waiting_in_place_is_left_to_the_deadlock_bound(monkeypatch):
+    from teamsynth.runtime.controller import Controller
+
+    monkeypatch.setattr(Controller, "successor", lambda self, observed={}: self.node)
+    result = simulate(scenario(LONE_QUAD), RunOptions(deadlock_ticks=4))
+    assert result.outcome is Outcome.DEADLOCK and result.trace.ticks[-1].tick == 4
 
 
 def test_simulate_max_ticks_ends_the_run_with_a_non_zero_exit():
@@ -200,3 +208,24 @@ def test_operator_needed_for_an_obstacle_known_from_afar_names_it_and_the_object
     )
     ((_, needed),) = events(result.trace, "operator_needed")
     assert (needed["cell"], needed["obstacle"]) == (60, "rubble")
+
+
+THREE_AGENTS = ROOT / "tests" / "scenarios" / "three_agents.yaml"
+
+
+@pytest.mark.parametrize(
+    "coordination,ends",
+    [
+        ("resynthesis", {Outcome.COMPLETED}),
+        # the assignable specs never learn the wall: the pusher's strategy keeps heading into
+        # it, and the run must say so instead of running to the tick limit
+        ("assignable", {Outcome.COMPLETED, Outcome.LIVELOCK, Outcome.DEADLOCK}),
+    ],
+)
+def test_three_agents_and_two_obstacles_end_well_before_the_tick_limit(coordination, ends):
+    s = load_scenario(THREE_AGENTS)
+    result = simulate(s, RunOptions(coordination=coordination))
+    assert result.outcome in ends, result.message
+    assert result.trace.ticks[-1].tick < 200
+    check_trace(s, result.trace)
+    assert {e["cell"] for _, e in events(result.trace, "discovered")} == {20, 22}

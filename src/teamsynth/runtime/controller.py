@@ -76,5 +76,10 @@ class Controller:
         """The current node's state, bit by bit."""
         return self.automaton.valuation(self.node)
 
+    def memory(self) -> tuple[int, int]:
+        """What its next moves depend on: the automaton (one per synthesis; a run compares
+        memories only between two syntheses) and the node."""
+        return id(self.automaton), self.node
+
     def moved_to(self, node: int) -> Controller:
         return dataclasses.replace(self, node=node)

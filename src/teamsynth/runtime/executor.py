@@ -12,7 +12,7 @@ specification changed are resynthesized from the states they are in.
 from __future__ import annotations
 
 import enum
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
@@ -85,9 +85,6 @@ class RunOptions:
     coordination: str = "resynthesis"
     #: ticks without any agent moving or any obstacle resolved before a deadlock is declared
     deadlock_ticks: int = 20
-    #: ticks in which agents move but none progresses before a livelock is declared (None:
-    #: 8 per free cell, at least every pose of every cell a heading agent can be in)
-    livelock_ticks: int | None = None
     #: the run ends, as not a success, after this many ticks
     max_ticks: int = MAX_TICKS
     backend: str = "builtin"
@@ -101,7 +98,6 @@ class RunOptions:
             "assign": self.assign,
             "coordination": self.coordination,
             "deadlock_ticks": self.deadlock_ticks,
-            "livelock_ticks": self.livelock_ticks,
             "max_ticks": self.max_ticks,
             "semantics": self.synth.semantics.value,
         }
@@ -158,9 +154,6 @@ class _Run:
             stack=ObjectiveStack(),
             progress={a.name: Progress() for a in agents},
         )
-        self.livelock_ticks = options.livelock_ticks
-        if self.livelock_ticks is None:
-            self.livelock_ticks = 8 * len(scenario.grid.free_cells)
         self.events: list[dict] = []
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
@@ -178,12 +171,15 @@ class _Run:
         else:
             outcome = Outcome.TICK_LIMIT
             message = f"tick limit: the run did not end within {limit} ticks (--max-ticks)"
-        quiet = idle = 0
+        quiet = 0
+        #: the configurations met since the last progress, and the tick each was met
+        seen: dict[Hashable, int] = {}
         try:
             self.apply(self.coordination.start(self.team))
             self.record(0)
+            seen[self.configuration()] = 0
             for t in range(1, limit + 1):
-                before = self.team
+                before, syntheses = self.team, len(self.syntheses)
                 for agent in self.scenario.agents:
                     self.turn(agent)
                 moved = (self.team.states, self.team.world.obstacles) != (
@@ -191,7 +187,9 @@ class _Run:
                     before.world.obstacles,
                 )
                 quiet = 0 if moved else quiet + 1
-                idle = 0 if self.progressed(before) else idle + 1
+                if self.progressed(before) or len(self.syntheses) != syntheses:
+                    seen.clear()
+                again = seen.setdefault(self.configuration(), t)
                 if self.completed():
                     self.record(t)
                     outcome, message = Outcome.COMPLETED, self.completion_message()
@@ -202,13 +200,13 @@ class _Run:
                     outcome = Outcome.DEADLOCK
                     message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
                     break
-                if idle >= self.livelock_ticks:
+                if again != t and quiet < t - again:
                     self.record(t)
                     outcome = Outcome.LIVELOCK
                     message = (
-                        f"livelock: agents moved but none got nearer its objective for {idle} "
-                        "ticks (no goal reached, nothing discovered or resolved, no objective "
-                        "changed)"
+                        f"livelock: the team is where it was at tick {again}, with no goal "
+                        "reached, nothing discovered or resolved and no objective changed since, "
+                        "so it would go round forever"
                     )
                     break
                 self.record(t)
@@ -217,6 +215,16 @@ class _Run:
             self.record(len(self.ticks))
             outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {stop.decision.reason}"
         return RunResult(outcome, message, self.trace(outcome, message), tuple(self.syntheses))
+
+    def configuration(self) -> Hashable:
+        """What the next ticks depend on besides the world, objectives, stack and progress
+        (which `progressed` watches): where each agent is and what its controller holds."""
+        team = self.team
+        return (
+            tuple(team.states.items()),
+            tuple((name, c.memory()) for name, c in team.controllers.items()),
+            team.stale,
+        )
 
     def progressed(self, before: Team) -> bool:
         """Whether the tick changed anything but positions: progress on an objective not yet

@@ -85,6 +85,10 @@ class SymbolicController:
         unprimed = {k[:-1]: v for k, v in nxt.items()}
         return decode(self.variables, tuple(unprimed[v] for v in self.variables)), (unprimed, rank)
 
+    def memory(self) -> tuple[tuple[tuple[str, bool], ...], int]:
+        """What its next moves depend on: the state's bits and the liveness goal it is at."""
+        return tuple(sorted(self.bits.items())), self.rank
+
     def moved_to(self, token: tuple) -> SymbolicController:
         bits, rank = token
         return dataclasses.replace(self, bits=bits, rank=rank)
