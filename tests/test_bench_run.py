@@ -6,14 +6,12 @@ from __future__ import annotations
 import importlib
 import json
 import os
-import stat
 import sys
 from pathlib import Path
 
 import pytest
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
-FAKE_SLUGS = Path(__file__).resolve().parent / "support" / "fake_slugs.py"
 sys.path.insert(0, str(BENCH))
 bench_run = importlib.import_module("run")
 scale = importlib.import_module("scale")
@@ -39,16 +37,6 @@ def corpus(tmp_path: Path) -> Path:
         + "free.slugsin\tstandard\trealizable\t2.5\t4\n"
     )
     return root
-
-
-@pytest.fixture
-def fake_slugs(tmp_path: Path) -> Path:
-    """An executable named `slugs` that runs tests/support/fake_slugs.py."""
-    path = tmp_path / "bin" / "slugs"
-    path.parent.mkdir()
-    path.write_text(f'#!/bin/sh\nexec "{sys.executable}" "{FAKE_SLUGS}" "$@"\n')
-    path.chmod(path.stat().st_mode | stat.S_IXUSR)
-    return path
 
 
 def _bench(corpus: Path, out: Path, *extra: str) -> int:

@@ -4,6 +4,7 @@ command's errors, and the page itself in a real headless Chromium, checked again
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import re
 import struct
@@ -13,22 +14,28 @@ from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
+from PIL import Image
 
 from support.browser import chromium
 from support.cli_run import run
+from support.scenario_cases import scenario_run
+from support.trace_checks import episode
 from teamsynth.runtime.trace import Trace, parse_trace, read_trace
 from teamsynth.view.html import embedded_data, replay_html
 
 ROOT = Path(__file__).parents[1]
 GOLDEN = ROOT / "tests" / "golden"
-DOOR = GOLDEN / "door.jsonl"
-SCOUTING = GOLDEN / "scouting.jsonl"
-
-
+DOOR, SCOUTING = (scenario_run(n).golden_path for n in ("door", "scouting"))
 
 
 def first_tick(trace: Trace, kind: str, cell: int | None = None) -> int:
     return next(t for t, e in trace.events(kind) if cell in (None, e.get("cell")))
+
+
+def sensed_regions(trace: Trace) -> dict[int, str]:
+    """Each sensed region's cell and what the page should end up showing it as."""
+    looks = {"not traversable": "wall", "traversable": "free"}
+    return {e["cell"]: looks[e["outcome"]] for _, e in trace.events("resolved")}
 
 
 class Elements(HTMLParser):
@@ -51,13 +58,8 @@ class Elements(HTMLParser):
 
 
 @pytest.fixture(scope="module")
-def door() -> Trace:
-    return read_trace(DOOR)
-
-
-@pytest.fixture(scope="module")
-def door_page(door) -> str:
-    return replay_html(door, str(DOOR))
+def door_page(door_trace) -> str:
+    return replay_html(door_trace, str(DOOR))
 
 
 # --- the page as text ---------------------------------------------------------------------------
@@ -81,55 +83,75 @@ def test_the_page_needs_no_network_no_server_and_no_external_file(door_page):
     assert "fetch(" not in door_page and "XMLHttpRequest" not in door_page
 
 
-def test_the_page_has_the_controls_and_one_marker_row_and_trail_per_agent(door, door_page):
+def test_the_page_has_the_controls_and_one_marker_row_and_trail_per_agent(door_trace, door_page):
     e = Elements(door_page)
-    for id_ in ("grid", "tick-slider", "play", "step-back", "step-forward", "tick-label",
-                "events", "agents", "caption", "speed", "trace-data"):
+    for id_ in (
+        "grid",
+        "tick-slider",
+        "play",
+        "step-back",
+        "step-forward",
+        "tick-label",
+        "events",
+        "agents",
+        "caption",
+        "speed",
+        "trace-data",
+    ):
         assert len(e.having(id=id_)) == 1, f"#{id_}"
     slider = e.having(id="tick-slider")[0]
-    last = str(door.ticks[-1].tick)
+    last = str(door_trace.ticks[-1].tick)
     assert (slider["type"], slider["min"], slider["max"]) == ("range", "0", last)
-    for name, snap in door.ticks[0].agents.items():
+    for name, snap in door_trace.ticks[0].agents.items():
         markers = e.having(class_="agent", data_agent=name)
         assert len(markers) == 1 and markers[0]["data-cell"] == str(snap.cell)
         assert len(e.having(data_trail=name)) == 1
         assert [a for t, a in e.tags if t == "tr" and a.get("data-agent") == name]
-    grid = door.header["world"]["grid"]
+    grid = door_trace.header["world"]["grid"]
     assert len(e.having(class_="cell wall")) == "".join(grid["map"]).count("#")
     assert len(e.with_attribute("data-cell")) >= grid["rows"] * grid["cols"]
 
 
-def test_the_event_list_has_every_event_at_its_tick_in_order(door, door_page):
-    items = [(a["data-tick"], a["data-kind"]) for t, a in Elements(door_page).tags
-             if t == "li" and "data-kind" in a]
-    assert items == [(str(t), e["event"]) for t, e in door.events()]
+def test_the_event_list_has_every_event_at_its_tick_in_order(door_trace, door_page):
+    items = [
+        (a["data-tick"], a["data-kind"])
+        for t, a in Elements(door_page).tags
+        if t == "li" and "data-kind" in a
+    ]
+    assert items == [(str(t), e["event"]) for t, e in door_trace.events()]
 
 
-def test_the_door_is_hidden_until_discovered_closed_until_resolved_then_open(door, door_page):
-    found, opened = first_tick(door, "discovered", 47), first_tick(door, "resolved", 47)
+def test_the_door_is_hidden_until_discovered_closed_until_resolved_then_open(door_trace, door_page):
+    door = episode(door_trace)
+    found, opened = door.found, door.resolved
     (track,) = embedded_data(door_page)["obstacles"]
-    assert track["cell"] == 47 and len(track["looks"]) == len(door.ticks)
-    assert track["looks"] == (["hidden"] * found + ["closed"] * (opened - found)
-                              + ["open"] * (len(door.ticks) - opened))
-    (element,) = Elements(door_page).having(data_obstacle="47")
+    assert track["cell"] == door.cell and len(track["looks"]) == len(door_trace.ticks)
+    assert track["looks"] == (
+        ["hidden"] * found
+        + ["closed"] * (opened - found)
+        + ["open"] * (len(door_trace.ticks) - opened)
+    )
+    (element,) = Elements(door_page).having(data_obstacle=str(door.cell))
     assert element["data-state"] == "hidden" and element["data-type"] == "door"
 
 
 def test_uncertain_regions_go_from_hidden_to_unknown_to_a_wall_or_free_as_sensed():
     trace = read_trace(SCOUTING)
     tracks = {o["cell"]: o["looks"] for o in embedded_data(replay_html(trace))["obstacles"]}
-    for cell, truth in ((34, "wall"), (60, "free")):
+    regions = sensed_regions(trace)
+    assert set(regions.values()) == {"wall", "free"} and set(tracks) == set(regions)
+    for cell, truth in regions.items():
         found, sensed = first_tick(trace, "discovered", cell), first_tick(trace, "resolved", cell)
-        assert tracks[cell][found - 1:found + 1] == ["hidden", "unknown"]
-        assert tracks[cell][sensed - 1:] == ["unknown"] + [truth] * (len(trace.ticks) - sensed)
+        assert tracks[cell][found - 1 : found + 1] == ["hidden", "unknown"]
+        assert tracks[cell][sensed - 1 :] == ["unknown"] + [truth] * (len(trace.ticks) - sensed)
 
 
-def test_text_from_the_trace_cannot_break_out_of_the_page(door):
+def test_text_from_the_trace_cannot_break_out_of_the_page(door_trace):
     evil = "</script><script>alert(1)</script><!--"
-    tick = door.ticks[3]
+    tick = door_trace.ticks[3]
     agents = {n: dataclasses.replace(a, goal=evil) for n, a in tick.agents.items()}
-    ticks = (*door.ticks[:3], dataclasses.replace(tick, agents=agents), *door.ticks[4:])
-    trace = dataclasses.replace(door, ticks=ticks)
+    ticks = (*door_trace.ticks[:3], dataclasses.replace(tick, agents=agents), *door_trace.ticks[4:])
+    trace = dataclasses.replace(door_trace, ticks=ticks)
     page = replay_html(trace)
     assert page.count("</script>") == 2 and "<script>alert" not in page
     assert embedded_data(page)["trace"] == trace.lines()
@@ -143,12 +165,12 @@ def test_the_template_ships_with_the_package():
 # --- the command line ---------------------------------------------------------------------------
 
 
-def test_replay_writes_the_page_and_says_where(tmp_path, door):
+def test_replay_writes_the_page_and_says_where(tmp_path, door_trace):
     out = tmp_path / "door.html"
     result = run("replay", DOOR, "-o", out)
     assert result.exit_code == 0, result.output
-    assert result.stdout == f"{out}: replay of door, ticks 0-{len(door.ticks) - 1}\n"
-    assert embedded_data(out.read_text())["trace"] == door.lines()
+    assert result.stdout == f"{out}: replay of door, ticks 0-{len(door_trace.ticks) - 1}\n"
+    assert embedded_data(out.read_text())["trace"] == door_trace.lines()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["door.html"]
 
 
@@ -163,10 +185,14 @@ def test_replay_without_o_writes_beside_the_trace_and_q_prints_nothing(tmp_path)
 BAD_INPUT = {
     "missing": (None, r"error: .*missing\.jsonl: cannot read file: No such file or directory"),
     "not JSON": ("hello\n", r"error: .*:1:1: not JSON: .*"),
-    "no header": ('{"type": "tick", "tick": 0, "agents": {}}\n',
-                  r"error: .*:1: a trace starts with a header line"),
-    "no world record": ('{"type": "header", "scenario": "door"}\n',
-                        r"error: .*:1: the header has no usable world record .*"),
+    "no header": (
+        '{"type": "tick", "tick": 0, "agents": {}}\n',
+        r"error: .*:1: a trace starts with a header line",
+    ),
+    "no world record": (
+        '{"type": "header", "scenario": "door"}\n',
+        r"error: .*:1: the header has no usable world record .*",
+    ),
     "no ticks": ("HEADER\n", r"error: .*: the trace has no tick lines to replay"),
 }
 
@@ -207,8 +233,17 @@ def test_replay_refuses_to_write_over_its_own_trace(tmp_path):
 
 def test_simulate_html_writes_the_replay_of_the_run_it_traced(tmp_path):
     trace, page = tmp_path / "door.jsonl", tmp_path / "door.html"
-    result = run("simulate", ROOT / "scenarios" / "door.yaml", "-q", "--steps", "14",
-                 "--trace", trace, "--html", page)
+    result = run(
+        "simulate",
+        ROOT / "scenarios" / "door.yaml",
+        "-q",
+        "--steps",
+        "14",
+        "--trace",
+        trace,
+        "--html",
+        page,
+    )
     assert result.exit_code == 0, result.output
     assert embedded_data(page.read_text())["trace"] == read_trace(trace).lines()
 
@@ -295,70 +330,81 @@ def shows_tick(browser, trace: Trace, t: int) -> dict:
     return seen
 
 
-def test_stepping_forward_shows_every_tick_of_the_door_run_as_the_trace_has_it(browser, pages,
-                                                                              door, tmp_path):
+def test_stepping_forward_shows_every_tick_of_the_door_run_as_the_trace_has_it(
+    browser, pages, door_trace, tmp_path
+):
     open_page(browser, pages["door"])
-    shows_tick(browser, door, 0)
+    shows_tick(browser, door_trace, 0)
     step = browser.find_element("id", "step-forward")
-    found, opened = first_tick(door, "discovered", 47), first_tick(door, "resolved", 47)
-    for t in range(1, len(door.ticks)):
+    door = episode(door_trace)
+    found, opened = door.found, door.resolved
+    for t in range(1, len(door_trace.ticks)):
         step.click()
-        seen = shows_tick(browser, door, t)
-        door_state = seen["obstacles"]["47"]["state"]
+        seen = shows_tick(browser, door_trace, t)
+        door_state = seen["obstacles"][str(door.cell)]["state"]
         assert door_state == ("hidden" if t < found else "closed" if t < opened else "open")
         if t == found:
-            assert max(a.stack for a in door.ticks[t].agents.values()) == 1
-            assert "discovered door at 47" in seen["caption"]
+            assert max(a.stack for a in door_trace.ticks[t].agents.values()) == 1
+            assert f"discovered door at {door.cell}" in seen["caption"]
+            closed = seen["obstacles"][str(door.cell)]["fill"]
+            assert same_colour(painted(browser, door.cell), closed), "the screen shows no door"
             browser.save_screenshot(str(tmp_path / f"door-tick-{t}.png"))
     assert not step.is_enabled(), "step forward stays enabled on the last tick"
     assert png_size(tmp_path / f"door-tick-{found}.png")[0] >= 800
 
 
-def test_the_slider_shows_the_door_closed_before_its_resolved_tick_and_open_at_it(browser, pages,
-                                                                                door, tmp_path):
+def test_the_slider_shows_the_door_closed_before_its_resolved_tick_and_open_at_it(
+    browser, pages, door_trace
+):
     from selenium.webdriver.common.keys import Keys
 
     open_page(browser, pages["door"])
-    opened = first_tick(door, "resolved", 47)
+    door = episode(door_trace)
     slider = browser.find_element("id", "tick-slider")
-    slider.send_keys(Keys.HOME, *[Keys.ARROW_RIGHT] * (opened - 1))
-    before = shows_tick(browser, door, opened - 1)["obstacles"]["47"]
-    browser.save_screenshot(str(tmp_path / "door-closed.png"))
+    slider.send_keys(Keys.HOME, *[Keys.ARROW_RIGHT] * (door.resolved - 1))
+    before = shows_tick(browser, door_trace, door.resolved - 1)["obstacles"][str(door.cell)]
+    closed = painted(browser, door.cell)
     slider.send_keys(Keys.ARROW_RIGHT)
-    after = shows_tick(browser, door, opened)["obstacles"]["47"]
-    browser.save_screenshot(str(tmp_path / "door-open.png"))
+    after = shows_tick(browser, door_trace, door.resolved)["obstacles"][str(door.cell)]
+    opened = painted(browser, door.cell)
     assert (before["state"], after["state"]) == ("closed", "open")
     assert before["fill"] != after["fill"], "the open door is drawn like the closed one"
-    assert "resolved the door at 47" in browser.find_element("id", "caption").text
-    for shot in ("door-closed.png", "door-open.png"):
-        assert png_size(tmp_path / shot) == png_size(tmp_path / "door-closed.png")
+    # and the screen shows it: the door's pixels change from the one colour to the other
+    assert same_colour(closed, before["fill"]) and same_colour(opened, after["fill"]), (
+        closed,
+        opened,
+        before["fill"],
+        after["fill"],
+    )
+    assert f"resolved the door at {door.cell}" in browser.find_element("id", "caption").text
 
 
-def test_clicking_an_event_jumps_to_its_tick(browser, pages, door):
+def test_clicking_an_event_jumps_to_its_tick(browser, pages, door_trace):
     open_page(browser, pages["door"])
     for kind in ("resolved", "discovered", "objectives_popped"):
-        t = first_tick(door, kind)
+        t = first_tick(door_trace, kind)
         item = browser.find_element("css selector", f'#events li[data-kind="{kind}"]')
         assert item.get_attribute("data-tick") == str(t)
         item.click()
-        shows_tick(browser, door, t)
+        shows_tick(browser, door_trace, t)
         assert "current" in item.get_attribute("class")
 
 
-def test_play_runs_through_the_ticks_and_pause_stops_there(browser, pages, door):
+def test_play_runs_through_the_ticks_and_pause_stops_there(browser, pages, door_trace):
     from selenium.webdriver.support.ui import Select, WebDriverWait
 
     open_page(browser, pages["door"])
     Select(browser.find_element("id", "speed")).select_by_visible_text("5×")
     play = browser.find_element("id", "play")
     play.click()
-    WebDriverWait(browser, 10).until(lambda d: int(d.execute_script(
-        "return document.body.dataset.tick")) >= 3)
+    WebDriverWait(browser, 10).until(
+        lambda d: int(d.execute_script("return document.body.dataset.tick")) >= 3
+    )
     play.click()
     assert play.get_attribute("data-playing") == "false"
     stopped = int(browser.execute_script("return document.body.dataset.tick"))
     time.sleep(0.5)
-    shows_tick(browser, door, stopped)
+    shows_tick(browser, door_trace, stopped)
 
 
 def test_the_scouting_run_shows_uncertain_regions_as_sensed(browser, pages, tmp_path):
@@ -369,7 +415,8 @@ def test_the_scouting_run_shows_uncertain_regions_as_sensed(browser, pages, tmp_
 
     browser.find_element("id", "tick-slider").send_keys(Keys.END)
     seen = shows_tick(browser, trace, last)
-    assert {c: o["state"] for c, o in seen["obstacles"].items()} == {"34": "wall", "60": "free"}
+    truths = {str(cell): truth for cell, truth in sensed_regions(trace).items()}
+    assert {c: o["state"] for c, o in seen["obstacles"].items()} == truths
     browser.save_screenshot(str(tmp_path / "scouting-end.png"))
     assert png_size(tmp_path / "scouting-end.png")[0] >= 800
 
@@ -382,10 +429,33 @@ def test_the_page_loads_nothing_and_logs_no_error(browser, pages):
     assert errors == []
 
 
-def test_a_tick_in_the_address_opens_the_page_at_that_tick(browser, pages, door):
-    opened = first_tick(door, "resolved", 47)
-    browser.get(pages["door"].as_uri() + f"#tick={opened}")
-    assert shows_tick(browser, door, opened)["obstacles"]["47"]["state"] == "open"
+def test_a_tick_in_the_address_opens_the_page_at_that_tick(browser, pages, door_trace):
+    door = episode(door_trace)
+    browser.get(pages["door"].as_uri() + f"#tick={door.resolved}")
+    seen = shows_tick(browser, door_trace, door.resolved)
+    assert seen["obstacles"][str(door.cell)]["state"] == "open"
+
+
+#: an obstacle's body on screen: its box in CSS pixels and the screen's pixels per CSS pixel
+OBSTACLE_BOX = """
+const r = document.querySelector(`#grid .obstacle[data-obstacle="${arguments[0]}"] .body`)
+                  .getBoundingClientRect();
+return [r.left, r.top, window.devicePixelRatio];
+"""
+
+
+def painted(browser, cell: int) -> tuple[int, int, int]:
+    """The colour a screenshot shows just inside the top left corner of the obstacle at `cell`
+    (clear of the agents' markers, which sit near the cell's centre)."""
+    left, top, ratio = browser.execute_script(OBSTACLE_BOX, cell)
+    with Image.open(io.BytesIO(browser.get_screenshot_as_png())) as shot:
+        return shot.convert("RGB").getpixel((int((left + 3) * ratio), int((top + 3) * ratio)))
+
+
+def same_colour(pixel: tuple[int, int, int], css: str, tolerance: int = 2) -> bool:
+    """Whether a screen pixel is the CSS colour `rgb(r, g, b)` a computed style gives."""
+    want = tuple(int(v) for v in re.fullmatch(r"rgb\((\d+), (\d+), (\d+)\)", css).groups())
+    return all(abs(p - w) <= tolerance for p, w in zip(pixel, want, strict=True))
 
 
 def png_size(path: Path) -> tuple[int, int]:

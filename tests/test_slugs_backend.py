@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import shlex
 import shutil
 import subprocess
 import sys
@@ -17,6 +16,7 @@ import pytest
 
 from support.backend_contract import BackendContract
 from support.registry import BY_NAME
+from support.scripts import FAKE_SLUGS, fake_slugs_at, shell_script
 from teamsynth.errors import BackendFailure, BackendNotFound, InvariantViolation
 from teamsynth.slugs.automaton import Automaton, AutomatonNode
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, parse_slugsin, write_slugsin
@@ -33,7 +33,6 @@ from teamsynth.synth.slugs_backend import (
     slugs_flags,
 )
 
-FAKE = Path(__file__).parent / "support" / "fake_slugs.py"
 BANNER = (
     "SLUGS: SmaLl bUt complete Gr(1) Synthesis tool (see the documentation for an author list)."
 )
@@ -44,25 +43,6 @@ SLUGS_JSON = (
     '"0": {\n\t"rank": 0,\n\t"state": [0, 1],\n\t"trans": [1]\n},\n\n'
     '"1": {\n\t"rank": 0,\n\t"state": [1, 1],\n\t"trans": [0, 1]\n}\n\n}}\n'
 )
-
-
-def _script(path: Path, body: str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("#!/bin/sh\n" + body + "\n")
-    path.chmod(0o755)
-    return path
-
-
-def _wrapper(directory: Path, name: str = "slugs") -> Path:
-    """An executable `slugs` that runs the fake with this interpreter."""
-    return _script(
-        directory / name, f'exec {shlex.quote(sys.executable)} -S {shlex.quote(str(FAKE))} "$@"'
-    )
-
-
-@pytest.fixture(scope="session")
-def fake_slugs(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return _wrapper(tmp_path_factory.mktemp("fakebin"))
 
 
 @pytest.fixture(autouse=True)
@@ -206,7 +186,7 @@ def test_slugs_is_run_on_the_written_slugsin_with_the_semantics_flag(
 def test_the_fake_refuses_option_combinations_slugs_does_not_permit(tmp_path: Path) -> None:
     spec = tmp_path / "s.slugsin"
     spec.write_text(BY_NAME["trivial_loop"].slugsin)
-    argv = [sys.executable, str(FAKE), "--counterStrategy", "--jsonOutput", str(spec)]
+    argv = [sys.executable, str(FAKE_SLUGS), "--counterStrategy", "--jsonOutput", str(spec)]
     done = subprocess.run(argv, capture_output=True, text=True, check=False)
     assert done.returncode == 1
     assert "Error: the chosen option combination is not permissible." in done.stderr
@@ -229,9 +209,9 @@ def test_missing_binary_raises_backend_not_found_naming_every_way_to_provide_it(
 def test_slugs_option_beats_environment_variable_beats_path(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    on_path = _wrapper(tmp_path / "path")
-    from_env = _wrapper(tmp_path / "env")
-    from_option = _wrapper(tmp_path / "option")
+    on_path = fake_slugs_at(tmp_path / "path")
+    from_env = fake_slugs_at(tmp_path / "env")
+    from_option = fake_slugs_at(tmp_path / "option")
     monkeypatch.setenv("PATH", str(on_path.parent))
     assert find_slugs() == str(on_path)
     monkeypatch.setenv(SLUGS_ENV, str(from_env))
@@ -357,14 +337,14 @@ def test_garbage_on_stdout_is_kept_in_the_log(
 
 
 def test_a_slugs_killed_by_a_signal_is_a_backend_error(tmp_path: Path) -> None:
-    killed = _script(tmp_path / "slugs", "echo 'about to die' >&2\nkill -9 $$")
+    killed = shell_script(tmp_path / "slugs", "echo 'about to die' >&2\nkill -9 $$")
     result = _solve("trivial_loop", killed)
     assert result.verdict is Verdict.BACKEND_ERROR
     assert "killed by signal 9" in result.message and "about to die" in result.message
 
 
 def test_an_old_slugs_without_explicit_strategy_gets_a_hint(tmp_path: Path) -> None:
-    old = _script(
+    old = shell_script(
         tmp_path / "slugs",
         f"echo '{BANNER}' >&2\necho \"Error: Parameter '$1' is unknown.\" >&2\nexit 1",
     )

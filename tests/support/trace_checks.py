@@ -1,8 +1,12 @@
 """Checks every run's trace must pass, whatever the scenario: replayed against the actual
 world, no agent ever stands in a cell it cannot occupy, and every step obeys the agent's
-motion model (no teleport, Digit never reverses)."""
+motion model (no teleport, Digit never reverses). And what a trace tells, read from its
+events, for tests to derive their expectations from instead of copying tick numbers."""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
 
 from teamsynth.runtime.trace import Trace
 from teamsynth.runtime.world import World
@@ -59,3 +63,29 @@ def events(trace: Trace, kind: str, **match) -> list[tuple[int, dict]]:
 
 def cells_of(trace: Trace, agent: str) -> list[int]:
     return [t.agents[agent].cell for t in trace.ticks]
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One hidden obstacle's story in a trace, as its events tell it."""
+
+    cell: int
+    #: the ticks of its `discovered` and `resolved` events
+    found: int
+    resolved: int
+    discovered: Any
+    resolution: Any
+
+
+def episode(trace: Trace, cell: int | None = None) -> Episode:
+    """The episode of the obstacle at `cell`; without a cell, of the one obstacle the run
+    discovers (an error where it discovers several)."""
+    match = {} if cell is None else {"cell": cell}
+    ((found, discovered),) = events(trace, "discovered", **match)
+    ((resolved, resolution),) = events(trace, "resolved", cell=discovered["cell"])
+    return Episode(discovered["cell"], found, resolved, discovered, resolution)
+
+
+def back_at_depth_zero(trace: Trace) -> int:
+    """The tick of the last `objectives_popped` that leaves the objective stack empty."""
+    return [t for t, e in events(trace, "objectives_popped") if e["depth"] == 0][-1]
