@@ -29,9 +29,9 @@ from collections.abc import Callable
 import pytest
 
 from support.corpus import CORPUS, require_corpus
-from support.explicit_gr1 import _scc, build_game, win_fixpoint
+from support.explicit_gr1 import _scc, build_game, reachable_nodes, win_fixpoint
 from support.randspec import random_spec
-from support.registry import EXAMPLES
+from support.registry import EXAMPLES, slugsin_of
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton, automaton_from_json, automaton_to_json
 from teamsynth.slugs.formula import Formula, evaluate, fold
@@ -175,19 +175,8 @@ def _start_problems(game: Game, a: Automaton, robotics: bool) -> list[str]:
     return problems
 
 
-def _reachable(a: Automaton) -> set[int]:
-    seen = set(range(a.initial or 0))
-    todo = list(seen)
-    while todo:
-        for w in a.nodes[todo.pop()].trans:
-            if w not in seen:
-                seen.add(w)
-                todo.append(w)
-    return seen
-
-
 def _cycle_problems(game: Game, a: Automaton) -> list[str]:
-    reach = _reachable(a)
+    reach = reachable_nodes(a)
     edges = [(v, w) for v in sorted(reach) for w in a.nodes[v].trans]
     comp = _scc(len(a.nodes), edges)
     problems = []
@@ -228,19 +217,12 @@ def _assert_wins(spec: Spec, a: Automaton, robotics: bool) -> None:
     assert not problems, "\n".join(problems) + "\n" + automaton_to_json(a)
 
 
-def _spec(**sections: str) -> str:
-    text = "[INPUT]\na\n\n[OUTPUT]\nx\n"
-    for name, body in sections.items():
-        text += f"\n[{name.upper()}]\n{body.strip()}\n"
-    return text
-
-
 # --------------------------------------------------------------------------- hand-built games
 
 
 def test_environment_wins_at_once_when_the_system_reaches_a_dead_end():
     # x holds initially, and SYS_TRANS allows no move out of a state with x.
-    spec, a, ok = _solve(_spec(sys_init="x", sys_trans="! x"), robotics=False)
+    spec, a, ok = _solve(slugsin_of(sys_init="x", sys_trans="! x"), robotics=False)
     assert not ok
     _assert_wins(spec, a, robotics=False)
     assert a.initial == 1
@@ -252,7 +234,7 @@ def test_environment_wins_at_once_when_the_system_reaches_a_dead_end():
 def test_environment_keeps_blocking_the_guarantee_while_satisfying_its_assumption():
     # The environment must set a infinitely often; while a' holds the system may not set x',
     # and the goal is x'. Setting a' forever satisfies the assumption and blocks the goal.
-    text = _spec(env_liveness="a'", sys_trans="| ! a' ! x'", sys_liveness="x'")
+    text = slugsin_of(env_liveness="a'", sys_trans="| ! a' ! x'", sys_liveness="x'")
     spec, a, ok = _solve(text, robotics=False)
     assert not ok
     _assert_wins(spec, a, robotics=False)
@@ -265,11 +247,11 @@ def test_environment_keeps_blocking_the_guarantee_while_satisfying_its_assumptio
 def test_environment_alternates_its_assumptions_to_stay_fair():
     # Both a' and !a' must hold infinitely often; the system may set x' only when a' changes,
     # and must reach x' infinitely often.
-    text = _spec(env_liveness="a'\n! a'", sys_trans="| ! x' ^ a a'", sys_liveness="x'")
+    text = slugsin_of(env_liveness="a'\n! a'", sys_trans="| ! x' ^ a a'", sys_liveness="x'")
     spec, a, ok = _solve(text, robotics=False)
     # the environment cannot keep a constant forever, so the system wins: realizable
     assert ok and a.initial == 0 and a.nodes == ()
-    text = _spec(env_liveness="a'\n! a'", sys_trans="! x'", sys_liveness="x'")
+    text = slugsin_of(env_liveness="a'\n! a'", sys_trans="! x'", sys_liveness="x'")
     spec, a, ok = _solve(text, robotics=False)
     assert not ok
     _assert_wins(spec, a, robotics=False)
@@ -279,25 +261,25 @@ def test_environment_alternates_its_assumptions_to_stay_fair():
 
 def test_standard_semantics_prefers_an_initial_input_the_system_can_answer():
     # a=0: SYS_INIT (a & x) has no state at all; a=1: the state (1, 1) is a dead end.
-    spec, a, ok = _solve(_spec(sys_init="& a x", sys_trans="! x"), robotics=False)
+    spec, a, ok = _solve(slugsin_of(sys_init="& a x", sys_trans="! x"), robotics=False)
     assert not ok
     _assert_wins(spec, a, robotics=False)
     assert a.meta["initial_input"] == [1] and [n.state for n in a.nodes] == [(1, 1)]
 
 
 def test_an_initial_input_without_any_system_state_leaves_no_nodes():
-    spec, a, ok = _solve(_spec(sys_init="a"), robotics=False)
+    spec, a, ok = _solve(slugsin_of(sys_init="a"), robotics=False)
     assert not ok
     assert a.initial == 0 and a.meta["initial_input"] == [0] and a.meta["initial_dead_end"]
 
 
 def test_a_realizable_spec_has_an_empty_counterstrategy():
-    spec, a, ok = _solve(_spec(sys_init="x", sys_trans="x'", sys_liveness="x"), robotics=False)
+    spec, a, ok = _solve(slugsin_of(sys_init="x", sys_trans="x'", sys_liveness="x"), robotics=False)
     assert ok and a.initial == 0 and a.nodes == ()
 
 
 def test_counterstrategy_json_is_deterministic_and_round_trips():
-    text = _spec(env_liveness="a'\n! a'", sys_trans="! x'", sys_liveness="x'")
+    text = slugsin_of(env_liveness="a'\n! a'", sys_trans="! x'", sys_liveness="x'")
     first = automaton_to_json(_solve(text, False)[1])
     assert first == automaton_to_json(_solve(text, False)[1])
     back = automaton_from_json(first)
@@ -309,7 +291,7 @@ def test_timeout_check_stops_the_fixpoint():
     def expired() -> None:
         raise SynthesisTimeout("out of time")
 
-    sym = build(parse_slugsin(_spec(sys_init="x", sys_trans="! x")))
+    sym = build(parse_slugsin(slugsin_of(sys_init="x", sys_trans="! x")))
     with pytest.raises(SynthesisTimeout):
         counterstrategy(sym, False, expired)
 
@@ -402,7 +384,7 @@ def test_checker_rejects_an_environment_that_escapes_or_cheats():
     from teamsynth.slugs.automaton import AutomatonNode
 
     # the honest counterstrategy: a' forever, so x' (the goal) is never allowed
-    text = _spec(env_liveness="a'", sys_trans="| ! a' ! x'", sys_liveness="x'")
+    text = slugsin_of(env_liveness="a'", sys_trans="| ! a' ! x'", sys_liveness="x'")
     spec, a, _ = _solve(text, robotics=False)
     assert not counterstrategy_problems(spec, a, False)
     # a lazy environment that never sets a: the play breaks its own assumption
@@ -414,7 +396,7 @@ def test_checker_rejects_an_environment_that_escapes_or_cheats():
     cut = dataclasses.replace(a, nodes=tuple(nodes))
     assert any("dead-end" in p for p in counterstrategy_problems(spec, cut, False))
     # an environment that lets the system reach its goal on a cycle
-    text = _spec(env_liveness="a'", sys_liveness="x'")
+    text = slugsin_of(env_liveness="a'", sys_liveness="x'")
     spec = parse_slugsin(text)
     loop = Automaton(
         a.variables,

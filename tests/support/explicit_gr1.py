@@ -396,7 +396,7 @@ def check_strategy(game: ExplicitGame, win: int, automaton, semantics: object) -
     if tuple(automaton.variables) != game.variables:
         return [f"automaton variables {automaton.variables} != spec's {game.variables}"]
     states = [game.state_of(node.state) for node in automaton.nodes]
-    reachable = _reachable(automaton)
+    reachable = reachable_nodes(automaton)
     for v, s in enumerate(states):
         if not win >> s & 1:
             problems.append(f"node {v} {game.valuation(s)} is not in the winning set")
@@ -416,7 +416,8 @@ def check_strategy(game: ExplicitGame, win: int, automaton, semantics: object) -
     return problems
 
 
-def _reachable(automaton) -> set[int]:
+def reachable_nodes(automaton) -> set[int]:
+    """The nodes reachable from the initial ones (every node where none are recorded)."""
     count = len(automaton.nodes)
     if automaton.initial is None:
         return set(range(count))
@@ -559,7 +560,7 @@ def _env_start_problems(game: ExplicitGame, automaton, states: list[int], semant
 
 def _env_cycle_problems(game: ExplicitGame, automaton, states: list[int]) -> list[str]:
     # a counterstrategy without initial nodes has no play to check
-    seen = set() if automaton.initial is None else _reachable(automaton)
+    seen = set() if automaton.initial is None else reachable_nodes(automaton)
     edges = [
         (v, w, game.transition(states[v], states[w]))
         for v in sorted(seen)

@@ -46,7 +46,7 @@ class Example:
         return parse_slugsin(self.slugsin, f"<registry:{self.name}>")
 
 
-def _spec(**sections: str) -> str:
+def slugsin_of(**sections: str) -> str:
     """slugsin text with INPUT a, OUTPUT x and the given sections (one formula per line)."""
     text = "[INPUT]\na\n\n[OUTPUT]\nx\n"
     for name, body in sections.items():
@@ -57,7 +57,7 @@ def _spec(**sections: str) -> str:
 EXAMPLES: tuple[Example, ...] = (
     Example(
         "trivial_loop",
-        _spec(sys_init="x", sys_trans="x'", sys_liveness="x"),
+        slugsin_of(sys_init="x", sys_trans="x'", sys_liveness="x"),
         R,
         R,
         "The system starts with x and keeps x forever; the goal x holds at every step. Every "
@@ -65,7 +65,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "dead_end",
-        _spec(sys_init="x", sys_trans="! x"),
+        slugsin_of(sys_init="x", sys_trans="! x"),
         U,
         U,
         "SYS_TRANS allows moves only out of states without x, but SYS_INIT forces x: after the "
@@ -73,7 +73,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "env_forces_dead_end",
-        _spec(sys_trans="| ! a' x'\n| ! a' ! x'"),
+        slugsin_of(sys_trans="| ! a' x'\n| ! a' ! x'"),
         U,
         U,
         "SYS_TRANS says a' -> x' and a' -> !x': once the environment sets a' the system has no "
@@ -81,7 +81,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "env_cannot_move",
-        _spec(env_trans="0", sys_trans="! x'", sys_liveness="x'"),
+        slugsin_of(env_trans="0", sys_trans="! x'", sys_liveness="x'"),
         R,
         R,
         "The goal x' is forbidden by SYS_TRANS, so with any environment move this would be "
@@ -91,7 +91,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "liveness_needs_assumption",
-        _spec(env_liveness="a'", sys_trans="| ! x' a'", sys_liveness="x'"),
+        slugsin_of(env_liveness="a'", sys_trans="| ! x' a'", sys_liveness="x'"),
         R,
         R,
         "The system may set x' only together with a' (x' -> a'), so the environment could "
@@ -101,7 +101,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "liveness_unrealizable",
-        _spec(sys_trans="| ! x' a'", sys_liveness="x'"),
+        slugsin_of(sys_trans="| ! x' a'", sys_liveness="x'"),
         U,
         U,
         "liveness_needs_assumption without the assumption: the environment keeps a' false "
@@ -110,7 +110,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "robotics_rejects_bad_initial_state",
-        _spec(sys_trans="x"),
+        slugsin_of(sys_trans="x"),
         R,
         U,
         "After SLUGS's examples/semantics_diference.slugsin: SYS_TRANS allows moves only out of "
@@ -120,7 +120,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "standard_rejects_sys_init_on_inputs",
-        _spec(sys_init="a"),
+        slugsin_of(sys_init="a"),
         U,
         R,
         "SYS_INIT mentions only the input a. Standard: ENV_INIT (empty) allows a false, and "
@@ -129,7 +129,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "init_sections_agree",
-        _spec(env_init="a", sys_init="& a x", sys_trans="x'", sys_liveness="x'"),
+        slugsin_of(env_init="a", sys_init="& a x", sys_trans="x'", sys_liveness="x'"),
         R,
         R,
         "ENV_INIT promises a, so SYS_INIT's demand on a can be met (unlike "
@@ -137,7 +137,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "primed_liveness_toggle",
-        _spec(env_liveness="a'", sys_liveness="& a' ^ x x'"),
+        slugsin_of(env_liveness="a'", sys_liveness="& a' ^ x x'"),
         R,
         R,
         "The goal is a transition on which the environment sets a' and the system flips x. "
@@ -146,7 +146,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "primed_liveness_env_blocks",
-        _spec(sys_liveness="& ! a' x'"),
+        slugsin_of(sys_liveness="& ! a' x'"),
         U,
         U,
         "The goal needs a transition with !a'; with no liveness assumption the environment "
@@ -154,7 +154,7 @@ EXAMPLES: tuple[Example, ...] = (
     ),
     Example(
         "two_goals_follow_env",
-        _spec(env_liveness="a'\n! a'", sys_trans="! ^ x' a'", sys_liveness="x'\n! x'"),
+        slugsin_of(env_liveness="a'\n! a'", sys_trans="! ^ x' a'", sys_liveness="x'\n! x'"),
         R,
         R,
         "SYS_TRANS forces x' = a', so each goal (x', then !x') holds exactly when the "
