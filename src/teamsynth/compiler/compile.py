@@ -58,7 +58,7 @@ from functools import cached_property
 
 from teamsynth.compiler.encoding import decode
 from teamsynth.compiler.gr1 import GR1Spec, Line, Var, comment
-from teamsynth.errors import InvariantViolation, TeamsynthError, check
+from teamsynth.errors import InvariantViolation, TeamsynthError
 from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import (
     Agent,
@@ -294,7 +294,8 @@ def _objective_lines(
             return [], trans, [Line(_is(cell, there))]
         case Patrol(a=a, b=b):
             s = enc.scout
-            check(s is not None, "patrol has its scout variable")
+            if s is None:
+                raise InvariantViolation("a patrol's encoding has its scout variable")
             trans = [
                 comment(f"eq. 6: patrol {a} and {b}; {s.name} is true from reaching {a} to {b}"),
                 Line(f"{_is(cell, a, True)} -> {s.name}'"),
@@ -310,7 +311,8 @@ def _objective_lines(
             return [], [comment(f"reach one of {list(targets)}")], [Line(reached)]
         case Visit(targets=targets):
             v = enc.visit
-            check(v is not None, "visit has its counter")
+            if v is None:
+                raise InvariantViolation("a visit's encoding has its counter")
             k = len(targets)
             trans = [comment(f"visit {list(targets)} in order; {v.name} = targets reached")]
             for i, c in enumerate(targets):

@@ -16,6 +16,7 @@ from teamsynth.runtime.trace import event
 from teamsynth.runtime.violation_resolution import nearest
 from teamsynth.scenario.model import Agent, Reach, Scenario, Stay, Wait
 from teamsynth.synth.backend import Backend
+from teamsynth.synth.builtin import SymbolicStrategy
 from teamsynth.synth.result import SynthOptions
 
 
@@ -47,14 +48,14 @@ class AssignableCoordination:
             spec = compile_assignable(self.scenario, agent.name)
             result = self.backend.solve(spec.compiled.spec(), self.options)
             stepper = None
-            if result.symbolic is not None:
+            if isinstance(result.symbolic, SymbolicStrategy):  # never a graph: it has inputs
                 stepper = Stepper(result.symbolic)
                 stepper.moves  # noqa: B018 - built now, inside the timing
             made.append(
                 Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
             )
             undecided(made[-1])
-            if stepper is None:
+            if stepper is None or not isinstance(result.symbolic, SymbolicStrategy):
                 reason = f"{agent.name}'s assignable spec is {result.verdict.value}"
                 return Update(
                     controllers,

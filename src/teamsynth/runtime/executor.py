@@ -20,6 +20,7 @@ from teamsynth.compiler.compile import State
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import ControllerError
 from teamsynth.runtime.environment_characterization import environment_characterization
+from teamsynth.runtime.events import Event
 from teamsynth.runtime.progress import Progress, advance, done, goal
 from teamsynth.runtime.resynthesis import (
     Coordination,
@@ -40,6 +41,7 @@ from teamsynth.runtime.team import OperatorNeeded, Team
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_record
 from teamsynth.runtime.violation_resolution import (
     RULES,
+    Assignment,
     Avoid,
     Help,
     Join,
@@ -154,7 +156,7 @@ class _Run:
             stack=ObjectiveStack(),
             progress={a.name: Progress() for a in agents},
         )
-        self.events: list[dict] = []
+        self.events: list[Event] = []
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
         mode = AssignableCoordination if options.coordination == "assignable" else None
@@ -368,7 +370,7 @@ class _Run:
                     f"{team.objectives[name].describe()}"
                 )
                 raise _Stop(team.operator_needed(name, reason, obstacle))
-            case Help(action=action, assignment=chosen):
+            case Help(action=action, assignment=Assignment() as chosen):
                 self.help_requested(name, obstacle, action)
                 self.note(
                     "helper_assigned",

@@ -14,6 +14,7 @@ from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, State, c
 from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.environment_characterization import blocking
+from teamsynth.runtime.events import Event
 from teamsynth.runtime.team import OperatorNeeded, Team
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
@@ -113,7 +114,7 @@ class Update:
     controllers: Mapping[str, Any] = field(default_factory=dict)
     syntheses: tuple[Synthesis, ...] = ()
     fresh: frozenset[str] = frozenset()
-    events: tuple[dict[str, Any], ...] = ()
+    events: tuple[Event, ...] = ()
     operator_needed: OperatorNeeded | None = None
     #: an agent whose objective a known obstacle makes unrealizable, and that obstacle: for
     #: violation resolution, as if the agent had met it at its next step

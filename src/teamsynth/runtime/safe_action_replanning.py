@@ -83,7 +83,7 @@ def safe_action_replanning(
 ) -> SafeAction[C]:
     """The best safe move from `state`; `admit` gives the agent's controller moved onto a
     candidate, or None where the candidate leaves its winning set."""
-    here, found = cell_of(state), []
+    here, found = cell_of(state), list[Obstacle]()
     for candidate in safe_actions(world, agent, state):
         look = environment_characterization(world, agent, here, cell_of(candidate), sensing_range)
         found += look.discovered

@@ -15,8 +15,8 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any
 
+from teamsynth.runtime.events import Event
 from teamsynth.runtime.trace import event
 from teamsynth.scenario.model import Objective, Reach, Wait
 
@@ -95,7 +95,7 @@ class Replan:
 
     objectives: Mapping[str, Objective]
     stack: ObjectiveStack
-    events: tuple[dict[str, Any], ...] = ()
+    events: tuple[Event, ...] = ()
 
 
 def labels(objectives: Mapping[str, Objective]) -> dict[str, str]:
