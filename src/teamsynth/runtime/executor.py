@@ -1,12 +1,24 @@
 """The executor: ticks of a run, with the coordination layer between an agent's plan and
 its move (the paper's Fig. 2 and Algorithm 1).
 
+The run holds one immutable team state (`team.Team`) and replaces it as the blocks decide.
 In a tick the agents move one after another in the scenario's order, each seeing the others'
-current cells. An agent's turn: its controller proposes the next state; environment
-characterization discovers hidden obstacles and checks the move; an agent standing where it
-can resolve a known obstacle does so; a violating move is replaced by safe action replanning,
-then violation resolution and task replanning decide who does what; agents whose
-specification changed are resynthesized from the states they are in.
+current cells. An agent's turn (`_Run.turn`), block by block:
+
+- its controller proposes the next state;
+- environment characterization (`environment_characterization`) discovers hidden obstacles
+  and says which known obstacle the move violates; an agent standing where it can resolve a
+  known obstacle does so, and task replanning (`task_replanning.after_resolution`) pops what
+  that resolved;
+- a violating move is replaced by safe action replanning (`safe_action_replanning`);
+- violation resolution (`violation_resolution`) decides who resolves the obstacle, or that an
+  operator is needed; task replanning (`task_replanning.wait_for_help`) pushes the conflict;
+- the coordination mode (`resynthesis`, `assignable`) brings the controllers up to date with
+  the objectives and what is known: resynthesis, or the inputs of specs synthesized once. A
+  resynthesis that a known obstacle makes unrealizable goes back to violation resolution.
+
+The run ends completed, at the --steps asked for, with an operator needed, in a deadlock or a
+livelock, or at the tick limit.
 """
 
 from __future__ import annotations
@@ -114,6 +126,8 @@ class RunResult:
 
 
 class _Stop(Exception):
+    """Ends the run from wherever a block decided that an operator is needed."""
+
     def __init__(self, decision: OperatorNeeded):
         super().__init__(decision.reason)
         self.decision = decision
@@ -288,6 +302,7 @@ class _Run:
 
     # ---- one agent's turn: Fig. 2 ----------------------------------------------------
     def turn(self, agent: Agent) -> None:
+        """One agent's turn through Fig. 2's blocks (see the module docstring)."""
         name = agent.name
         planned, node = self.plan(agent)
         here = cell_of(self.team.states[name])
