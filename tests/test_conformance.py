@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from support.corpus import corpus_rows, require_corpus
+from support.corpus import corpus_cases, corpus_rows, require_corpus
 from teamsynth.slugs.load import load_spec
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict
@@ -17,7 +17,7 @@ EXTRACTABLE = [r for r in ROWS if r.slugs_explicit_s is not None and r.slugs_exp
 
 @pytest.fixture(autouse=True)
 def _corpus() -> None:
-    """Skip without ../shared/corpus; under CI, which always has it, fail instead."""
+    """Skip without ../shared/corpus; fail instead where it is required (TEAMSYNTH_CORPUS)."""
     require_corpus()
 
 
@@ -30,7 +30,7 @@ def test_corpus_has_rows_for_both_semantics() -> None:
     assert len(ROWS) >= 50
 
 
-@pytest.mark.parametrize("row", ROWS, ids=_id)
+@pytest.mark.parametrize("row", corpus_cases(ROWS), ids=_id)
 def test_verdict_equals_slugs(row) -> None:
     spec = load_spec(row.path)
     options = SynthOptions(semantics=Semantics(row.semantics), explicit=False)
@@ -38,7 +38,7 @@ def test_verdict_equals_slugs(row) -> None:
     assert result.verdict is Verdict(row.verdict), f"{row.path} under {row.semantics} semantics"
 
 
-@pytest.mark.parametrize("row", EXTRACTABLE, ids=_id)
+@pytest.mark.parametrize("row", corpus_cases(EXTRACTABLE), ids=_id)
 def test_strategy_passes_the_verifier(row) -> None:
     spec = load_spec(row.path)
     semantics = Semantics(row.semantics)

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import pytest
 
-from support.corpus import CORPUS, TRANSCRIPTS, corpus_rows, require_corpus
+from support.corpus import CORPUS, TRANSCRIPTS, corpus_cases, corpus_rows, require_corpus
 from teamsynth.errors import BackendFailure
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.load import load_spec
@@ -100,19 +100,24 @@ def slugs_verdicts() -> dict[tuple[str, Semantics], Verdict]:
     return {(r.file, Semantics(r.semantics)): Verdict(r.verdict) for r in rows}
 
 
+@pytest.fixture(autouse=True)
+def _transcripts() -> None:
+    """Every test here reads them: skip without them, or fail where the corpus is required."""
+    require_corpus(TRANSCRIPTS)
+
+
 def nodes_of(a: Automaton) -> list[tuple[int, tuple[int, ...], tuple[int, ...]]]:
     return [(n.rank, n.state, n.trans) for n in a.nodes]
 
 
 def test_the_transcripts_are_here_with_all_six_option_sets():
-    require_corpus(TRANSCRIPTS)
     option_sets = {t.options for t in transcripts()}
     assert len(option_sets) == 6, option_sets
     assert len({t.spec_file for t in TRANSCRIPTS_}) >= 30
     assert EXPLICIT and REFUSED_RUNS
 
 
-@pytest.mark.parametrize("t", ANSWERED, ids=str)
+@pytest.mark.parametrize("t", corpus_cases(ANSWERED), ids=str)
 def test_every_verdict_line_slugs_printed_parses_to_its_verdict(t):
     got = parse_verdict(t.stderr)
     # --counterStrategy decides standard realizability, whatever it prints
@@ -127,7 +132,7 @@ def test_every_verdict_line_slugs_printed_parses_to_its_verdict(t):
         assert got is Verdict.REALIZABLE or t.stdout.startswith("State 0 with rank "), t
 
 
-@pytest.mark.parametrize("t", REFUSED_RUNS, ids=str)
+@pytest.mark.parametrize("t", corpus_cases(REFUSED_RUNS), ids=str)
 def test_a_refused_option_combination_is_a_loud_failure_quoting_slugs(t):
     assert t.options == {"--counterStrategy", "--jsonOutput"} and t.exit == 1
     with pytest.raises(BackendFailure) as caught:
@@ -135,7 +140,7 @@ def test_a_refused_option_combination_is_a_loud_failure_quoting_slugs(t):
     assert REFUSED in caught.value.message
 
 
-@pytest.mark.parametrize("t", EXPLICIT, ids=str)
+@pytest.mark.parametrize("t", corpus_cases(EXPLICIT), ids=str)
 def test_slugs_json_strategies_parse_and_pass_the_verifier(t):
     s = spec(t.spec_file)
     verdict, strategy = parse_slugs_output(t.stdout, t.stderr, s.variables)
@@ -147,7 +152,7 @@ def test_slugs_json_strategies_parse_and_pass_the_verifier(t):
     assert report.initial_inferred  # SLUGS's files do not record their initial nodes
 
 
-@pytest.mark.parametrize("t", EXPLICIT, ids=str)
+@pytest.mark.parametrize("t", corpus_cases(EXPLICIT), ids=str)
 def test_the_builtin_strategy_is_slugs_strategy_node_for_node(t):
     s = spec(t.spec_file)
     verdict, theirs = parse_slugs_output(t.stdout, t.stderr, s.variables)
@@ -194,7 +199,7 @@ def replaying(directory: Path, spec_file: str) -> str:
     return str(path)
 
 
-@pytest.mark.parametrize("t", EXPLICIT, ids=str)
+@pytest.mark.parametrize("t", corpus_cases(EXPLICIT), ids=str)
 def test_the_backend_on_real_slugs_output_gives_slugs_verdict_and_strategy(t, replay_dir):
     s = spec(t.spec_file)
     # ask for SLUGS's counterstrategy only where its transcript is kept (standard semantics,
