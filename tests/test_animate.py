@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from click.testing import Result
 from PIL import Image
 
 from support.cli_run import run
@@ -151,8 +152,12 @@ def test_reruns_give_the_same_gif(tmp_path, door_gif):
 # --- mp4 and ffmpeg ------------------------------------------------------------------------
 
 
-def fake_ffmpeg(folder: Path, body: str) -> Path:
-    return shell_script(folder / "ffmpeg", body).parent
+def door_mp4_with(tmp_path: Path, ffmpeg: str) -> Result:
+    """`animate` of the door into tmp_path/door.mp4, with a fake ffmpeg first on PATH: a
+    shell script (in tmp_path/bin) running the commands `ffmpeg`."""
+    bin_dir = shell_script(tmp_path / "bin" / "ffmpeg", ffmpeg).parent
+    path = f"{bin_dir}{os.pathsep}{os.environ['PATH']}"
+    return run("animate", DOOR, "-o", tmp_path / "door.mp4", env={"PATH": path})
 
 
 def test_mp4_without_ffmpeg_on_path_is_an_error_and_no_file(tmp_path):
@@ -168,16 +173,7 @@ def test_mp4_without_ffmpeg_on_path_is_an_error_and_no_file(tmp_path):
 
 def test_mp4_is_made_by_ffmpeg_from_one_png_per_tick(tmp_path, door_trace):
     # the fake counts the frames it is given and writes that as the "video"
-    bin_dir = fake_ffmpeg(
-        tmp_path / "bin", 'for last; do :; done\nls "$(dirname "$7")" | wc -l > "$last"'
-    )
-    result = run(
-        "animate",
-        DOOR,
-        "-o",
-        tmp_path / "door.mp4",
-        env={"PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}"},
-    )
+    result = door_mp4_with(tmp_path, 'for last; do :; done\nls "$(dirname "$7")" | wc -l > "$last"')
     assert result.exit_code == 0, result.output
     assert (tmp_path / "door.mp4").read_text().strip() == str(len(door_trace.ticks))
 
@@ -212,14 +208,7 @@ def test_a_real_ffmpeg_makes_an_h264_video_with_one_frame_per_tick(tmp_path, doo
 
 
 def test_a_failing_ffmpeg_is_one_error_line_with_what_it_said_and_no_file(tmp_path):
-    bin_dir = fake_ffmpeg(tmp_path / "bin", 'echo "Unknown encoder libx264" >&2; exit 1')
-    result = run(
-        "animate",
-        DOOR,
-        "-o",
-        tmp_path / "door.mp4",
-        env={"PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}"},
-    )
+    result = door_mp4_with(tmp_path, 'echo "Unknown encoder libx264" >&2; exit 1')
     assert result.exit_code == 2
     assert result.stderr == "error: ffmpeg failed (exit 1): Unknown encoder libx264\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bin"]
