@@ -417,3 +417,21 @@ def test_objectives_are_types_that_describe_themselves_and_round_trip_through_js
         Objective("dance")
     with pytest.raises(ValueError, match="patrol cannot have the cells"):
         Objective("patrol", (1, 2, 3))
+
+
+def test_a_helper_never_waits_for_an_obstacle_whose_helper_waits_for_it():
+    """The quadcopter senses 41 for Digit, then is blocked by the door at 47 that Digit is
+    sent to open; Digit, on its way, meets 41: waiting for the quadcopter would be a circle."""
+    from teamsynth.runtime.violation_resolution import Avoid, Join, violation_resolution
+
+    s = scenario(THREE, "  - {cell: 41, type: uncertain}\n  - {cell: 47, type: door}", DOOR_MAP)
+    world = World.initial(s).discover(41).discover(47)
+    patrol = Objective("patrol", (1, 2))
+    stack = ObjectiveStack().push(Frame(41, "near", "quad", {"near": patrol, "quad": patrol}))
+    stack = stack.push(Frame(47, "quad", "near", {"quad": patrol, "near": Objective("stay")}))
+    states = {a.name: a.start for a in s.agents}
+    decided = violation_resolution(world, stack, world.obstacles[41], states, "near", "nearest")
+    assert isinstance(decided, Avoid)
+    # an agent no one waits for joins the wait as before
+    decided = violation_resolution(world, stack, world.obstacles[41], states, "far", "nearest")
+    assert isinstance(decided, Join) and decided.frame.obstacle == 41

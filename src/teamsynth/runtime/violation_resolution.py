@@ -2,7 +2,10 @@
 
 A wall is nobody's to resolve: the agent's spec learns it (resynthesis) or safe action
 replanning keeps steering around it (assignable mode). An obstacle a teammate is already on
-the way to resolve needs no second helper. Otherwise the helper is chosen by a rule, and when
+the way to resolve needs no second helper: the blocked agent waits for it too, unless that
+teammate itself waits, directly or through others, for the blocked agent (a helper meeting
+the obstacle whose own helper it is helping); then waiting would close a circle, and the
+agent keeps out of the obstacle instead. Otherwise the helper is chosen by a rule, and when
 there is none an operator is needed.
 
 The candidates are the agents, other than the blocked one, whose capabilities contain the
@@ -77,9 +80,24 @@ def assign(
 
 @dataclass(frozen=True)
 class Avoid:
-    """A wall: nothing to resolve, the agent keeps out of it."""
+    """Nothing for this agent to wait for: a wall, or an obstacle whose helper waits for the
+    agent itself; the agent keeps out of it."""
 
     obstacle: Obstacle
+
+
+def waits_for(stack: ObjectiveStack, agent: str, other: str) -> bool:
+    """Whether `agent` waits, directly or through a chain of helpers, for `other`."""
+    seen, todo = set(), [agent]
+    while todo:
+        a = todo.pop()
+        for f in stack.frames:
+            if not f.resolved and f.blocked == a and f.helper not in seen:
+                if f.helper == other:
+                    return True
+                seen.add(f.helper)
+                todo.append(f.helper)
+    return False
 
 
 @dataclass(frozen=True)
@@ -132,6 +150,8 @@ def violation_resolution(
         return Avoid(obstacle)
     frame = stack.frame_for(obstacle.cell)
     if frame is not None:
+        if waits_for(stack, frame.helper, blocked):
+            return Avoid(obstacle)
         return Join(obstacle, frame)
     able = tuple(a.name for a in capable(world, obstacle, blocked))
     chosen = assign(world, obstacle, states, blocked, rule)
