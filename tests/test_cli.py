@@ -14,7 +14,8 @@ import pytest
 from cogapp import Cog
 
 from support.cli_run import assert_one_error_line, run
-from teamsynth.cli import command_paths, help_pages, main
+from teamsynth.cli import main
+from teamsynth.cli.reference import command_paths, help_pages
 from teamsynth.scenario.load import load_scenario
 from teamsynth.slugs.automaton import automaton_from_json
 from teamsynth.slugs.slugsin import parse_slugsin

@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 
 from support.cli_run import assert_one_error_line, run
-from teamsynth import cli, io
+from teamsynth import io
+from teamsynth.cli import exits
 from teamsynth.errors import check
 from teamsynth.scenario import validate
 
@@ -33,12 +34,12 @@ def _bug(*args, **kwargs):
 def test_an_unexpected_exception_is_one_line_naming_the_bug_and_exit_3(monkeypatch):
     monkeypatch.setattr(validate, "check_scenario", _bug)
     result = run("check", DOOR)
-    assert result.exit_code == cli.EXIT_BUG == 3, result.output
+    assert result.exit_code == exits.EXIT_BUG == 3, result.output
     assert "Traceback" not in result.stderr
     (line,) = result.stderr.splitlines()
     assert re.fullmatch(
         r"error: internal error, a bug in teamsynth: ZeroDivisionError: division by zero "
-        r"at teamsynth/cli\.py:\d+ in check; please report it .+`teamsynth --debug`.+",
+        r"at teamsynth/cli/synthesis\.py:\d+ in check; please report it .+`teamsynth --debug`.+",
         line,
     ), line
 
@@ -175,7 +176,7 @@ def test_ctrl_c_exits_130_without_aborted_or_a_done_line(monkeypatch):
     monkeypatch.setattr(terminal, "time", Clock())
     monkeypatch.setattr(synth_run, "synthesize_file", interrupted)
     result = run("synthesize", CORRIDOR)
-    assert result.exit_code == cli.EXIT_INTERRUPTED == 130, result.output
+    assert result.exit_code == exits.EXIT_INTERRUPTED == 130, result.output
     assert "Aborted" not in result.stderr
     assert "done in" not in result.output
     assert result.stderr == "" and result.stdout == ""

@@ -11,7 +11,7 @@ import pytest
 from rich.console import Console
 
 from support.cli_run import assert_one_error_line, run
-from teamsynth import cli
+from teamsynth.cli import runs
 from teamsynth.errors import TeamsynthError
 from teamsynth.runtime.trace import AgentSnapshot, Tick, read_trace
 from teamsynth.runtime.world import World
@@ -106,7 +106,7 @@ def test_an_obstacle_nobody_can_resolve_exits_1_with_operator_needed(tmp_path):
 
 
 def test_on_a_terminal_the_live_view_draws_the_grid(monkeypatch):
-    monkeypatch.setattr(cli, "_stdout_is_terminal", lambda: True)
+    monkeypatch.setattr(runs, "_stdout_is_terminal", lambda: True)
     result = run("simulate", DOOR, "--steps", "13", "--delay", "0")
     assert result.exit_code == 0, result.output
     # a non-interactive console keeps only Live's last frame: tick 13, quad waiting at the door
@@ -117,7 +117,7 @@ def test_on_a_terminal_the_live_view_draws_the_grid(monkeypatch):
 
 
 def test_quiet_on_a_terminal_is_the_plain_log(monkeypatch):
-    monkeypatch.setattr(cli, "_stdout_is_terminal", lambda: True)
+    monkeypatch.setattr(runs, "_stdout_is_terminal", lambda: True)
     result = run("simulate", DOOR, "--steps", "12", "-q")
     assert result.exit_code == 0, result.output
     assert re.search(r"^tick 12\s+quad\s+discovered door at 47 from 46$", result.stdout, re.M)

@@ -1,0 +1,134 @@
+"""Options that several commands share, as decorators, and the checks of their values."""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable
+from typing import Any
+
+import click
+
+from teamsynth import budget
+from teamsynth.errors import TeamsynthError
+from teamsynth.synth.result import Semantics
+
+
+class FiniteFloatRange(click.FloatRange):
+    """A FloatRange that also refuses nan (which passes every comparison) and infinity."""
+
+    def convert(self, value: Any, param: Any, ctx: Any) -> Any:
+        number = super().convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        return number
+
+
+def at_least(option: str, value: int | None, minimum: int) -> None:
+    """Range checks in the command, not in click, so a bad value is one `error:` line."""
+    if value is not None and value < minimum:
+        raise TeamsynthError(f"{option} must be at least {minimum}, got {value}")
+
+
+def output_options(
+    command: Callable[..., Any] | None = None, *, quiet: str = "No progress on stderr."
+) -> Callable[..., Any]:
+    """--no-color and -q/--quiet; `@output_options(quiet=...)` says what quiet means."""
+    if command is None:
+        return functools.partial(output_options, quiet=quiet)
+    command = click.option(
+        "--no-color", is_flag=True, help="No colour (NO_COLOR is honoured too)."
+    )(command)
+    command = click.option("-q", "--quiet", is_flag=True, help=quiet)(command)
+    return command
+
+
+def semantics_option(command: Callable[..., Any]) -> Callable[..., Any]:
+    return click.option(
+        "--robotics-semantics",
+        is_flag=True,
+        help="SLUGS's --sysInitRoboticsSemantics: every state allowed by both init sections "
+        "must be winning (default: every ENV_INIT input has a winning SYS_INIT output).",
+    )(command)
+
+
+def chosen_semantics(robotics_semantics: bool) -> Semantics:
+    """The semantics --robotics-semantics chooses."""
+    return Semantics.ROBOTICS if robotics_semantics else Semantics.STANDARD
+
+
+def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    for option in reversed(
+        [
+            click.option(
+                "--backend",
+                type=click.Choice(["builtin", "slugs"]),
+                default="builtin",
+                show_default=True,
+                help="builtin: teamsynth's engine on CUDD; slugs: an external SLUGS binary.",
+            ),
+            click.option(
+                "--slugs",
+                "slugs_path",
+                type=click.Path(),
+                help="The slugs binary (else $TEAMSYNTH_SLUGS, else slugs on PATH).",
+            ),
+            click.option(
+                "--timeout",
+                type=FiniteFloatRange(min=0, min_open=True),
+                metavar="S",
+                help="Give up after S seconds (exit 2): for synthesize the whole command, "
+                "reading and parsing included; for simulate each synthesis.",
+            ),
+            click.option(
+                "--recycle/--no-recycle",
+                default=True,
+                show_default=True,
+                help="Warm-start inner fixpoints from the previous outer iteration (builtin).",
+            ),
+            click.option(
+                "--reorder/--no-reorder",
+                default=True,
+                show_default=True,
+                help="CUDD's dynamic variable reordering during the fixpoints (builtin).",
+            ),
+            click.option(
+                "--static-order/--no-static-order",
+                default=True,
+                show_default=True,
+                help="Start from a variable order read off the formulas (integers compared "
+                "with each other interleaved) and keep it, without reordering, where it "
+                "makes the transition relations no bigger than 1.5x CUDD's (builtin).",
+            ),
+            click.option(
+                "--graph/--no-graph",
+                default=True,
+                show_default=True,
+                help="Solve a scenario agent without inputs (others: ignore) by graph search "
+                "on its states instead of BDD fixpoints: the same strategy (builtin).",
+            ),
+        ]
+    ):
+        command = option(command)
+    return semantics_option(command)
+
+
+#: what --memory-limit's help adds about this machine (help_pages leaves it out)
+MEMORY_HERE = (
+    ""
+    if budget.default_memory_limit_mib() is None
+    else f", here {budget.default_memory_limit_mib()} MiB"
+)
+
+
+def memory_option(command: Callable[..., Any]) -> Callable[..., Any]:
+    default = budget.default_memory_limit_mib()
+    here = MEMORY_HERE
+    return click.option(
+        "--memory-limit",
+        type=int,
+        default=default,
+        metavar="MIB",
+        help="Stop with one error line (exit 2) once the process holds more than MIB MiB, "
+        f"instead of being killed by the kernel (default: half the physical memory{here}).",
+    )(command)

@@ -1,0 +1,155 @@
+"""The commands on run traces: plot, animate, replay and trace diff."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from teamsynth.cli.exits import reports_errors
+from teamsynth.cli.options import FiniteFloatRange, output_options
+from teamsynth.io import check_outputs
+from teamsynth.view.terminal import consoles
+
+
+@click.command()
+@click.argument("trace_path", metavar="TRACE", type=click.Path())
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(),
+    help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).",
+)
+@click.option(
+    "--panels",
+    is_flag=True,
+    help="The paper's three panels, split at the coordination events: before the "
+    "violation, while resolving, after resolution.",
+)
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_color: bool) -> None:
+    """Draw TRACE as a picture: the grid with walls and obstacles as known at the end, each
+    agent's path in its own colour with direction arrows, starts and objective cells, and
+    the coordination events (discovered, waiting, assigned, resolved) numbered where they
+    happened, with a legend and the event list.
+
+    Exit status: 0 written, 2 the trace is unreadable, not a trace, has no world record,
+    or (with --panels) has no coordination events; the format is unknown (then nothing
+    is written).
+
+    Example: teamsynth plot tests/golden/door.jsonl --panels -o build/door.png
+    """
+    from teamsynth.view.plot import write_plot
+
+    target = Path(output) if output else Path(trace_path).with_suffix(".png")
+    check_outputs({"-o": target}, [trace_path])
+    picture = write_plot(trace_path, target, panels)
+    if not quiet:
+        click.echo(f"{target}: {len(picture.grids)} panel{'s' * (len(picture.grids) > 1)}")
+
+
+@click.command()
+@click.argument("trace_path", metavar="TRACE", type=click.Path())
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(),
+    help="The animation to write, .gif, or .mp4 with ffmpeg on PATH (default: TRACE as .gif).",
+)
+@click.option(
+    "--fps",
+    type=FiniteFloatRange(min=0.5, max=50),
+    default=4,
+    show_default=True,
+    help="Frames (ticks) per second.",
+)
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_color: bool) -> None:
+    """Animate TRACE, one frame per tick: the agents moving, the obstacles as the team
+    knows them at that tick (hidden ones dashed until discovered), the tick's events as a
+    caption and each agent's goal.
+
+    Exit status: 0 written, 2 the trace is unreadable, not a trace or has no world record;
+    the format is unknown; .mp4 without ffmpeg (then nothing is written).
+
+    Example: teamsynth animate tests/golden/door.jsonl -o build/door.gif
+    """
+    from teamsynth.view.animate import write_animation
+
+    target = Path(output) if output else Path(trace_path).with_suffix(".gif")
+    check_outputs({"-o": target}, [trace_path])
+    count = write_animation(trace_path, target, fps)
+    if not quiet:
+        click.echo(f"{target}: {count} frames at {fps:g} per second")
+
+
+@click.command()
+@click.argument("trace_path", metavar="TRACE", type=click.Path())
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(),
+    help="The HTML file to write (default: TRACE with the suffix .html).",
+)
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> None:
+    """Write one self-contained HTML page that replays TRACE in a browser, offline: the
+    grid with the agents, their trails and the obstacles as the team knew them; play/pause,
+    a tick slider and step buttons; the event list (click one to go to its tick); each
+    agent's cell, goal and objective-stack depth at the current tick.
+
+    Exit status: 0 written, 2 the file is unreadable, not a trace, or has no world record
+    (then nothing is written).
+
+    Example: teamsynth replay build/door.jsonl -o build/door.html
+    """
+    from teamsynth.view.html import replay_file
+
+    target = Path(output) if output else Path(trace_path).with_suffix(".html")
+    check_outputs({"-o": target}, [trace_path])
+    trace = replay_file(trace_path, target)
+    if not quiet:
+        click.echo(
+            f"{target}: replay of {trace.header.get('scenario', '?')}, "
+            f"ticks 0-{len(trace.ticks) - 1}"
+        )
+
+
+@click.group()
+def trace() -> None:
+    """Work with run traces, the JSON Lines files `teamsynth simulate --trace` writes.
+
+    Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
+    """
+
+
+@trace.command("diff")
+@click.argument("a", type=click.Path())
+@click.argument("b", type=click.Path())
+@output_options(quiet="Print nothing; the exit status tells.")
+@reports_errors
+def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
+    """Compare traces A and B, ignoring timing fields (names ending in _s) and the
+    teamsynth version, and print a unified diff of `tick N: agent.field = value` lines.
+
+    Exit status: 0 the same run, 1 they differ, 2 a file is unreadable or not a trace.
+
+    Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
+    """
+    from teamsynth.runtime.replay import read_replay
+    from teamsynth.runtime.trace import diff
+    from teamsynth.view.terminal import render_diff
+
+    # read as plot, animate and replay read a trace: what they refuse is refused here too
+    lines = diff(read_replay(a).trace, read_replay(b).trace, (a, b))
+    out, _ = consoles(no_color, quiet)
+    if not quiet:
+        if lines:
+            render_diff(out, lines)
+        else:
+            out.print(f"{a} and {b} are the same run (timings and version ignored)", markup=False)
+    sys.exit(1 if lines else 0)
