@@ -6,6 +6,7 @@ import time
 
 import pytest
 
+from support.builders import TYPES, digit, grid_of, quad
 from support.verified import solve_verified
 from teamsynth.compiler.compile import (
     CompiledAgent,
@@ -22,8 +23,6 @@ from teamsynth.scenario.model import (
     HiddenObstacle,
     Motion,
     Objective,
-    ObstacleType,
-    ResolveAt,
     Scenario,
 )
 from teamsynth.slugs.slugsin import parse_slugsin
@@ -32,27 +31,6 @@ from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
 
 E, N = Heading.E, Heading.N
-TYPES = (
-    ObstacleType("door", "push", ResolveAt.SELF),
-    ObstacleType("uncertain", "sense", ResolveAt.NEIGHBOURS),
-)
-
-
-def grid_of(*rows: str) -> Grid:
-    cols = len(rows[0])
-    walls = frozenset(
-        r * cols + c for r, row in enumerate(rows) for c, ch in enumerate(row) if ch == "#"
-    )
-    return Grid(len(rows), cols, walls)
-
-
-def quad(start: int, objective: Objective, **kw) -> Agent:
-    return Agent("quad", frozenset({"fly", "sense"}), Motion.OMNI, start, None, objective, **kw)
-
-
-def digit(start: int, heading: Heading, objective: Objective, **kw) -> Agent:
-    caps = frozenset({"push", "grab"})
-    return Agent("digit", caps, Motion.HEADING, start, heading, objective, **kw)
 
 
 def bot(start: int, objective: Objective, name: str = "bot") -> Agent:

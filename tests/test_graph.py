@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from support.bench_modules import bench_module
+from support.builders import TYPES
 from teamsynth.compiler.compile import compile_agent
 from teamsynth.compiler.graph import graph_game
 from teamsynth.runtime.controller import Controller
@@ -27,8 +28,6 @@ from teamsynth.scenario.model import (
     HiddenObstacle,
     Motion,
     Objective,
-    ObstacleType,
-    ResolveAt,
     Scenario,
 )
 from teamsynth.slugs.automaton import automaton_to_json
@@ -39,10 +38,6 @@ from teamsynth.synth.result import SynthOptions, Verdict
 from teamsynth.synth.slugs_backend import SlugsBackend
 
 SCENARIOS = sorted(Path(__file__).parent.parent.joinpath("scenarios").glob("*.yaml"))
-TYPES = (
-    ObstacleType("door", "push", ResolveAt.SELF),
-    ObstacleType("uncertain", "sense", ResolveAt.NEIGHBOURS),
-)
 
 
 def random_scenario(seed: int) -> Scenario:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pytest
 
+from support.builders import digit, grid_of, quad
 from support.verified import solve_verified
 from teamsynth.compiler.compile import CompiledAgent, compile_agent
 from teamsynth.compiler.encoding import automaton_values, decode, encode
@@ -16,13 +17,6 @@ from teamsynth.synth.symbolic import build
 N, E, S, W = Heading.N, Heading.E, Heading.S, Heading.W
 
 
-def grid_of(*rows: str) -> Grid:
-    walls = frozenset(
-        r * len(rows[0]) + c for r, row in enumerate(rows) for c, ch in enumerate(row) if ch == "#"
-    )
-    return Grid(len(rows), len(rows[0]), walls)
-
-
 #: 3 x 4 with one wall: a ring around cell 5
 #:   0  1  2  3
 #:   4  #  6  7
@@ -32,14 +26,6 @@ RING = grid_of("....", ".#..", "....")
 
 def scenario(grid: Grid, agent: Agent) -> Scenario:
     return Scenario("test", grid, (), (), (agent,))
-
-
-def quad(start: int, objective: Objective) -> Agent:
-    return Agent("quad", frozenset({"fly", "sense"}), Motion.OMNI, start, None, objective)
-
-
-def digit(start: int, heading: Heading, objective: Objective) -> Agent:
-    return Agent("digit", frozenset({"push", "grab"}), Motion.HEADING, start, heading, objective)
 
 
 # --- the rules ------------------------------------------------------------------------------
