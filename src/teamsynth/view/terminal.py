@@ -7,7 +7,8 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Literal
+from pathlib import Path
+from typing import TYPE_CHECKING, Literal
 
 from rich.console import Console
 from rich.status import Status
@@ -27,7 +28,12 @@ from teamsynth.runtime.events import (
     Resolved,
     Synthesis,
 )
-from teamsynth.synth.result import SynthResult, Verdict
+from teamsynth.synth.result import Verdict
+
+if TYPE_CHECKING:
+    from teamsynth.runtime.executor import RunResult
+    from teamsynth.runtime.trace import Tick
+    from teamsynth.runtime.world import World
 
 
 def consoles(no_color: bool, quiet: bool) -> tuple[Console, Console]:
@@ -101,23 +107,6 @@ def progress(console: Console, title: str) -> Iterator[Progress]:
 _STYLE = {Verdict.REALIZABLE: "bold green", Verdict.UNREALIZABLE: "bold red"}
 
 
-def result_summary(result: SynthResult, source: str) -> dict:
-    """The fields `synthesize` reports, as plain data (also the --json object)."""
-    s = result.sizes
-    return {
-        "spec": source,
-        "verdict": result.verdict.value,
-        "backend": result.backend,
-        "semantics": result.semantics.value,
-        "variables": s.variables,
-        "winning_bdd_nodes": s.winning_bdd_nodes,
-        "strategy_nodes": s.strategy_nodes,
-        "realizability_s": round(result.timings.realizability_s, 4),
-        "extraction_s": round(result.timings.extraction_s, 4),
-        "message": result.message or None,
-    }
-
-
 def render_result(console: Console, summary: dict) -> None:
     table = Table(show_header=False, box=None, pad_edge=False)
     table.add_column(style="dim")
@@ -144,7 +133,7 @@ def render_result(console: Console, summary: dict) -> None:
     console.print(table)
 
 
-def render_team(console: Console, scenario: str, rows: list[dict], out_dir) -> None:
+def render_team(console: Console, scenario: str, rows: list[dict], out_dir: Path) -> None:
     """One line per agent: verdict, sizes and all the time it took (compiling the texts,
     solving, writing); then where the files went."""
     table = Table(title=f"scenario {scenario}", title_justify="left")
@@ -213,7 +202,7 @@ _OUTCOME_STYLE = {
 }
 
 
-def run_summary(result) -> dict:
+def run_summary(result: RunResult) -> dict:
     """What `simulate` reports at the end, as plain data (also its --json object): the
     trace's end record, the number of events of each kind and the longest synthesis."""
     from teamsynth.runtime.trace import summary_counts
@@ -264,12 +253,17 @@ def render_diff(console: Console, lines: list[str]) -> None:
 class EventLog:
     """The on_tick callback of a run without the live view: one plain line per event."""
 
-    def __init__(self, console: Console, agents: list[str], quiet_kinds=LOG_QUIET):
+    def __init__(
+        self,
+        console: Console,
+        agents: list[str],
+        quiet_kinds: frozenset[type[Event]] = LOG_QUIET,
+    ):
         self.console = console
         self.width = max([len(TEAM), *(len(a) for a in agents)])
         self.quiet_kinds = quiet_kinds
 
-    def __call__(self, tick, world) -> None:
+    def __call__(self, tick: Tick, world: World) -> None:
         for e in tick.events:
             if type(e) not in self.quiet_kinds:
                 self.console.print(log_line(tick.tick, e, self.width))
