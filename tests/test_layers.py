@@ -97,9 +97,10 @@ def test_imports_only_go_down() -> None:
 @pytest.mark.parametrize(
     ("source", "expected"),
     [
-        ("from teamsynth.view.terminal import result_summary", ["teamsynth.view.terminal"]),
+        ("from teamsynth.view.terminal import render_result", ["teamsynth.view.terminal"]),
         ("import teamsynth.runtime.world", ["teamsynth.runtime.world"]),
         ("from teamsynth import cli", ["teamsynth.cli"]),
+        ("from teamsynth.cli import exits", ["teamsynth.cli.exits"]),
         ("def f():\n    from ..view import plot", ["teamsynth.view.plot"]),
         ("from teamsynth import __version__", ["teamsynth"]),
         ("from . import cudd", ["teamsynth.synth.cudd"]),
@@ -118,4 +119,19 @@ def test_an_upward_import_is_reported_with_its_place(tmp_path: Path) -> None:
     assert upward_imports(fake) == [
         "teamsynth/synth/run.py:2: teamsynth.synth.run (synth) imports "
         "teamsynth.view.terminal (view)"
+    ]
+
+
+def test_the_cli_package_is_one_layer_the_top(tmp_path: Path) -> None:
+    """Its modules import each other freely; nothing below imports any of them."""
+    fake = tmp_path / "teamsynth"
+    (fake / "cli").mkdir(parents=True)
+    (fake / "view").mkdir()
+    (fake / "cli" / "__init__.py").write_text("from teamsynth.cli.runs import simulate\n")
+    (fake / "cli" / "runs.py").write_text("from teamsynth.cli import exits\n")
+    (fake / "cli" / "exits.py").write_text("")
+    (fake / "view" / "live.py").write_text("from teamsynth.cli.exits import EXIT_BUG\n")
+    assert RANKS["cli"] == max(RANKS.values())
+    assert upward_imports(fake) == [
+        "teamsynth/view/live.py:1: teamsynth.view.live (view) imports teamsynth.cli.exits (cli)"
     ]
