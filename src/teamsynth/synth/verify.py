@@ -77,6 +77,8 @@ from teamsynth.synth.result import Semantics
 MAX_PER_PART = 20
 #: clause text longer than this is shortened in messages
 _TEXT_WIDTH = 72
+#: cells of _restricted_counts' table (BDD nodes × rows, floats) at a time: 128 MB
+_COUNT_CELLS = 1 << 24
 #: transitions evaluated at a time (what is made per transition stays a few times this)
 _BATCH = 1 << 22
 
@@ -541,23 +543,14 @@ class _Verifier:
         support = env_trans.support
         pre_support = [v for v in self.names if v in support]
         proj, proj_id = _rows(self.rows([self.index[v] for v in pre_support], nodes_r))
-        allowed = [
-            mgr.let(dict(zip(pre_support, map(bool, row), strict=True)), env_trans)
-            if pre_support
-            else env_trans
-            for row in proj.tolist()
-        ]
-        counts: dict[cudd.Function, float] = {}  # restrictions repeat: count each once
-        for u in allowed:
-            if u not in counts:
-                counts[u] = _count(mgr, u, len(inputs))
-        expected = np.array([counts[u] for u in allowed], dtype=float)
+        expected = _restricted_counts(mgr, env_trans, pre_support, proj, set(post_inputs))
         in_rows, in_id = _rows(self.rows(range(len(inputs))))
         have = np.zeros(self.n, dtype=np.int64)
         for first, src, dst in self.edge_batches():  # a batch holds whole nodes
             legal = self.env_legal[first : first + len(src)] & reachable[src]
-            pairs = np.unique(src[legal] * len(in_rows) + in_id[dst[legal]])
-            have += np.bincount(pairs // len(in_rows), minlength=self.n)
+            pairs = np.sort(src[legal] * len(in_rows) + in_id[dst[legal]])
+            distinct = pairs[np.concatenate(([True], pairs[1:] != pairs[:-1]))[: len(pairs)]]
+            have += np.bincount(distinct // len(in_rows), minlength=self.n)
         short = np.flatnonzero(have[nodes_r] != expected[proj_id])
         for k in short.tolist():
             if self.full("ENV_TRANS coverage"):
@@ -566,7 +559,8 @@ class _Verifier:
             covered = mgr.false
             for i in np.unique(in_id[self.successors(u)]).tolist():
                 covered |= self.cube(post_inputs, in_rows[i].tolist())
-            missing = allowed[proj_id[k]] & ~covered
+            here = dict(zip(pre_support, map(bool, proj[proj_id[k]].tolist()), strict=True))
+            missing = mgr.let(here, env_trans) & ~covered
             check(missing != mgr.false, "a short count means a missing input")
             example = mgr.pick(missing, care_vars=set(post_inputs))
             self.report(
@@ -730,6 +724,86 @@ def _count(mgr: cudd.BDD, u: cudd.Function, nvars: int) -> float:
     if u == mgr.true:
         return 2.0**nvars
     return float(mgr.count(u, nvars=nvars))
+
+
+def _restricted_counts(
+    mgr: cudd.BDD, f: cudd.Function, pre: Sequence[str], rows: np.ndarray, post: set[str]
+) -> np.ndarray:
+    """For each row (values of the `pre` variables), how many valuations of the `post`
+    variables satisfy f with the pre variables fixed so (f's support lies in both).
+
+    One pass over f's nodes, top level first, for a batch of rows at once: `mass[g, r]` is
+    how many valuations of the post variables above g lead row r's path to g; a pre node
+    sends its mass to the child that the row's value picks, a post node to both, and a post
+    variable skipped on the way doubles it. Row r's count is then the mass at TRUE. (A
+    restriction and a count per row, through the BDD library, cost 100-200 µs a row.)
+    """
+    levels, low, high = _nodes_of(mgr, f)
+    column = {mgr.level_of_var(v): k for k, v in enumerate(pre)}
+    below = np.zeros(len(mgr.vars) + 1, dtype=np.int64)  # post levels at or below each level
+    for v in post:
+        below[: mgr.level_of_var(v) + 1] += 1
+
+    def doubling(at: int, to: int) -> float:  # post levels strictly between two levels
+        return 2.0 ** (below[at + 1] - below[to])
+
+    terminal = len(below) - 1
+    level_of = [terminal, terminal] + levels[2:]
+    # per node: the pre variable's column (-1: a post node) and each child's doubling
+    steps = [
+        (g, column.get(levels[g], -1), low[g], high[g], doubling(levels[g], level_of[low[g]]),
+         doubling(levels[g], level_of[high[g]]))
+        for g in range(2, len(levels))
+    ]  # fmt: skip
+    out = np.empty(len(rows), dtype=float)
+    size = max(1, _COUNT_CELLS // len(levels))
+    for first in range(0, len(rows), size):
+        chosen = rows[first : first + size].T.astype(float)  # pre variable × row, 0.0/1.0
+        mass = np.zeros((len(levels), chosen.shape[1]))
+        if len(levels) > 2:
+            mass[2] = 2.0 ** (below[0] - below[level_of[2]])
+        elif f == mgr.true:
+            mass[1] = 2.0 ** below[0]
+        part = np.empty(chosen.shape[1])
+        for g, col, lo, hi, to_lo, to_hi in steps:
+            m = mass[g]
+            if col >= 0:  # the row's value picks the child
+                np.multiply(m, chosen[col], out=part)
+                m -= part
+            else:  # both children, each valuation of the post variable
+                part[:] = m
+            if to_hi != 1.0:
+                part *= to_hi
+            if to_lo != 1.0:
+                m *= to_lo
+            mass[hi] += part
+            mass[lo] += m
+        out[first : first + chosen.shape[1]] = mass[1]
+    return out
+
+
+def _nodes_of(mgr: cudd.BDD, f: cudd.Function) -> tuple[list[int], list[int], list[int]]:
+    """f's BDD as lists (level, low child, high child), 0 FALSE and 1 TRUE, then f's nodes
+    ordered by level (so every child comes after its parent), f itself at 2 unless constant.
+    Children are the cofactors (`let`), so complemented edges need no care."""
+    if f in (mgr.false, mgr.true):
+        return [0, 0], [0, 1], [0, 1]
+    children: dict[cudd.Function, tuple[cudd.Function, cudd.Function]] = {}
+    todo = [f]
+    while todo:
+        g = todo.pop()
+        if g in children or g in (mgr.false, mgr.true):
+            continue
+        children[g] = (mgr.let({g.var: False}, g), mgr.let({g.var: True}, g))
+        todo += children[g]
+    found = sorted(children, key=lambda g: g.level)  # f, at the top, comes first
+    index = {mgr.false: 0, mgr.true: 1} | {g: k + 2 for k, g in enumerate(found)}
+    levels, low, high = [0, 0], [0, 1], [0, 1]
+    for g in found:
+        levels.append(g.level)
+        low.append(index[children[g][0]])
+        high.append(index[children[g][1]])
+    return levels, low, high
 
 
 def _bfs_path(adj: dict[int, list[int]], a: int, b: int) -> list[int]:
