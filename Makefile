@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo install test bench bench-quick lint specs golden figures clean
+.PHONY: demo install test bench bench-quick lint specs golden figures readme clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -47,6 +47,11 @@ figures: $(STAMP)
 		$(BIN)/teamsynth plot tests/golden/$$c.jsonl --panels -o docs/$$c.png || exit 2; \
 	done
 	$(BIN)/teamsynth animate tests/golden/door.jsonl -o docs/door.gif
+
+## Regenerate the README's command reference from each command's --help (cog; a test fails
+## while it is stale).
+readme: $(STAMP)
+	$(BIN)/cog -r README.md
 
 ## ruff (lint and format) over everything, and mypy over src/ (pyproject.toml's [tool.mypy]).
 lint: $(STAMP)

@@ -36,8 +36,9 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
     happened, with a legend and the event list.
 
     Exit status: 0 written, 2 the trace is unreadable, not a trace, has no world record,
-    or (with --panels) has no coordination events; the format is unknown (then nothing
-    is written).
+    is not a whole run (no ticks or end line, ticks out of order, an agent unknown or
+    missing, a cell off the grid, an event where nothing is hidden) or (with --panels) has
+    no coordination events; the format is unknown (then nothing is written).
 
     Example: teamsynth plot tests/golden/door.jsonl --panels -o build/door.png
     """
@@ -72,8 +73,10 @@ def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_col
     knows them at that tick (hidden ones dashed until discovered), the tick's events as a
     caption and each agent's goal.
 
-    Exit status: 0 written, 2 the trace is unreadable, not a trace or has no world record;
-    the format is unknown; .mp4 without ffmpeg (then nothing is written).
+    Exit status: 0 written, 2 the trace is unreadable, not a trace, has no world record or
+    is not a whole run (no ticks or end line, ticks out of order, an agent unknown or
+    missing, a cell off the grid, an event where nothing is hidden); the format is unknown;
+    .mp4 without ffmpeg (then nothing is written).
 
     Example: teamsynth animate tests/golden/door.jsonl -o build/door.gif
     """
@@ -102,8 +105,10 @@ def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> 
     a tick slider and step buttons; the event list (click one to go to its tick); each
     agent's cell, goal and objective-stack depth at the current tick.
 
-    Exit status: 0 written, 2 the file is unreadable, not a trace, or has no world record
-    (then nothing is written).
+    Exit status: 0 written, 2 the file is unreadable, not a trace, has no world record or
+    is not a whole run (no ticks or end line, ticks out of order, an agent unknown or
+    missing, a cell off the grid, an event where nothing is hidden); then nothing is
+    written.
 
     Example: teamsynth replay build/door.jsonl -o build/door.html
     """
@@ -136,7 +141,9 @@ def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
     """Compare traces A and B, ignoring timing fields (names ending in _s) and the
     teamsynth version, and print a unified diff of `tick N: agent.field = value` lines.
 
-    Exit status: 0 the same run, 1 they differ, 2 a file is unreadable or not a trace.
+    Exit status: 0 the same run, 1 they differ, 2 a file is unreadable, not a trace, has
+    no world record or is not a whole run (no ticks or end line, ticks out of order, an
+    agent unknown or missing, a cell off the grid, an event where nothing is hidden).
 
     Example: teamsynth trace diff tests/golden/door.jsonl build/door.jsonl
     """
