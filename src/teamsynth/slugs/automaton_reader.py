@@ -312,10 +312,15 @@ class _Nodes:
         return used
 
     def arrays(self) -> dict[str, np.ndarray]:
+        """Each column in one array; its blocks are let go as it is joined, so that only
+        one column is ever held twice."""
         self.flush()
-        return {
-            k: np.concatenate(v) if v else np.zeros(0, _DTYPES[k]) for k, v in self.parts.items()
-        }
+        out = {}
+        for k in list(self.parts):
+            parts = self.parts.pop(k)
+            out[k] = np.concatenate(parts) if parts else np.zeros(0, _DTYPES[k])
+            del parts
+        return out
 
 
 _DTYPES = {

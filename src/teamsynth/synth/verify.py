@@ -66,7 +66,7 @@ from itertools import chain
 import numpy as np
 
 from teamsynth.errors import check
-from teamsynth.graphs import distances
+from teamsynth.graphs import gather
 from teamsynth.slugs.automaton import Automaton, AutomatonNode, ColumnNodes, NodeBlocks
 from teamsynth.slugs.formula import Formula
 from teamsynth.slugs.slugsin import Clause, Spec
@@ -520,9 +520,22 @@ class _Verifier:
                 )
 
     def reachable_nodes(self) -> np.ndarray:
-        initial = np.zeros(self.n, dtype=bool)
-        initial[: self.initial] = True
-        return distances(self.offsets, self.targets, initial) >= 0
+        """Breadth-first from the initial nodes, a layer at a time, each layer's successors
+        gathered in runs of about _BATCH edges (a layer may hold most of the edges)."""
+        seen = np.zeros(self.n, dtype=bool)
+        frontier = np.arange(self.initial, dtype=np.int64)
+        seen[frontier] = True
+        while len(frontier):
+            degrees = self.offsets[frontier + 1] - self.offsets[frontier]
+            cuts = np.searchsorted(np.cumsum(degrees), np.arange(_BATCH, degrees.sum(), _BATCH))
+            layer = []
+            for run in np.split(frontier, cuts):
+                succ = gather(self.offsets, self.targets, run)
+                new = np.unique(succ[~seen[succ]])
+                seen[new] = True
+                layer.append(new)
+            frontier = np.concatenate(layer).astype(np.int64)
+        return seen
 
     def check_input_coverage(self, reachable: np.ndarray) -> None:
         """ENV_TRANS at u, minus the successors' next inputs, must be empty (u reachable).
@@ -703,12 +716,15 @@ def _rows(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     n, width = matrix.shape
     if width == 0:
         return np.zeros((1 if n else 0, 0), dtype=matrix.dtype), np.zeros(n, dtype=np.int64)
-    # sorting rows as one integer (or a few bytes) each is far faster than rows of bits
-    keys = (
-        matrix.astype(np.int64) @ (np.int64(1) << np.arange(width, dtype=np.int64))
-        if width < 63
-        else np.packbits(matrix.astype(np.uint8), axis=1)
-    )
+    # sorting rows as one integer (or a few bytes) each is far faster than rows of bits;
+    # the integer is built a column at a time (a whole int64 copy of the matrix would
+    # take 8 bytes per node and variable)
+    if width < 63:
+        keys = np.zeros(n, dtype=np.int64)
+        for j in range(width):
+            keys |= matrix[:, j].astype(np.int64) << j
+    else:
+        keys = np.packbits(matrix.astype(np.uint8), axis=1)
     _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     return matrix[first], inverse.reshape(-1)
 
