@@ -71,7 +71,8 @@ class AssignableAgent:
 
 def compile_assignable(scenario: Scenario, agent_name: str) -> AssignableAgent:
     """The agent's own spec with the wait and goal inputs (see the module docstring)."""
-    compiled = compile_agent(scenario, agent_name)
+    # a stay or a finished visit must not trap the agent where a goal can be assigned
+    compiled = compile_agent(scenario, agent_name, settle=False)
     enc, gr1, grid = compiled.encoding, compiled.gr1, scenario.grid
     a, c = agent_name, enc.cell
     wait, assigned = Var(f"wait_{a}"), Var(f"assigned_{a}")

@@ -277,14 +277,21 @@ def _start(scenario: Scenario, agent: Agent, start: State | None) -> State:
 
 
 def _objective_lines(
-    enc: AgentEncoding, objective: Objective, start: State
+    enc: AgentEncoding, objective: Objective, start: State, settle: bool = True
 ) -> tuple[list[Line], list[Line], list[Line]]:
-    """(SYS_INIT, SYS_TRANS, SYS_LIVENESS) lines of the objective."""
+    """(SYS_INIT, SYS_TRANS, SYS_LIVENESS) lines of the objective; with `settle` false the
+    cell a stay or a visit ends at is a liveness target instead of a trap (compile_agent)."""
     cell = enc.cell
     match objective:
         case Stay() | Wait():
             here = start.cell if isinstance(start, Pose) else start
             there = objective.cell if isinstance(objective, Stay) else here
+            if not settle:
+                return (
+                    [],
+                    [comment(f"return to {there} infinitely often")],
+                    [Line(_is(cell, there))],
+                )
             if there == here:
                 return [], [comment(f"stay at {here}"), Line(_is(cell, here, True))], []
             trans = [
@@ -318,6 +325,10 @@ def _objective_lines(
             for i, c in enumerate(targets):
                 trans.append(Line(f"{_is(v, i)} & {_is(cell, c, True)} -> {_is(v, i + 1, True)}"))
                 trans.append(Line(f"{_is(v, i)} & !({_is(cell, c, True)}) -> {_is(v, i, True)}"))
+            if not settle:
+                trans.append(comment("all reached: come back to the last one infinitely often"))
+                trans.append(Line(f"{_is(v, k)} -> {_is(v, k, True)}"))
+                return [Line(_is(v, 0))], trans, [Line(f"{_is(v, k)} & {_is(cell, targets[-1])}")]
             trans.append(comment("all reached: stay at the last one"))
             trans.append(Line(f"{_is(v, k)} -> {_is(v, k, True)} & {cell.name}' = {cell.name}"))
             return [Line(_is(v, 0))], trans, [Line(_is(v, k))]
@@ -364,6 +375,7 @@ def compile_agent(
     *,
     others: Mapping[str, State] | None = None,
     other_objectives: Mapping[str, Objective] | None = None,
+    settle: bool = True,
 ) -> CompiledAgent:
     """The GR(1) spec of one agent. `objective` defaults to the agent's own; `known_obstacles`
     are plain cells (eq. 1) or typed obstacles (eq. 3: avoided unless the agent can resolve
@@ -371,7 +383,9 @@ def compile_agent(
     heading, standing); `scout` is the patrol flag's initial value (true: heading for B);
     under `others: avoid`, `others` are other agents' current cells by name (a Pose stands for
     its cell) and `other_objectives` their current objectives; agents left out stand at their
-    scenario starts and pursue their scenario objectives."""
+    scenario starts and pursue their scenario objectives. With `settle` false, a stay or a
+    visit's last target is returned to infinitely often instead of never left again (the
+    assignable variant, whose goal input may send the agent anywhere)."""
     try:
         agent = scenario.agent(agent_name)
     except KeyError:
@@ -393,7 +407,7 @@ def compile_agent(
     init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
     if enc.scout is not None:
         init.append(Line(_is(enc.scout, scout)))
-    o_init, o_trans, o_live = _objective_lines(enc, objective, begin)
+    o_init, o_trans, o_live = _objective_lines(enc, objective, begin, settle)
     rest = notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
     rest += list(env.sys_trans) + o_trans
 
