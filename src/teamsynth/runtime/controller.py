@@ -15,10 +15,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from teamsynth.compiler.compile import AgentEncoding, State
+from teamsynth.compiler.compile import AgentEncoding
 from teamsynth.compiler.encoding import decode
 from teamsynth.errors import TeamsynthError
 from teamsynth.scenario.model import Objective
+from teamsynth.scenario.motion import State
 from teamsynth.slugs.automaton import Automaton
 
 

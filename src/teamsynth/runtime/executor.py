@@ -28,7 +28,6 @@ from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
-from teamsynth.compiler.compile import State
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import ControllerError
 from teamsynth.runtime.environment_characterization import environment_characterization
@@ -60,8 +59,8 @@ from teamsynth.runtime.violation_resolution import (
     violation_resolution,
 )
 from teamsynth.runtime.world import Obstacle, World
-from teamsynth.scenario.model import Agent, Motion, Scenario
-from teamsynth.scenario.motion import Pose, cell_of
+from teamsynth.scenario.model import Agent, Scenario
+from teamsynth.scenario.motion import Pose, State, cell_of, start_state
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.graph import GraphStrategy
 from teamsynth.synth.result import SynthOptions
@@ -146,12 +145,6 @@ def simulate(
     return _Run(scenario, options, on_tick).run()
 
 
-def _start_state(agent: Agent) -> State:
-    if agent.motion is Motion.HEADING and agent.heading is not None:
-        return Pose(agent.start, agent.heading, False)
-    return agent.start
-
-
 class _Run:
     """A run: the team state of the moment, the events of the tick, and what is recorded.
     The paper's blocks decide; the methods here apply their decisions to the team."""
@@ -164,7 +157,7 @@ class _Run:
         agents = scenario.agents
         self.team = Team(
             world=World.initial(scenario),
-            states={a.name: _start_state(a) for a in agents},
+            states={a.name: start_state(a.motion, a.start, a.heading) for a in agents},
             controllers={},
             objectives={a.name: a.objective for a in agents},
             stack=ObjectiveStack(),

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from functools import partial
 from typing import Any, Protocol
 
-from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, State, compile_agent
+from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, compile_agent
 from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.environment_characterization import blocking
@@ -18,7 +18,7 @@ from teamsynth.runtime.events import Event
 from teamsynth.runtime.team import OperatorNeeded, Team
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
-from teamsynth.scenario.motion import cell_of
+from teamsynth.scenario.motion import State, cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict

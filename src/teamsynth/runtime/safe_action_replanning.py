@@ -17,11 +17,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
-from teamsynth.compiler.compile import State
 from teamsynth.runtime.environment_characterization import environment_characterization
 from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Agent
-from teamsynth.scenario.motion import HEADINGS, Pose, cell_of, left_of, moves, right_of
+from teamsynth.scenario.motion import HEADINGS, Pose, State, cell_of, left_of, moves, right_of
 
 
 def resting(state: State) -> State:

@@ -14,10 +14,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 
-from teamsynth.compiler.compile import AgentEncoding, State
+from teamsynth.compiler.compile import AgentEncoding
 from teamsynth.compiler.encoding import decode, encode
 from teamsynth.runtime.controller import ControllerError
 from teamsynth.scenario.model import Objective
+from teamsynth.scenario.motion import State
 from teamsynth.synth import cudd
 from teamsynth.synth.builtin import SymbolicStrategy
 from teamsynth.synth.choice import least_valuation

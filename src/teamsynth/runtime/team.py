@@ -8,12 +8,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from teamsynth.compiler.compile import State
 from teamsynth.runtime.progress import Progress
 from teamsynth.runtime.task_replanning import ObjectiveStack
 from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Objective
-from teamsynth.scenario.motion import cell_of
+from teamsynth.scenario.motion import State, cell_of
 
 
 @dataclass(frozen=True)

@@ -22,10 +22,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from teamsynth.compiler.compile import State
 from teamsynth.runtime.task_replanning import Frame, ObjectiveStack
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent
+from teamsynth.scenario.motion import State
 
 RULES = ("nearest", "first")
 

@@ -16,10 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from teamsynth.compiler.compile import State
 from teamsynth.graphs import distances
 from teamsynth.scenario.model import Agent, HiddenObstacle, Scenario
-from teamsynth.scenario.motion import motion_graph
+from teamsynth.scenario.motion import State, motion_graph
 
 
 class Status(enum.Enum):
