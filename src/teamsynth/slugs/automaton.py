@@ -92,76 +92,127 @@ def automaton_json_chunks(a: Automaton) -> Iterator[str]:
 class NodeBlocks(Protocol):
     """Nodes (a sequence) that can also be read in blocks of columns, as a large strategy
     keeps them: (first id, state codes (int64 array, first variable most significant),
-    ranks, transition offsets (one more than nodes, absolute), transitions (int array))."""
+    ranks, transition offsets (one more than nodes, absolute), transitions: int arrays, or for
+    ranks and offsets lists)."""
 
-    def blocks(self) -> Iterator[tuple[int, np.ndarray, list[int], list[int], np.ndarray]]: ...
+    def blocks(
+        self,
+    ) -> Iterator[tuple[int, np.ndarray, Sequence[int], Sequence[int], np.ndarray]]: ...
 
 
 def _block_texts(nodes: NodeBlocks, width: int) -> Iterator[str]:
     """The node lines json.dumps would write, a block at a time, formatted straight from
-    the columns: a block's states and transitions become two long strings, and each line
-    takes slices of them."""
-    step = max(3 * width - 2, 0)
+    the columns (see `_block_lines`)."""
     count = len(nodes)  # type: ignore[arg-type]
     for first, states, ranks, offsets, trans in nodes.blocks():
-        state_text = _states_text(states, width)
-        trans_text, ends = _ids_text(trans.astype(np.int64))
-        at = np.asarray(offsets) - offsets[0]
-        starts = np.asarray(ends)[at]
-        begins, stops = starts[:-1].tolist(), np.maximum(starts[1:] - 2, starts[:-1]).tolist()
-        lines = [
-            f'  "{i}": {{"rank": {rank}, "state": [{state_text[s : s + step]}], '
-            f'"trans": [{trans_text[b:e]}]}},'
-            for i, rank, s, b, e in zip(
-                range(first, first + len(ranks)),
-                ranks,
-                range(0, step * len(ranks), step) if step else [0] * len(ranks),
-                begins,
-                stops,
-                strict=True,
-            )
-        ]
-        if first + len(lines) == count:
-            lines[-1] = lines[-1][:-1]  # no comma after the last node
-        yield "\n".join(lines) + "\n" if lines else ""
+        last = first + len(states) == count
+        ranks, offsets = np.asarray(ranks), np.asarray(offsets, dtype=np.int64)
+        yield _block_lines(first, states, ranks, offsets, trans, width, last)
 
 
-def _ids_text(ids: np.ndarray) -> tuple[str, list[int]]:
-    """`", ".join(map(str, ids))` (ids >= 0) and where each id starts in it (one more
-    entry: the length plus 2), written on arrays: every id right-aligned in a fixed-width
-    column followed by ", ", then the leading zeros dropped. Columns run along the ids
-    (one contiguous row of bytes per digit place), which is what makes it fast."""
-    digits = np.searchsorted(_POWERS_OF_TEN, ids, side="right") + 1
-    starts = np.concatenate(([0], np.cumsum(digits + 2)))
-    width = int(digits.max(initial=1))
-    chars = np.empty((width + 2, len(ids)), dtype=np.uint8)
-    chars[width] = ord(",")
-    chars[width + 1] = ord(" ")
-    rest = ids.astype(np.uint64 if width > 9 else np.uint32)  # narrow division is faster
-    ten = rest.dtype.type(10)
-    for place in reversed(range(width)):
-        rest, digit = np.divmod(rest, ten)
-        np.add(digit, ord("0"), out=chars[place], casting="unsafe")
-    keep = np.ones((width + 2, len(ids)), dtype=bool)
-    leading = width - digits
-    for place in range(width):
-        np.greater_equal(place, leading, out=keep[place])
-    return chars.T[keep.T][:-2].tobytes().decode("ascii"), starts.tolist()
+#: the fixed text of a node line, around its id, rank, state and transitions
+_LINE = ('  "', '": {"rank": ', ', "state": [', '], "trans": [', "]},\n")
 
 
-_POWERS_OF_TEN = np.array([10**k for k in range(1, 19)], dtype=np.int64)
+def _block_lines(
+    first: int,
+    states: np.ndarray,
+    ranks: np.ndarray,
+    offsets: np.ndarray,
+    trans: np.ndarray,
+    width: int,
+    last: bool,
+) -> str:
+    """The lines of nodes first, first + 1, ... of a block, with no Python step per node.
 
-
-def _states_text(codes: np.ndarray, width: int) -> str:
-    """Every code's "0, 1, ..." list body (first variable from the most significant bit),
-    concatenated: 3 * width - 2 characters each."""
-    if width == 0:
+    Every piece of text goes in a cell of one byte matrix, numbers right-aligned after NUL
+    bytes: a line is its head (id, rank and state, in cells of the block's one width), a
+    cell per transition (the id and ", ") and a tail cell. The cells are laid in line
+    order, then every NUL is dropped at once (the JSON text has none).
+    """
+    n = len(states)
+    if n == 0:
         return ""
+    degree = np.diff(offsets)
+    local = offsets[:-1] - offsets[0]  # each line's first transition in `trans`
+    cell = max(len(str(int(trans.max(initial=0)))) + 2, len(_LINE[4]))  # the tail fits too
+    trans_cells = _number_cells(trans, cell - 2, ", ")
+    trans_cells[local[degree > 0] + degree[degree > 0] - 1, -2:] = 0  # none after the last
+    head = _head_cells(first, states, ranks, width, cell)
+    tail = np.zeros((n, cell), dtype=np.uint8)
+    tail[:, : len(_LINE[4])] = _bytes(_LINE[4])
+    if last:
+        tail[-1, 2] = 0  # no comma after the file's last node
+    per_head = head.shape[1] // cell
+    lines = np.zeros((n * (per_head + 1) + len(trans), cell), dtype=np.uint8)
+    line_start = np.arange(n) * (per_head + 1) + local
+    # cells moved as items of `cell` bytes each, not as rows of a matrix (faster)
+    items = _cell_items(lines)
+    items[(line_start[:, None] + np.arange(per_head)).ravel()] = _cell_items(head, cell)
+    trans_at = np.arange(len(trans)) + np.repeat(line_start + per_head - local, degree)
+    items[trans_at] = _cell_items(trans_cells)
+    items[line_start + per_head + degree] = _cell_items(tail)
+    flat = lines.reshape(-1)
+    return flat[flat != 0].tobytes().decode("ascii")
+
+
+def _head_cells(
+    first: int, states: np.ndarray, ranks: np.ndarray, width: int, cell: int
+) -> np.ndarray:
+    """Each line's text up to its first transition, NUL-padded to a whole number of cells."""
+    n = len(states)
+    pieces = [
+        _literal(_LINE[0], n),
+        _number_cells(np.arange(first, first + n), len(str(first + n - 1))),
+        _literal(_LINE[1], n),
+        _number_cells(ranks, len(str(int(ranks.max())))),
+        _literal(_LINE[2], n),
+        _states_cells(states, width),
+        _literal(_LINE[3], n),
+    ]
+    used = sum(p.shape[1] for p in pieces)
+    pieces.append(np.zeros((n, -used % cell), dtype=np.uint8))
+    return np.concatenate(pieces, axis=1)
+
+
+def _cell_items(matrix: np.ndarray, cell: int | None = None) -> np.ndarray:
+    """A byte matrix's cells (its rows, or `cell` bytes each) as one array of items."""
+    return matrix.view(f"V{cell or matrix.shape[1]}").ravel()
+
+
+def _bytes(text: str) -> np.ndarray:
+    return np.frombuffer(text.encode("ascii"), dtype=np.uint8)
+
+
+def _literal(text: str, n: int) -> np.ndarray:
+    return np.broadcast_to(_bytes(text), (n, len(text)))
+
+
+def _number_cells(values: np.ndarray, digits: int, suffix: str = "") -> np.ndarray:
+    """A row per value (>= 0, at most `digits` digits): its decimal digits right-aligned
+    after NUL bytes, then `suffix`."""
+    cells = np.zeros((len(values), digits + len(suffix)), dtype=np.uint8)
+    cells[:, digits:] = _bytes(suffix)
+    rest = values.astype(np.uint64 if digits > 9 else np.uint32)  # narrow division is faster
+    ten = rest.dtype.type(10)
+    for place in reversed(range(digits)):
+        rest, digit = np.divmod(rest, ten)
+        # a zero with nothing before it is no digit, except in the units place
+        shown = (rest > 0) | (digit > 0) if place < digits - 1 else True
+        cells[:, place] = np.where(shown, digit + ord("0"), 0)
+    return cells
+
+
+def _states_cells(codes: np.ndarray, width: int) -> np.ndarray:
+    """Every code's "0, 1, ..." list body (first variable from the most significant bit):
+    3 * width - 2 characters a row."""
+    if width == 0:
+        return np.zeros((len(codes), 0), dtype=np.uint8)
     chars = np.full((len(codes), 3 * width), ord(" "), dtype=np.uint8)
     chars[:, 1::3] = ord(",")
     for j in range(width):
         chars[:, 3 * j] = ord("0") + ((codes >> (width - 1 - j)) & 1)
-    return chars[:, : 3 * width - 2].tobytes().decode("ascii")
+    return chars[:, : 3 * width - 2]
 
 
 class ColumnNodes(Sequence[AutomatonNode]):

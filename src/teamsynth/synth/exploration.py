@@ -222,8 +222,8 @@ class StrategyNodes(Sequence[AutomatonNode]):
         return self._node(int(self.keys[i]), trans.tolist())
 
     def __iter__(self) -> Iterator[AutomatonNode]:
-        for _, states, ranks, offsets, trans in self.blocks():
-            ids = trans.tolist()
+        for _, states, block_ranks, block_offsets, trans in self.blocks():
+            ids, ranks, offsets = trans.tolist(), block_ranks.tolist(), block_offsets.tolist()
             begin = offsets[0]
             for k, (state, rank) in enumerate(zip(states.tolist(), ranks, strict=True)):
                 succ = ids[offsets[k] - begin : offsets[k + 1] - begin]
@@ -231,7 +231,7 @@ class StrategyNodes(Sequence[AutomatonNode]):
 
     def blocks(
         self, size: int = 1 << 11
-    ) -> Iterator[tuple[int, np.ndarray, list[int], list[int], np.ndarray]]:
+    ) -> Iterator[tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
         """(first id, state codes, ranks, transition offsets (one more), transitions) per
         block of `size` nodes."""
         for begin in range(0, len(self), size):
@@ -239,7 +239,7 @@ class StrategyNodes(Sequence[AutomatonNode]):
             keys = self.keys[begin:end]
             offsets = self.offsets[begin : end + 1]
             trans = self._store.read(int(offsets[0]), int(offsets[-1]))
-            yield begin, keys // self.goals, (keys % self.goals).tolist(), offsets.tolist(), trans
+            yield begin, keys // self.goals, keys % self.goals, offsets, trans
 
     def _node(self, key: int, trans: list[int]) -> AutomatonNode:
         state, rank = divmod(key, self.goals)
