@@ -10,6 +10,7 @@ import pytest
 from support.cli_run import assert_one_error_line, run
 from support.trace_checks import check_trace, events
 from teamsynth.errors import SynthesisTimeout
+from teamsynth.runtime.events import Livelock, TickLimit
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.scenario.load import load_scenario, parse_scenario
 from teamsynth.synth.result import SynthOptions
@@ -63,9 +64,11 @@ def test_reaching_the_tick_limit_is_its_own_outcome_and_not_a_success(monkeypatc
     assert result.outcome is Outcome.TICK_LIMIT and result.outcome.exit_code != 0
     assert result.trace.ticks[-1].tick == 6
     assert result.trace.header["options"]["max_ticks"] == 6
+    assert [(t, e) for t, e in result.trace.events(TickLimit)] == [(6, TickLimit(6))]
     # --steps asks for a number of ticks: running them is a success
     asked = simulate(scenario(LONE_QUAD), RunOptions(steps=6))
     assert asked.outcome is Outcome.STEP_LIMIT and asked.outcome.exit_code == 0
+    assert asked.trace.events(TickLimit) == []
 
 
 def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
@@ -85,6 +88,7 @@ def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
     assert result.trace.ticks[-1].tick == 2
     assert len({t.agents["quad"].cell for t in result.trace.ticks}) == 2
     assert result.message.startswith("livelock: the team is where it was at tick 0")
+    assert result.trace.events(Livelock) == [(2, Livelock(0))]
 
 
 def test_waiting_in_place_is_left_to_the_deadlock_bound(monkeypatch):

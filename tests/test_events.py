@@ -12,14 +12,21 @@ import pytest
 
 from teamsynth.runtime.events import (
     EVENTS,
+    Deadlock,
     Discovered,
     GoalReached,
     HelperAssigned,
+    InputsSet,
+    Livelock,
+    MoveReplaced,
+    ObjectivesPushed,
+    Resolved,
+    Synthesis,
+    TickLimit,
     event_from_json,
     json_fields,
-    make_event,
 )
-from teamsynth.runtime.trace import TraceError, event, parse_trace
+from teamsynth.runtime.trace import TraceError, parse_trace
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = sorted((ROOT / "tests" / "golden").glob("*.jsonl"))
@@ -44,25 +51,29 @@ def test_every_golden_event_reads_as_its_class_and_writes_back_the_same_record()
         assert list(e.to_json().items()) == list(record.items())
 
 
-def test_an_event_made_with_a_misspelt_field_fails_at_once_naming_it():
+def test_a_record_with_a_misspelt_field_fails_at_once_naming_it():
     with pytest.raises(
         TypeError,
         match=r"discovered event: no field 'cel'; its fields are: "
         r"agent, cell, obstacle, from",
     ):
-        event("discovered", agent="quad", cel=47, obstacle="door", **{"from": 46})
+        event_from_json(
+            {"event": "discovered", "agent": "quad", "cel": 47, "obstacle": "door", "from": 46}
+        )
 
 
-def test_an_event_without_a_field_fails_naming_the_missing_one():
+def test_a_record_without_a_field_fails_naming_the_missing_one():
     with pytest.raises(TypeError, match="resolved event: field 'outcome' is missing"):
-        event("resolved", agent="digit", cell=47, obstacle="door", **{"from": 47})
+        event_from_json(
+            {"event": "resolved", "agent": "digit", "cell": 47, "obstacle": "door", "from": 47}
+        )
 
 
 def test_a_field_of_the_wrong_type_fails_instead_of_rendering_as_none():
     with pytest.raises(TypeError, match="move_replaced event: cell is None, not int"):
-        event("move_replaced", agent="quad", planned=47, safe=46, obstacle="door", cell=None)
+        MoveReplaced("quad", 47, 46, "door", None)
     with pytest.raises(TypeError, match="inputs_set event: wait is 1"):
-        event("inputs_set", agent="quad", wait=1, goal=None)
+        event_from_json({"event": "inputs_set", "agent": "quad", "wait": 1, "goal": None})
 
 
 def test_an_unknown_kind_lists_the_kinds_there_are():
@@ -71,12 +82,12 @@ def test_an_unknown_kind_lists_the_kinds_there_are():
         match=r"unknown event kind 'discoverd'; kinds are: "
         r"synthesis, discovered, ",
     ):
-        event("discoverd", agent="quad")
+        event_from_json({"event": "discoverd", "agent": "quad"})
 
 
 def test_goal_reached_is_either_a_patrols_cycles_or_a_visits_targets():
-    patrol = event("goal_reached", agent="quad", cell=54, cycles=1)
-    visit = event("goal_reached", agent="scout", cell=12, targets=2, of=3)
+    patrol = GoalReached("quad", 54, cycles=1)
+    visit = GoalReached("scout", 12, targets=2, of=3)
     assert patrol.to_json() == {"event": "goal_reached", "agent": "quad", "cell": 54, "cycles": 1}
     assert visit.to_json() == {
         "event": "goal_reached",
@@ -94,44 +105,25 @@ def test_goal_reached_is_either_a_patrols_cycles_or_a_visits_targets():
 def test_each_event_describes_itself_in_the_logs_words():
     cases = [
         (Discovered("quad", 47, "door", 46), "discovered door at 47 from 46"),
-        (
-            make_event(
-                "resolved",
-                agent="digit",
-                cell=47,
-                obstacle="door",
-                outcome="opened",
-                **{"from": 47},
-            ),
-            "resolved the door at 47 from 47: opened",
-        ),
+        (Resolved("digit", 47, "door", "opened", 47), "resolved the door at 47 from 47: opened"),
         (
             HelperAssigned("digit", 47, "door", (47,), 7),
             "assigned to the door at 47: resolve from [47] (distance 7)",
         ),
         (
-            make_event("objectives_pushed", depth=1, objectives={"quad": "wait", "digit": "x"}),
+            ObjectivesPushed(1, {"quad": "wait", "digit": "x"}),
             "objectives pushed, stack depth 1: quad: wait; digit: x",
         ),
+        (InputsSet("quad", False, None), "inputs set: go, its own objective"),
+        (GoalReached("scout", 12, targets=2, of=3), "reached 12 (target 2 of 3)"),
+        (Deadlock(20), "deadlock: nothing moved or was resolved for 20 ticks"),
         (
-            make_event("inputs_set", agent="quad", wait=False, goal=None),
-            "inputs set: go, its own objective",
+            Livelock(4),
+            "livelock: the team is where it was at tick 4, with no progress since",
         ),
+        (TickLimit(6), "tick limit: the run did not end within 6 ticks"),
         (
-            make_event("goal_reached", agent="scout", cell=12, targets=2, of=3),
-            "reached 12 (target 2 of 3)",
-        ),
-        (make_event("deadlock", ticks=20), "deadlock: nothing moved or was resolved for 20 ticks"),
-        (
-            make_event(
-                "synthesis",
-                agent="quad",
-                objective="wait",
-                verdict="realizable",
-                variables=6,
-                nodes=1,
-                time_s=0.25,
-            ),
+            Synthesis("quad", "wait", "realizable", 6, 1, 0.25),
             "synthesized wait: realizable, 1 node, 0.25 s",
         ),
     ]
@@ -142,7 +134,7 @@ def test_each_event_describes_itself_in_the_logs_words():
 
 
 def test_every_kind_describes_itself():
-    # one instance per kind: from the golden traces, and by hand for the two they lack
+    # one instance per kind: from the golden traces, and by hand for the ends they lack
     seen = {r["event"]: r for r in golden_records()}
     seen["operator_needed"] = {
         "event": "operator_needed",
@@ -153,6 +145,8 @@ def test_every_kind_describes_itself():
         "reason": "no agent can push the door at 4",
     }
     seen["deadlock"] = {"event": "deadlock", "ticks": 20}
+    seen["livelock"] = {"event": "livelock", "since": 0}
+    seen["tick_limit"] = {"event": "tick_limit", "ticks": 10_000}
     assert set(seen) == set(EVENTS)
     for record in seen.values():
         words = event_from_json(record).describe()

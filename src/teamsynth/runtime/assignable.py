@@ -9,10 +9,10 @@ import time
 
 from teamsynth.compiler.assignable import AssignableAgent, compile_assignable
 from teamsynth.errors import TeamsynthError
+from teamsynth.runtime.events import Event, InputsSet
 from teamsynth.runtime.resynthesis import Synthesis, Update, undecided
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.team import Team
-from teamsynth.runtime.trace import event
 from teamsynth.runtime.violation_resolution import nearest
 from teamsynth.scenario.model import Agent, Reach, Scenario, Stay, Wait
 from teamsynth.synth.backend import Backend
@@ -80,7 +80,7 @@ class AssignableCoordination:
 
     def refresh(self, team: Team) -> Update:
         """The blocked agent waits, the helper is sent to its nearest resolution state."""
-        events = []
+        events: list[Event] = []
         for agent in self.scenario.agents:
             name, objective = agent.name, team.objectives[agent.name]
             goal = None
@@ -90,7 +90,7 @@ class AssignableCoordination:
             request = (isinstance(objective, Stay | Wait), goal)
             if request != self.requests[name]:
                 self.requests[name] = request
-                events.append(event("inputs_set", agent=name, wait=request[0], goal=goal))
+                events.append(InputsSet(name, request[0], goal))
         return Update(fresh=frozenset(team.states), events=tuple(events))
 
     def inputs(self, team: Team, agent: Agent) -> dict[str, int | bool]:

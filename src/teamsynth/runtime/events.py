@@ -1,9 +1,10 @@
 """The trace's events: one frozen dataclass per kind, its JSON record and its description.
 
-This module is the one place an event's fields are named. The executor makes events through
-`make_event(kind, **fields)`, the trace reader through `event_from_json`; both check every
-field's name and type, so a misspelt, missing or mistyped field fails where it is made
-instead of rendering as "None" in a log, a picture or a page. A field's JSON name is its
+This module is the one place an event's fields are named. The runtime makes events by their
+classes (`Discovered(agent, cell, obstacle, from_cell)`), the trace reader through
+`event_from_json`; every event checks its fields' types, and the reader their names too, so a
+misspelt, missing or mistyped field fails where it is made instead of rendering as "None" in
+a log, a picture or a page. A field's JSON name is its
 attribute's name except where `json_name` says otherwise (`from`, a Python keyword).
 
 An event also reads as its JSON record (`e["cell"]`, `e.get("targets")`, `e == {...}`), for
@@ -268,6 +269,30 @@ class Deadlock(Event):
         return f"deadlock: nothing moved or was resolved for {self.ticks} ticks"
 
 
+@dataclass(frozen=True, eq=False)
+class Livelock(Event):
+    """The team came back to a configuration it was in, with no progress since: it would go
+    round forever."""
+
+    kind = "livelock"
+    #: the tick the team was last in this configuration
+    since: int
+
+    def describe(self) -> str:
+        return f"livelock: the team is where it was at tick {self.since}, with no progress since"
+
+
+@dataclass(frozen=True, eq=False)
+class TickLimit(Event):
+    """--max-ticks reached before the run ended by itself."""
+
+    kind = "tick_limit"
+    ticks: int
+
+    def describe(self) -> str:
+        return f"tick limit: the run did not end within {self.ticks} ticks"
+
+
 #: every event class by its kind, in the order summaries list them
 EVENTS: dict[str, type[Event]] = {
     cls.kind: cls
@@ -284,6 +309,8 @@ EVENTS: dict[str, type[Event]] = {
         GoalReached,
         OperatorNeeded,
         Deadlock,
+        Livelock,
+        TickLimit,
     )
 }
 
@@ -293,13 +320,17 @@ def json_fields(cls: type[Event]) -> tuple[str, ...]:
     return tuple(_json_name(f) for f in dataclasses.fields(cls))
 
 
-def make_event(kind: str, **fields: Any) -> Event:
-    """The event of `kind` from fields named as in its JSON record; a TypeError naming the
-    kind and the field when one is unknown, missing or of the wrong type."""
+def event_from_json(record: Mapping[str, Any]) -> Event:
+    """The event a trace record describes; a TypeError naming the kind and the field when
+    the kind is unknown or a field unknown, missing or of the wrong type."""
+    if not isinstance(record, Mapping) or "event" not in record:
+        raise TypeError('an event is an object with an "event" kind')
+    kind = str(record["event"])
     cls = EVENTS.get(kind)
     if cls is None:
         raise TypeError(f"unknown event kind '{kind}'; kinds are: {', '.join(EVENTS)}")
     names = {_json_name(f): f for f in dataclasses.fields(cls)}
+    fields = {k: v for k, v in record.items() if k != "event"}
     unknown = [k for k in fields if k not in names]
     if unknown:
         raise TypeError(
@@ -309,14 +340,6 @@ def make_event(kind: str, **fields: Any) -> Event:
     if missing:
         raise TypeError(f"{kind} event: field '{missing[0]}' is missing")
     return cls(**{names[k].name: _immutable(v) for k, v in fields.items()})
-
-
-def event_from_json(record: Mapping[str, Any]) -> Event:
-    """The event a trace record describes; a TypeError saying what is wrong with it."""
-    if not isinstance(record, Mapping) or "event" not in record:
-        raise TypeError('an event is an object with an "event" kind')
-    fields = dict(record)
-    return make_event(str(fields.pop("event")), **fields)
 
 
 # --- field checks ------------------------------------------------------------------------------

@@ -31,7 +31,18 @@ from teamsynth import __version__
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import ControllerError
 from teamsynth.runtime.environment_characterization import environment_characterization
-from teamsynth.runtime.events import Event
+from teamsynth.runtime.events import (
+    Deadlock,
+    Discovered,
+    Event,
+    HelperAssigned,
+    HelpRequested,
+    Livelock,
+    MoveReplaced,
+    OperatorNeeded,
+    Resolved,
+    TickLimit,
+)
 from teamsynth.runtime.progress import Progress, advance, done, goal
 from teamsynth.runtime.resynthesis import (
     Coordination,
@@ -48,8 +59,8 @@ from teamsynth.runtime.task_replanning import (
     wait_for_help,
     wait_with_others,
 )
-from teamsynth.runtime.team import OperatorNeeded, Team
-from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, event, world_record
+from teamsynth.runtime.team import Team
+from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, world_record
 from teamsynth.runtime.violation_resolution import (
     RULES,
     Assignment,
@@ -204,12 +215,13 @@ class _Run:
                     outcome, message = Outcome.COMPLETED, self.completion_message()
                     break
                 if quiet >= self.options.deadlock_ticks:
-                    self.note("deadlock", ticks=quiet)
+                    self.note(Deadlock(quiet))
                     self.record(t)
                     outcome = Outcome.DEADLOCK
                     message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
                     break
                 if again != t and quiet < t - again:
+                    self.note(Livelock(again))
                     self.record(t)
                     outcome = Outcome.LIVELOCK
                     message = (
@@ -218,9 +230,11 @@ class _Run:
                         "so it would go round forever"
                     )
                     break
+                if t == limit and outcome is Outcome.TICK_LIMIT:
+                    self.note(TickLimit(limit))
                 self.record(t)
         except _Stop as stop:
-            self.note("operator_needed", **stop.decision.fields())
+            self.note(stop.decision)
             self.record(len(self.ticks))
             outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {stop.decision.reason}"
         return RunResult(outcome, message, self.trace(outcome, message), tuple(self.syntheses))
@@ -350,12 +364,7 @@ class _Run:
             reason = f"{name} has no safe move at cell {cell_of(state)}"
             raise _Stop(self.team.operator_needed(name, reason, obstacle))
         self.note(
-            "move_replaced",
-            agent=name,
-            planned=cell_of(planned),
-            safe=cell_of(safe.move),
-            obstacle=obstacle.type,
-            cell=obstacle.cell,
+            MoveReplaced(name, cell_of(planned), cell_of(safe.move), obstacle.type, obstacle.cell)
         )
         self.team = self.team.moved(name, safe.move, safe.controller)
         self.team = self.team.replace(stale=self.team.stale | {name})
@@ -381,12 +390,13 @@ class _Run:
             case Help(action=action, assignment=Assignment() as chosen):
                 self.help_requested(name, obstacle, action)
                 self.note(
-                    "helper_assigned",
-                    agent=chosen.helper,
-                    cell=obstacle.cell,
-                    obstacle=obstacle.type,
-                    resolution_states=list(chosen.resolution_states),
-                    distance=chosen.distance,
+                    HelperAssigned(
+                        chosen.helper,
+                        obstacle.cell,
+                        obstacle.type,
+                        tuple(chosen.resolution_states),
+                        chosen.distance,
+                    )
                 )
                 self.replanned(
                     wait_for_help(
@@ -401,9 +411,7 @@ class _Run:
         self.refresh()
 
     def help_requested(self, name: str, obstacle: Obstacle, action: str) -> None:
-        self.note(
-            "help_requested", agent=name, cell=obstacle.cell, obstacle=obstacle.type, action=action
-        )
+        self.note(HelpRequested(name, obstacle.cell, obstacle.type, action))
 
     def resolve_from(self, agent: Agent, here: int) -> bool:
         """Resolve every known obstacle `agent` can resolve from `here`; True if any."""
@@ -411,14 +419,7 @@ class _Run:
         for o in resolved:
             world, outcome = self.team.world.resolve(o.cell)
             self.team = self.team.replace(world=world)
-            self.note(
-                "resolved",
-                agent=agent.name,
-                cell=o.cell,
-                obstacle=o.type,
-                outcome=outcome,
-                **{"from": here},
-            )
+            self.note(Resolved(agent.name, o.cell, o.type, outcome, here))
         if resolved:
             team = self.team
             self.replanned(
@@ -430,10 +431,10 @@ class _Run:
     def account(self, agent: Agent) -> None:
         """Progress on the agent's own objective."""
         name, cell = agent.name, cell_of(self.team.states[agent.name])
-        step = advance(agent.objective, self.team.progress[name], cell)
+        step = advance(name, agent.objective, self.team.progress[name], cell)
         self.team = self.team.replace(progress={**self.team.progress, name: step.progress})
         if step.reached is not None:
-            self.note("goal_reached", agent=name, cell=cell, **step.reached)
+            self.note(step.reached)
 
     # ---- applying decisions ----------------------------------------------------------
     def inputs(self, agent: Agent) -> dict[str, int | bool]:
@@ -475,9 +476,7 @@ class _Run:
     ) -> None:
         self.team = self.team.replace(world=world)
         for o in found:
-            self.note(
-                "discovered", agent=agent.name, cell=o.cell, obstacle=o.type, **{"from": here}
-            )
+            self.note(Discovered(agent.name, o.cell, o.type, here))
 
     def replanned(self, replan: Replan) -> None:
         self.team = self.team.replace(objectives=replan.objectives, stack=replan.stack)
@@ -492,15 +491,7 @@ class _Run:
         """A coordination mode's decision: its syntheses noted, its controllers in place."""
         for s in update.syntheses:
             self.syntheses.append(s.record())
-            self.note(
-                "synthesis",
-                agent=s.agent,
-                objective=s.objective.describe(),
-                verdict=s.result.verdict.value,
-                variables=s.result.sizes.variables,
-                nodes=s.result.sizes.strategy_nodes,
-                time_s=round(s.seconds, 6),
-            )
+            self.note(s.event())
         self.team = self.team.replace(
             controllers={**self.team.controllers, **update.controllers},
             stale=self.team.stale - update.fresh,
@@ -513,6 +504,6 @@ class _Run:
             name, obstacle = update.blocked
             self.resolve_violation(self.scenario.agent(name), obstacle)
 
-    def note(self, kind: str, **fields: object) -> None:
+    def note(self, event: Event) -> None:
         """An event of this tick."""
-        self.events.append(event(kind, **fields))
+        self.events.append(event)

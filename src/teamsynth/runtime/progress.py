@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from teamsynth.runtime.events import GoalReached
 from teamsynth.scenario.model import Objective, Patrol, Reach, Stay, Visit, Wait
 
 
@@ -22,24 +23,25 @@ class Progress:
 
 @dataclass(frozen=True)
 class Advance:
-    """Progress after a move, and what the move reached (the goal_reached event's fields)."""
+    """Progress after a move, and the goal the move reached, if any."""
 
     progress: Progress
-    reached: dict[str, int] | None = None
+    reached: GoalReached | None = None
 
 
-def advance(objective: Objective, p: Progress, cell: int) -> Advance:
-    """The progress on `objective` (the agent's own) once it stands at `cell`."""
+def advance(agent: str, objective: Objective, p: Progress, cell: int) -> Advance:
+    """The progress on `objective` (`agent`'s own) once it stands at `cell`."""
     match objective:
         case Patrol(a=a, b=b):
             if cell == a and not p.scout:
-                return Advance(dataclasses.replace(p, scout=True), {"cycles": p.cycles})
+                scouting = dataclasses.replace(p, scout=True)
+                return Advance(scouting, GoalReached(agent, cell, cycles=p.cycles))
             if cell == b and p.scout:
                 after = Progress(scout=False, cycles=p.cycles + 1, visited=p.visited)
-                return Advance(after, {"cycles": after.cycles})
+                return Advance(after, GoalReached(agent, cell, cycles=after.cycles))
         case Visit(targets=targets) if p.visited < len(targets) and cell == targets[p.visited]:
             after = dataclasses.replace(p, visited=p.visited + 1)
-            return Advance(after, {"targets": after.visited, "of": len(targets)})
+            return Advance(after, GoalReached(agent, cell, targets=after.visited, of=len(targets)))
     return Advance(p)
 
 

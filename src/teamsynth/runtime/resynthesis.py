@@ -12,10 +12,11 @@ from typing import Any, Protocol
 
 from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, compile_agent
 from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
+from teamsynth.runtime import events
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.environment_characterization import blocking
-from teamsynth.runtime.events import Event
-from teamsynth.runtime.team import OperatorNeeded, Team
+from teamsynth.runtime.events import Event, OperatorNeeded
+from teamsynth.runtime.team import Team
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
 from teamsynth.scenario.motion import State, cell_of
@@ -34,6 +35,18 @@ class Synthesis:
 
     def record(self) -> SynthesisRecord:
         return SynthesisRecord(self.agent, self.objective, self.result.verdict, self.seconds)
+
+    def event(self) -> events.Synthesis:
+        """The trace's record of it."""
+        sizes = self.result.sizes
+        return events.Synthesis(
+            self.agent,
+            self.objective.describe(),
+            self.result.verdict.value,
+            sizes.variables,
+            sizes.strategy_nodes,
+            round(self.seconds, 6),
+        )
 
 
 @dataclass(frozen=True)

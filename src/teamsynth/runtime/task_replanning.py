@@ -16,8 +16,7 @@ import dataclasses
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
-from teamsynth.runtime.events import Event
-from teamsynth.runtime.trace import event
+from teamsynth.runtime.events import Event, ObjectivesPopped, ObjectivesPushed
 from teamsynth.scenario.model import Objective, Reach, Wait
 
 #: wait where the agent stands when the objective is synthesized
@@ -115,7 +114,7 @@ def wait_for_help(
     saved = {name: objectives[name] for name in (blocked, helper)}
     stack = stack.push(Frame(obstacle, blocked, helper, saved))
     now = {**objectives, blocked: WAIT, helper: helping(resolution_states)}
-    pushed = event("objectives_pushed", depth=stack.depth, objectives=labels(now))
+    pushed = ObjectivesPushed(stack.depth, labels(now))
     return Replan(now, stack, (pushed,))
 
 
@@ -137,8 +136,8 @@ def after_resolution(
         stack = stack.mark_resolved(cell)
     stack, popped = stack.pop_resolved()
     now = dict(objectives)
-    events = []
+    events: list[Event] = []
     for frame, depth in popped:
         now.update(frame.saved)
-        events.append(event("objectives_popped", depth=depth, objectives=labels(now)))
+        events.append(ObjectivesPopped(depth, labels(now)))
     return Replan(now, stack, tuple(events))

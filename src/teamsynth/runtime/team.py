@@ -1,5 +1,6 @@
 """The team state of a run: one immutable value that the executor replaces step by step, and
-the decision that ends a run early (an operator is needed)."""
+the decision that ends a run early (an operator is needed: the `operator_needed` event, which
+names who is stuck, where, on what, and why)."""
 
 from __future__ import annotations
 
@@ -8,34 +9,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from teamsynth.runtime.events import OperatorNeeded
 from teamsynth.runtime.progress import Progress
 from teamsynth.runtime.task_replanning import ObjectiveStack
 from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Objective
 from teamsynth.scenario.motion import State, cell_of
-
-
-@dataclass(frozen=True)
-class OperatorNeeded:
-    """The run cannot go on without a person: who is stuck, where, on what, and why."""
-
-    agent: str
-    cell: int
-    #: the obstacle's type, when an obstacle is the cause
-    obstacle: str | None
-    #: the stuck agent's objective, described
-    objective: str
-    reason: str
-
-    def fields(self) -> dict[str, Any]:
-        """The operator_needed event's fields."""
-        return {
-            "agent": self.agent,
-            "cell": self.cell,
-            "obstacle": self.obstacle,
-            "objective": self.objective,
-            "reason": self.reason,
-        }
 
 
 @dataclass(frozen=True)

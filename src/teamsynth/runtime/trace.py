@@ -25,7 +25,7 @@ from typing import Any, TypeVar, overload
 
 from teamsynth.errors import Location, TeamsynthError
 from teamsynth.io import read_text, write_atomically
-from teamsynth.runtime.events import EVENTS, Event, event_from_json, make_event
+from teamsynth.runtime.events import EVENTS, Event, event_from_json
 from teamsynth.scenario.model import (
     Agent,
     Grid,
@@ -111,12 +111,6 @@ class Trace:
         return [
             (t.tick, e) for t in self.ticks for e in t.events if kind is None or isinstance(e, kind)
         ]
-
-
-def event(kind: str, **fields: Any) -> Event:
-    """The event of `kind`, its fields named as in the trace; a TypeError naming the field
-    when one is misspelt, missing or of the wrong type (see runtime/events.py)."""
-    return make_event(kind, **fields)
 
 
 def write_trace(path: Path, trace: Trace) -> None:
