@@ -57,9 +57,9 @@ LONE_QUAD = "  quad: {capabilities: [fly, sense], motion: omni, start: 17, patro
 
 
 def test_reaching_the_tick_limit_is_its_own_outcome_and_not_a_success(monkeypatch):
-    from teamsynth.runtime.controller import Controller
+    from teamsynth.runtime.automaton_controller import AutomatonController
 
-    monkeypatch.setattr(Controller, "successor", lambda self, observed={}: self.node)
+    monkeypatch.setattr(AutomatonController, "successor", lambda self, observed={}: self.node)
     result = simulate(scenario(LONE_QUAD), RunOptions(max_ticks=6, deadlock_ticks=50))
     assert result.outcome is Outcome.TICK_LIMIT and result.outcome.exit_code != 0
     assert result.trace.ticks[-1].tick == 6
@@ -74,7 +74,7 @@ def test_reaching_the_tick_limit_is_its_own_outcome_and_not_a_success(monkeypatc
 def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
     """The quadcopter steps off its start and back forever: it moves every tick (no
     deadlock) but never reaches a patrol cell; at tick 2 it is back where tick 0 had it."""
-    from teamsynth.runtime.controller import Controller
+    from teamsynth.runtime.automaton_controller import AutomatonController
 
     def back_and_forth(self, observed=None):
         if self.node != 0:
@@ -82,7 +82,7 @@ def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
         here = self.values(0)
         return next(n for n in self.automaton.nodes[0].trans if self.values(n) != here)
 
-    monkeypatch.setattr(Controller, "successor", back_and_forth)
+    monkeypatch.setattr(AutomatonController, "successor", back_and_forth)
     result = simulate(scenario(LONE_QUAD), RunOptions())
     assert result.outcome is Outcome.LIVELOCK and result.outcome.exit_code == 1
     assert result.trace.ticks[-1].tick == 2
@@ -92,9 +92,9 @@ def test_agents_that_move_without_progress_are_a_livelock(monkeypatch):
 
 
 def test_waiting_in_place_is_left_to_the_deadlock_bound(monkeypatch):
-    from teamsynth.runtime.controller import Controller
+    from teamsynth.runtime.automaton_controller import AutomatonController
 
-    monkeypatch.setattr(Controller, "successor", lambda self, observed={}: self.node)
+    monkeypatch.setattr(AutomatonController, "successor", lambda self, observed={}: self.node)
     result = simulate(scenario(LONE_QUAD), RunOptions(deadlock_ticks=4))
     assert result.outcome is Outcome.DEADLOCK and result.trace.ticks[-1].tick == 4
 

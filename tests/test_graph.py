@@ -15,7 +15,7 @@ from support.bench_modules import bench_module
 from support.builders import TYPES
 from teamsynth.compiler.compile import compile_agent
 from teamsynth.compiler.graph import graph_game
-from teamsynth.runtime.controller import Controller
+from teamsynth.runtime.automaton_controller import AutomatonController
 from teamsynth.runtime.executor import RunOptions, simulate
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
 from teamsynth.runtime.trace import diff
@@ -146,7 +146,7 @@ def test_a_safe_action_is_admitted_exactly_when_the_symbolic_check_admits_it(pat
         assert isinstance(graph.symbolic, GraphStrategy)
         assert isinstance(symbolic.symbolic, SymbolicStrategy)
         stepper = Stepper(symbolic.symbolic)
-        controller = Controller(
+        controller = AutomatonController(
             agent.name, compiled.objective, compiled.encoding, symbolic.strategy, ()
         )
         for node in range(len(symbolic.strategy.nodes)):
@@ -155,7 +155,7 @@ def test_a_safe_action_is_admitted_exactly_when_the_symbolic_check_admits_it(pat
                 agent.name, compiled.objective, compiled.encoding, stepper, (), here.bits()
             )
             for move in mm.moves(agent.motion, scenario.grid, here.state):
-                expected = sym.jumped_to(move, {}) is not None
+                expected = sym.accepts(move, {}) is not None
                 assert graph.symbolic.admits(here.values(), move) is expected, (node, move)
 
 

@@ -6,7 +6,8 @@ import pytest
 
 from support.trace_checks import check_trace, events
 from teamsynth.runtime import environment_characterization as ec
-from teamsynth.runtime.controller import Controller, ControllerError
+from teamsynth.runtime.automaton_controller import AutomatonController
+from teamsynth.runtime.controller import ControllerError
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.runtime.safe_action_replanning import reachable_cells, resting, safe_actions
 from teamsynth.runtime.task_replanning import Frame, ObjectiveStack
@@ -181,7 +182,7 @@ def test_the_step_limit_ends_a_run_normally():
 
 
 def test_no_agent_moving_for_the_bound_is_a_deadlock(monkeypatch):
-    monkeypatch.setattr(Controller, "successor", lambda self, observed={}: self.node)
+    monkeypatch.setattr(AutomatonController, "successor", lambda self, observed={}: self.node)
     s = scenario(DIGIT_AND_QUAD)
     result = simulate(s, RunOptions(deadlock_ticks=7))
     assert result.outcome is Outcome.DEADLOCK and result.outcome.exit_code == 1
@@ -291,49 +292,6 @@ def test_a_trace_header_carries_the_scenario_it_was_made_from():
     assert again.grid == s.grid
     assert again.hidden == s.hidden and again.obstacle_types == s.obstacle_types
     assert again.agents == s.agents
-
-
-def _digit_walking_east_at_72(graph: bool):  # noqa: ANN202 - a Synthesis
-    from teamsynth.runtime.resynthesis import synthesize
-    from teamsynth.synth.backend import get_backend
-    from teamsynth.synth.result import SynthOptions
-
-    s = scenario(DIGIT_AND_QUAD)
-    return synthesize(
-        World.initial(s),
-        "digit",
-        s.agent("digit").objective,
-        Pose(72, Heading.E, True),
-        False,
-        get_backend("builtin"),
-        SynthOptions(graph=graph),
-    )
-
-
-def test_a_safe_action_outside_the_winning_set_is_refused():
-    """Digit walking east at 72 faces the wall at 73: stopping there would strand it for
-    good (it restarts only straight ahead), so that state is not winning for its patrol;
-    turning north into 59 is."""
-    from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
-
-    c = _digit_walking_east_at_72(graph=False).controller
-    symbolic = SymbolicController(
-        "digit", c.objective, c.encoding, Stepper(c.symbolic), c.avoided, c.bits()
-    )
-    assert symbolic.state == Pose(72, Heading.E, True)
-    assert symbolic.jumped_to(Pose(72, Heading.E, False), {}) is None
-    turned = symbolic.jumped_to(Pose(59, Heading.N, True), {})
-    assert turned is not None and turned.state == Pose(59, Heading.N, True)
-    # a move the motion model forbids (a reversal) is refused too
-    assert symbolic.jumped_to(Pose(71, Heading.W, True), {}) is None
-
-
-def test_the_graph_strategy_refuses_the_same_safe_actions():
-    c = _digit_walking_east_at_72(graph=True).controller
-    assert c.state == Pose(72, Heading.E, True)
-    assert not c.symbolic.admits(c.values(), Pose(72, Heading.E, False))
-    assert c.symbolic.admits(c.values(), Pose(59, Heading.N, True))
-    assert not c.symbolic.admits(c.values(), Pose(71, Heading.W, True))
 
 
 OPEN_ROOM = "    #######\n    #.....#\n    #.....#\n    #.....#\n    #.....#\n    #######\n"

@@ -1,86 +1,71 @@
-"""One agent's controller: an explicit automaton stepped from the state the agent is in.
+"""What a run needs of an agent's controller, whatever steps it.
 
-The automaton comes from either backend, in memory or from a JSON file (SLUGS's own files
-included). The rule wherever a choice exists, so that runs are deterministic:
-- the start node is the first node, in id order, whose state is the agent's state (the
-  initial nodes come first, as SLUGS numbers them);
-- a step follows the first successor, in the node's `trans` order, whose inputs equal what
-  the agent observes (with no inputs: the first successor).
+Two kinds implement it: `AutomatonController` (runtime/automaton_controller.py), an explicit
+automaton from either backend, solved by graph search or on BDDs; and `SymbolicController`
+(runtime/symbolic_controller.py), the builtin engine's strategy stepped on its BDDs, for specs
+whose inputs the coordination layer sets at run time. The executor and the coordination modes
+use controllers only through this protocol; tests/support/controller_contract.py holds every
+kind to it.
 """
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Hashable, Mapping
+from typing import Protocol, Self
 
 from teamsynth.compiler.compile import AgentEncoding
-from teamsynth.compiler.encoding import decode
 from teamsynth.errors import TeamsynthError
 from teamsynth.scenario.model import Objective
 from teamsynth.scenario.motion import State
-from teamsynth.slugs.automaton import Automaton
 
 
 class ControllerError(TeamsynthError):
-    """An automaton that has no node or successor for the state an agent is in."""
+    """A controller that has no move for the state an agent is in and what it observes."""
 
 
-@dataclass(frozen=True)
-class Controller:
-    agent: str
-    objective: Objective
-    encoding: AgentEncoding
-    automaton: Automaton
-    #: cells this controller's spec avoids (eq. 1 and eq. 3)
-    avoided: tuple[int, ...]
-    node: int = 0
-    #: the builtin engine's strategy behind the automaton, when there is one: it knows the
-    #: winning set, which a safe action must stay inside (synth.builtin.SymbolicStrategy)
-    symbolic: Any = None
+class Controller(Protocol):
+    """An agent's controller for one objective, standing on the agent's current state.
 
-    def values(self, node: int | None = None) -> dict[str, int | bool]:
-        n = self.node if node is None else node
-        return decode(self.automaton.variables, self.automaton.nodes[n].state)
+    Immutable: a move returns the controller moved, and the run keeps whichever it takes."""
+
+    @property
+    def agent(self) -> str: ...
+
+    @property
+    def objective(self) -> Objective: ...
+
+    @property
+    def encoding(self) -> AgentEncoding:
+        """The spec's variables: how the run tells the controller what the agent observes."""
+        ...
+
+    @property
+    def avoided(self) -> tuple[int, ...]:
+        """The cells this controller's spec avoids (eq. 1 and eq. 3)."""
+        ...
 
     @property
     def state(self) -> State:
-        return self.encoding.state(self.values())
+        """The agent's motion state the controller stands on."""
+        ...
 
-    def started_at(self, state: State, extra: Mapping[str, int | bool] = {}) -> Controller:
-        """This controller on the first node whose state is `state` (and `extra` values)."""
-        want = {**self.encoding.values(state), **extra}
-        for i in range(len(self.automaton.nodes)):
-            values = self.values(i)
-            if all(values.get(k) == v for k, v in want.items()):
-                return dataclasses.replace(self, node=i)
-        raise ControllerError(f"{self.agent}'s automaton has no node for state {state}")
+    def values(self) -> dict[str, int | bool]:
+        """Every spec variable's value in the current state."""
+        ...
 
-    def successor(self, observed: Mapping[str, int | bool] = {}) -> int:
-        """The node the automaton moves to next given the observed inputs."""
-        for nxt in self.automaton.nodes[self.node].trans:
-            values = self.values(nxt)
-            if all(values.get(k) == v for k, v in observed.items()):
-                return nxt
-        raise ControllerError(
-            f"{self.agent}'s automaton node {self.node} has no successor "
-            f"for inputs {dict(observed)}"
-        )
+    def propose(self, observed: Mapping[str, int | bool]) -> tuple[State, Self]:
+        """The state the strategy moves to next given the inputs observed, and this controller
+        moved there; ControllerError when it has no move for them."""
+        ...
 
-    def propose(self, observed: Mapping[str, int | bool] = {}) -> tuple[dict[str, int | bool], int]:
-        """The values of the state the automaton moves to next, and its node."""
-        node = self.successor(observed)
-        return self.values(node), node
+    def accepts(self, state: State, inputs: Mapping[str, int | bool]) -> Self | None:
+        """The controller to keep once the agent has moved to `state` by a move its strategy
+        did not choose (a safe action), or None if that move would leave the winning set of
+        its spec. A controller that cannot follow such a move answers itself, and the run
+        replaces it (resynthesis)."""
+        ...
 
-    def bits(self) -> dict[str, bool]:
-        """The current node's state, bit by bit."""
-        return self.automaton.valuation(self.node)
-
-    def memory(self) -> tuple[int, int]:
-        """What its next moves depend on: the automaton (one per synthesis; a run compares
-        memories only between two syntheses) and the node."""
-        return id(self.automaton), self.node
-
-    def moved_to(self, node: int) -> Controller:
-        return dataclasses.replace(self, node=node)
+    def memory(self) -> Hashable:
+        """What its next moves depend on besides what it observes: equal memories on equal
+        states and observations make equal moves (the run's livelock check compares them)."""
+        ...

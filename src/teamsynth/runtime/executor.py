@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 from teamsynth import __version__
 from teamsynth.runtime.assignable import AssignableCoordination
-from teamsynth.runtime.controller import ControllerError
+from teamsynth.runtime.controller import Controller, ControllerError
 from teamsynth.runtime.environment_characterization import environment_characterization
 from teamsynth.runtime.events import (
     Deadlock,
@@ -51,7 +51,6 @@ from teamsynth.runtime.resynthesis import (
     Update,
 )
 from teamsynth.runtime.safe_action_replanning import safe_action_replanning
-from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController
 from teamsynth.runtime.task_replanning import (
     ObjectiveStack,
     Replan,
@@ -73,7 +72,6 @@ from teamsynth.runtime.world import Obstacle, World
 from teamsynth.scenario.model import Agent, Scenario
 from teamsynth.scenario.motion import Pose, State, cell_of, start_state
 from teamsynth.synth.backend import get_backend
-from teamsynth.synth.graph import GraphStrategy
 from teamsynth.synth.result import SynthOptions
 
 COORDINATION = ("resynthesis", "assignable")
@@ -311,7 +309,7 @@ class _Run:
     def turn(self, agent: Agent) -> None:
         """One agent's turn through Fig. 2's blocks (see the module docstring)."""
         name = agent.name
-        planned, node = self.plan(agent)
+        planned, moved = self.plan(agent)
         here = cell_of(self.team.states[name])
         # discoveries and resolutions can change this agent's controller: plan again then
         for _ in range(len(self.team.world.obstacles) + 1):
@@ -321,10 +319,9 @@ class _Run:
             self.discovered(agent, here, found.discovered, found.world)
             if not self.resolve_from(agent, here):
                 break
-            planned, node = self.plan(agent)
+            planned, moved = self.plan(agent)
         if found.violation is None:
-            controller = self.team.controllers[name].moved_to(node)
-            self.team = self.team.moved(name, planned, controller)
+            self.team = self.team.moved(name, planned, moved)
             if found.discovered:
                 self.refresh()  # what the team now knows may block an objective from afar
         else:
@@ -333,20 +330,18 @@ class _Run:
         self.resolve_from(agent, cell_of(self.team.states[name]))
         self.account(agent)
 
-    def plan(self, agent: Agent) -> tuple[State, object]:
-        """The state the agent's controller moves to next, and the token that moves it."""
+    def plan(self, agent: Agent) -> tuple[State, Controller]:
+        """The state the agent's controller moves to next, and the controller moved there."""
         for attempt in range(2):
             controller = self.team.controllers[agent.name]
             try:
-                values, token = controller.propose(self.inputs(agent))
+                return controller.propose(self.inputs(agent))
             except ControllerError as e:
                 if attempt or not self.coordination.resynthesizes:
                     raise _Stop(self.team.operator_needed(agent.name, e.message)) from None
                 # the observation left the automaton: start afresh
                 self.team = self.team.replace(stale=self.team.stale | {agent.name})
                 self.refresh()
-                continue
-            return controller.encoding.state(values), token
         raise AssertionError("unreachable")
 
     def replace_move(self, agent: Agent, obstacle: Obstacle, planned: State) -> None:
@@ -360,7 +355,7 @@ class _Run:
             lambda candidate: self.admitted(agent, candidate),
         )
         self.discovered(agent, cell_of(state), safe.discovered, safe.world)
-        if safe.move is None:
+        if safe.move is None or safe.controller is None:
             reason = f"{name} has no safe move at cell {cell_of(state)}"
             raise _Stop(self.team.operator_needed(name, reason, obstacle))
         self.note(
@@ -446,30 +441,10 @@ class _Run:
         observed.update(self.coordination.inputs(self.team, agent))
         return observed
 
-    def admitted(self, agent: Agent, candidate: State) -> object | None:
+    def admitted(self, agent: Agent, candidate: State) -> Controller | None:
         """The agent's controller once on `candidate`, or None if a safe action there would
-        leave the winning set of the spec it runs now. Known only where the builtin engine's
-        strategy is at hand; a SLUGS automaton does not record its winning set, so there every
-        allowed move is taken as safe."""
-        controller = self.team.controllers[agent.name]
-        inputs = self.inputs(agent)
-        if isinstance(controller, SymbolicController):
-            return controller.jumped_to(candidate, inputs)
-        if controller.symbolic is None:
-            return controller
-        if isinstance(controller.symbolic, GraphStrategy):
-            return (
-                controller if controller.symbolic.admits(controller.values(), candidate) else None
-            )
-        symbolic = SymbolicController(
-            agent.name,
-            controller.objective,
-            controller.encoding,
-            Stepper(controller.symbolic),
-            controller.avoided,
-            controller.bits(),
-        )
-        return controller if symbolic.jumped_to(candidate, inputs) is not None else None
+        leave the winning set of the spec it runs now."""
+        return self.team.controllers[agent.name].accepts(candidate, self.inputs(agent))
 
     def discovered(
         self, agent: Agent, here: int, found: tuple[Obstacle, ...], world: World

@@ -8,11 +8,12 @@ import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import partial
-from typing import Any, Protocol
+from typing import Protocol
 
 from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, compile_agent
 from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
 from teamsynth.runtime import events
+from teamsynth.runtime.automaton_controller import AutomatonController
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.environment_characterization import blocking
 from teamsynth.runtime.events import Event, OperatorNeeded
@@ -30,7 +31,7 @@ class Synthesis:
     agent: str
     objective: Objective
     result: SynthResult
-    controller: Controller | None
+    controller: AutomatonController | None
     seconds: float
 
     def record(self) -> SynthesisRecord:
@@ -88,7 +89,7 @@ def synthesize(
     result = solve_agent(compiled, backend, options)
     controller = None
     if result.verdict is Verdict.REALIZABLE and result.strategy is not None:
-        controller = Controller(
+        controller = AutomatonController(
             agent,
             objective,
             compiled.encoding,
@@ -124,7 +125,7 @@ class Update:
     """What a coordination mode decides: new controllers, the syntheses made for them (in
     order), the agents no longer stale, its own events, and an operator if one is needed."""
 
-    controllers: Mapping[str, Any] = field(default_factory=dict)
+    controllers: Mapping[str, Controller] = field(default_factory=dict)
     syntheses: tuple[Synthesis, ...] = ()
     fresh: frozenset[str] = frozenset()
     events: tuple[Event, ...] = ()
@@ -178,7 +179,7 @@ class ResynthesisCoordination:
         return {}
 
     def refresh(self, team: Team) -> Update:
-        controllers: dict[str, Any] = {}
+        controllers: dict[str, Controller] = {}
         made: list[Synthesis] = []
         fresh: set[str] = set()
 

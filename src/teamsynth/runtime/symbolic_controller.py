@@ -67,8 +67,7 @@ class SymbolicController:
     def state(self) -> State:
         return self.encoding.state(self.values())
 
-    def propose(self, inputs: Mapping[str, int | bool]) -> tuple[dict[str, int | bool], tuple]:
-        """The next state's values given the next inputs, and the token `moved_to` takes."""
+    def propose(self, inputs: Mapping[str, int | bool]) -> tuple[State, SymbolicController]:
         sym = self.stepper.strategy.spec
         primed = encode(sym.inputs, {**self.values(), **inputs}, primed=True)
         moves = sym.mgr.let({**self.bits, **primed}, self.stepper.moves[self.rank])
@@ -83,41 +82,44 @@ class SymbolicController:
             if not self.stepper.holds(goals[rank], {**self.bits, **nxt}):
                 break
             rank = (rank + 1) % len(goals)
-        unprimed = {k[:-1]: v for k, v in nxt.items()}
-        return decode(self.variables, tuple(unprimed[v] for v in self.variables)), (unprimed, rank)
+        moved = dataclasses.replace(self, bits={k[:-1]: v for k, v in nxt.items()}, rank=rank)
+        return moved.state, moved
 
     def memory(self) -> tuple[tuple[tuple[str, bool], ...], int]:
-        """What its next moves depend on: the state's bits and the liveness goal it is at."""
+        """The state's bits and the liveness goal it is at."""
         return tuple(sorted(self.bits.items())), self.rank
 
-    def moved_to(self, token: tuple) -> SymbolicController:
-        bits, rank = token
-        return dataclasses.replace(self, bits=bits, rank=rank)
+    def accepts(self, state: State, inputs: Mapping[str, int | bool]) -> SymbolicController | None:
+        """This controller moved to `state`, if that move obeys SYS_TRANS and lands in the
+        winning set (the liveness goal it is at kept); else None."""
+        bits = landing(self.stepper.strategy, self.encoding, self.bits, inputs, state)
+        return None if bits is None else dataclasses.replace(self, bits=bits)
 
-    def jumped_to(
-        self, state: State, inputs: Mapping[str, int | bool]
-    ) -> SymbolicController | None:
-        """This controller moved to `state` by a move its strategy did not choose (a safe
-        action), if that move obeys SYS_TRANS and lands in the winning set; else None."""
-        sym = self.stepper.strategy.spec
-        mgr = sym.mgr
-        fixed = {**self.values(), **inputs, **self.encoding.values(state)}
-        motion = {
-            k: v
-            for k, v in encode(sym.pre, fixed, primed=True).items()
-            if k[:-1] not in sym.outputs or _is_motion(k, self.encoding)
-        }
-        rest = mgr.let(
-            {**self.bits, **motion},
-            sym.sys_trans & sym.prime(self.stepper.strategy.iterates.winning),
-        )
-        if rest == mgr.false:
-            return None
-        outputs, _ = least_valuation(
-            mgr, rest, [v + "'" for v in sym.outputs if v + "'" not in motion]
-        )
-        nxt = {k[:-1]: v for k, v in {**motion, **outputs}.items()}
-        return dataclasses.replace(self, bits=nxt)
+
+def landing(
+    strategy: SymbolicStrategy,
+    encoding: AgentEncoding,
+    bits: Mapping[str, bool],
+    inputs: Mapping[str, int | bool],
+    state: State,
+) -> dict[str, bool] | None:
+    """The bits after a move from `bits` to `state` that the strategy did not choose (a safe
+    action), with the next `inputs`, if the move obeys SYS_TRANS and lands in the winning
+    set; else None. The outputs other than motion are the least the move allows."""
+    sym = strategy.spec
+    mgr = sym.mgr
+    current = decode(sym.pre, tuple(bits[v] for v in sym.pre))
+    fixed = {**current, **inputs, **encoding.values(state)}
+    motion = {
+        k: v
+        for k, v in encode(sym.pre, fixed, primed=True).items()
+        if k[:-1] not in sym.outputs or _is_motion(k, encoding)
+    }
+    rest = mgr.let({**bits, **motion}, sym.sys_trans & sym.prime(strategy.iterates.winning))
+    if rest == mgr.false:
+        return None
+    outputs, _ = least_valuation(mgr, rest, [v + "'" for v in sym.outputs if v + "'" not in motion])
+    return {k[:-1]: v for k, v in {**motion, **outputs}.items()}
 
 
 def _is_motion(primed_bit: str, encoding: AgentEncoding) -> bool:

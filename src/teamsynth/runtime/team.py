@@ -9,6 +9,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.events import OperatorNeeded
 from teamsynth.runtime.progress import Progress
 from teamsynth.runtime.task_replanning import ObjectiveStack
@@ -21,8 +22,8 @@ from teamsynth.scenario.motion import State, cell_of
 class Team:
     world: World
     states: Mapping[str, State]
-    #: each agent's controller (Controller or SymbolicController), once there is one
-    controllers: Mapping[str, Any]
+    #: each agent's controller, once there is one
+    controllers: Mapping[str, Controller]
     objectives: Mapping[str, Objective]
     stack: ObjectiveStack
     progress: Mapping[str, Progress]
@@ -32,7 +33,7 @@ class Team:
     def replace(self, **changes: Any) -> Team:
         return dataclasses.replace(self, **changes)
 
-    def moved(self, name: str, state: State, controller: Any) -> Team:
+    def moved(self, name: str, state: State, controller: Controller) -> Team:
         return self.replace(
             states={**self.states, name: state}, controllers={**self.controllers, name: controller}
         )
