@@ -233,3 +233,24 @@ def test_three_agents_and_two_obstacles_end_well_before_the_tick_limit(coordinat
     assert result.trace.ticks[-1].tick < 200
     check_trace(s, result.trace)
     assert {e["cell"] for _, e in events(result.trace, "discovered")} == {20, 22}
+
+
+def test_assignable_coordination_asks_a_backend_for_strategies_in_memory_not_for_its_name():
+    """The backend's declared capability decides, so a builtin-named stand-in without it is
+    refused and one named otherwise with it is taken."""
+    import dataclasses
+
+    from teamsynth.errors import TeamsynthError
+    from teamsynth.runtime.assignable import AssignableCoordination
+    from teamsynth.synth.builtin import BuiltinBackend
+
+    door = load_scenario(SCENARIOS / "door.yaml")
+    builtin = BuiltinBackend()
+    kept = builtin.capabilities
+    without = type("Lookalike", (BuiltinBackend,), {})()
+    without.capabilities = dataclasses.replace(kept, in_memory=False)
+    with pytest.raises(TeamsynthError, match="keeps its strategies in memory, as builtin does"):
+        AssignableCoordination(door, without, SynthOptions())
+    renamed = type("Renamed", (BuiltinBackend,), {"name": "other"})()
+    assert renamed.name == "other" and renamed.capabilities.in_memory
+    AssignableCoordination(door, renamed, SynthOptions())

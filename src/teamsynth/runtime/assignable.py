@@ -17,7 +17,7 @@ from teamsynth.runtime.violation_resolution import nearest
 from teamsynth.scenario.model import Agent, Reach, Scenario, Stay, Wait
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.builtin import SymbolicStrategy
-from teamsynth.synth.result import SynthOptions
+from teamsynth.synth.result import SynthOptions, SynthResult
 
 
 class AssignableCoordination:
@@ -26,10 +26,11 @@ class AssignableCoordination:
     resynthesizes = False
 
     def __init__(self, scenario: Scenario, backend: Backend, options: SynthOptions):
-        if backend.name != "builtin":
+        if not backend.capabilities.in_memory:
             raise TeamsynthError(
-                "--coordination assignable needs the builtin backend: its strategies are "
-                "stepped in memory, where an explicit automaton would have a successor per input"
+                "--coordination assignable needs a backend that keeps its strategies in memory, "
+                f"as builtin does, not {backend.name}: they are stepped there, where an explicit "
+                "automaton would have a successor per input"
             )
         self.scenario = scenario
         self.backend = backend
@@ -47,15 +48,12 @@ class AssignableCoordination:
             began = time.monotonic()
             spec = compile_assignable(self.scenario, agent.name)
             result = self.backend.solve(spec.compiled.spec(), self.options)
-            stepper = None
-            if isinstance(result.symbolic, SymbolicStrategy):  # never a graph: it has inputs
-                stepper = Stepper(result.symbolic)
-                stepper.moves  # noqa: B018 - built now, inside the timing
+            stepper = _stepper(result)
             made.append(
                 Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
             )
             undecided(made[-1])
-            if stepper is None or not isinstance(result.symbolic, SymbolicStrategy):
+            if stepper is None:
                 reason = f"{agent.name}'s assignable spec is {result.verdict.value}"
                 return Update(
                     controllers,
@@ -72,7 +70,7 @@ class AssignableCoordination:
                 compiled.encoding,
                 stepper,
                 compiled.avoided,
-                initial_bits(result.symbolic),
+                initial_bits(stepper.strategy),
             )
             self.requests[agent.name] = (False, None)
         refreshed = self.refresh(team.replace(controllers={**team.controllers, **controllers}))
@@ -97,3 +95,14 @@ class AssignableCoordination:
         wait, goal = self.requests[agent.name]
         controller = team.controllers[agent.name]
         return self.specs[agent.name].next_inputs(controller.values(), wait, goal)
+
+
+def _stepper(result: SynthResult) -> Stepper | None:
+    """The strategy's move relations, built now (inside the synthesis time: the first step
+    would otherwise build them), or None without a strategy. A strategy in memory is a BDD
+    one, never a graph's: an assignable spec has inputs."""
+    if not isinstance(result.symbolic, SymbolicStrategy):
+        return None
+    stepper = Stepper(result.symbolic)
+    stepper.moves  # noqa: B018 - built now
+    return stepper
