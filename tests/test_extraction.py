@@ -3,8 +3,8 @@
 The one-by-one construction (`extract(..., bulk=False)`: a CUDD cofactor per node, then its
 paths) is the oracle: on random liveness-heavy specs, on the benchmark's grids with and
 without the moving obstacle, and with every internal knob turned (how often paths are
-merged, the batch size, the transitions moved to a file), the fast path must write the same
-automaton byte for byte.
+merged, how early a band of levels ends, the batch size, the transitions moved to a file),
+the fast path must write the same automaton byte for byte.
 """
 
 from __future__ import annotations
@@ -79,10 +79,13 @@ def test_random_specs_cover_several_goals_and_ranks() -> None:
 
 @pytest.mark.parametrize("band", [1, 2, 3])
 @pytest.mark.parametrize("batch", [1, 3])
+@pytest.mark.parametrize("growth", [0, 2])
 def test_merging_paths_often_and_tiny_batches_change_nothing(
-    band: int, batch: int, monkeypatch: pytest.MonkeyPatch
+    band: int, batch: int, growth: float, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    """growth 0 ends every band after its first level with a node on it."""
     monkeypatch.setattr(successors, "BAND", band)
+    monkeypatch.setattr(successors, "GROWTH", growth)
     monkeypatch.setattr(exploration, "BATCH", batch)
     for _, text in RANDOM[:15]:
         sym, it = solved(text)

@@ -22,6 +22,8 @@ from teamsynth.synth import cudd
 TRUE, FALSE = 0, 1
 #: levels read between two merges of paths that have the same future (see `_expand`)
 BAND = 6
+#: a band ends early once its paths outnumber those it started with this many times over
+GROWTH = 2
 
 
 @dataclass(frozen=True)
@@ -149,8 +151,9 @@ def _expand(
     state have the same continuations: those are computed once, for one representative,
     and joined back. This is what makes a batch cost less than its states one by one.
     """
-    stop = min(start + BAND, levels.count)
-    owner, edge, value, free = _follow(f, levels, start, stop, edges, states)
+    owner, edge, value, free, stop = _follow(
+        f, levels, start, min(start + BAND, levels.count), edges, states
+    )
     if stop == levels.count:
         return owner, value, free
     width = levels.width
@@ -184,7 +187,7 @@ def _expand(
 
 def _follow(
     f: BddArrays, levels: Levels, start: int, stop: int, edges: np.ndarray, states: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """The paths from edges[i] through levels start..stop-1: (i, edge reached, next-state
     bits set, next-state bits left free) rows, in no particular order.
 
@@ -196,6 +199,7 @@ def _follow(
     value = np.zeros(len(owner), dtype=np.int64)
     free = np.zeros(len(owner), dtype=np.int64)
     at_level = f.level[edge >> 1]  # kept up to date for the rows that move
+    entering = max(len(owner), 1)
     for level in range(start, stop):
         at = np.flatnonzero(at_level == level)
         if len(at) == 0:
@@ -228,7 +232,9 @@ def _follow(
         if not alive.all():
             owner, edge, value, free = owner[alive], edge[alive], value[alive], free[alive]
             at_level = at_level[alive]
-    return owner, edge, value, free
+        if len(owner) > GROWTH * entering:
+            return owner, edge, value, free, level + 1
+    return owner, edge, value, free, stop
 
 
 def _with_free_bits(
