@@ -32,6 +32,8 @@ from teamsynth.graphs import gather
 CHUNK = 1 << 22
 #: node lines converted per block (the block's temporaries are a few times its size)
 _FAST_BLOCK = 1 << 22
+#: bytes of each piece of a column being read (above the allocator's mmap threshold)
+_PIECE = 1 << 26
 #: slow-route nodes gathered before they are turned into arrays
 _PENDING = 1 << 12
 _WHITESPACE = " \t\n\r"
@@ -244,9 +246,7 @@ class _Nodes:
     """
 
     def __init__(self) -> None:
-        self.parts: dict[str, list[np.ndarray]] = {
-            k: [] for k in ("ids", "ranks", "states", "lengths", "degrees", "targets")
-        }
+        self.parts = {k: _Column(dtype) for k, dtype in _DTYPES.items()}
         self.pending: dict[str, list[Any]] = {k: [] for k in self.parts}
         self.count = 0
         self.keys: dict[int, str] = {}  # row -> key, where the key is not the id's digits
@@ -292,7 +292,7 @@ class _Nodes:
 
     def flush(self) -> None:
         for k, dtype in _DTYPES.items():
-            if self.pending[k] or k == "ids":
+            if self.pending[k]:
                 self.parts[k].append(np.array(self.pending[k], dtype=dtype))
                 self.pending[k] = []
 
@@ -312,14 +312,45 @@ class _Nodes:
         return used
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """Each column in one array; its blocks are let go as it is joined, so that only
-        one column is ever held twice."""
+        """Each column in one array."""
         self.flush()
-        out = {}
-        for k in list(self.parts):
-            parts = self.parts.pop(k)
-            out[k] = np.concatenate(parts) if parts else np.zeros(0, _DTYPES[k])
-            del parts
+        return {k: self.parts.pop(k).join() for k in list(self.parts)}
+
+
+class _Column:
+    """An array that grows at its end, kept in pieces of _PIECE bytes: pieces that large
+    are mapped from the system on their own, so that the memory of each one goes back as
+    soon as it is let go (small blocks would stay in the allocator's heap), and `join`
+    never holds the column twice."""
+
+    def __init__(self, dtype: type):
+        self.dtype = np.dtype(dtype)
+        self.pieces: list[np.ndarray] = []
+        self.used = 0  # of the last piece
+
+    def append(self, values: np.ndarray) -> None:
+        while len(values):
+            if not self.pieces or self.used == len(self.pieces[-1]):
+                # pieces double up to _PIECE bytes: a small automaton takes small ones
+                size = 2 * len(self.pieces[-1]) if self.pieces else 1 << 12
+                self.pieces.append(np.empty(min(size, _PIECE // self.dtype.itemsize), self.dtype))
+                self.used = 0
+            take = min(len(self.pieces[-1]) - self.used, len(values))
+            self.pieces[-1][self.used : self.used + take] = values[:take]
+            self.used += take
+            values = values[take:]
+
+    def join(self) -> np.ndarray:
+        """The whole column; the pieces are copied last first and let go one by one."""
+        if self.pieces:
+            self.pieces[-1] = self.pieces[-1][: self.used]
+        out = np.empty(sum(len(p) for p in self.pieces), dtype=self.dtype)
+        end = len(out)
+        while self.pieces:
+            piece = self.pieces.pop()
+            out[end - len(piece) : end] = piece
+            end -= len(piece)
+            del piece
         return out
 
 
