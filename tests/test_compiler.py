@@ -23,7 +23,12 @@ from teamsynth.scenario.model import (
     HiddenObstacle,
     Motion,
     Objective,
+    Patrol,
+    Reach,
     Scenario,
+    Stay,
+    Visit,
+    Wait,
 )
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.slugs.structured import compile_structured
@@ -43,7 +48,7 @@ def scenario(grid: Grid, *agents: Agent, hidden=()) -> Scenario:
 
 
 def patrol(a: int, b: int) -> Objective:
-    return Objective("patrol", (a, b))
+    return Patrol(a, b)
 
 
 #:   0  1  2  3  4
@@ -184,8 +189,8 @@ def test_quadcopter_cannot_pass_a_known_door_but_digit_can_push_it():
     [
         (quad(0, patrol(0, 3)), None),
         (digit(0, E, patrol(0, 3)), None),
-        (quad(0, patrol(0, 3)), Objective("visit", (1, 3))),
-        (digit(0, E, patrol(0, 3)), Objective("visit", (3,))),
+        (quad(0, patrol(0, 3)), Visit((1, 3))),
+        (digit(0, E, patrol(0, 3)), Visit((3,))),
     ],
     ids=["omni-patrol", "heading-patrol", "omni-visit", "heading-visit"],
 )
@@ -207,10 +212,10 @@ def test_digit_standing_against_a_wall_cannot_move_so_its_patrol_is_unrealizable
 # --- visit and stay ------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("agent", [quad(0, Objective("stay")), digit(0, E, Objective("stay"))])
+@pytest.mark.parametrize("agent", [quad(0, Wait()), digit(0, E, Wait())])
 def test_visit_in_order_then_stay_at_the_last(agent):
     targets = (19, 3, 10)
-    compiled = compile_agent(scenario(ROOMS, agent), agent.name, Objective("visit", targets))
+    compiled = compile_agent(scenario(ROOMS, agent), agent.name, Visit(targets))
     result = synthesize(compiled)
     assert result.verdict is Verdict.REALIZABLE
     cells = cells_of(compiled, result.strategy)
@@ -228,7 +233,7 @@ def test_visit_in_order_then_stay_at_the_last(agent):
 
 @pytest.mark.parametrize(
     "agent",
-    [quad(6, Objective("stay")), digit(6, N, Objective("stay")), quad(6, Objective("stay", (6,)))],
+    [quad(6, Wait()), digit(6, N, Wait()), quad(6, Stay(6))],
 )
 def test_stay_remains_at_the_start_cell(agent):
     compiled = compile_agent(scenario(ROOMS, agent), agent.name)
@@ -238,9 +243,7 @@ def test_stay_remains_at_the_start_cell(agent):
     assert set(cells_of(compiled, result.strategy)) == {6}
 
 
-@pytest.mark.parametrize(
-    "agent", [quad(6, Objective("stay", (19,))), digit(6, N, Objective("stay", (19,)))]
-)
+@pytest.mark.parametrize("agent", [quad(6, Stay(19)), digit(6, N, Stay(19))])
 def test_stay_at_another_cell_goes_there_and_stays(agent):
     compiled = compile_agent(scenario(ROOMS, agent), agent.name)
     result = synthesize(compiled)
@@ -258,8 +261,8 @@ def test_stay_at_another_cell_goes_there_and_stays(agent):
     "agent,objective,outputs",
     [
         (quad(0, patrol(4, 15)), None, {"cell_quad", "scout_quad"}),
-        (quad(0, patrol(4, 15)), Objective("stay"), {"cell_quad"}),
-        (quad(0, patrol(4, 15)), Objective("visit", (1, 2, 3)), {"cell_quad", "visit_quad"}),
+        (quad(0, patrol(4, 15)), Wait(), {"cell_quad"}),
+        (quad(0, patrol(4, 15)), Visit((1, 2, 3)), {"cell_quad", "visit_quad"}),
         (
             digit(0, E, patrol(4, 15)),
             None,
@@ -437,7 +440,7 @@ PASSAGE = grid_of("#######", "#..#..#", "#.....#", "#..#..#", "#######")
 def test_another_agent_that_may_hold_the_only_passage_makes_crossing_unrealizable(others):
     """The environment may park the other agent in the passage for ever: it is told to stay
     there. Reported as a verdict, not an error; ignoring it, the patrol is realizable."""
-    sc = scenario(PASSAGE, quad(8, patrol(8, 12), others=others), bot(17, Objective("stay")))
+    sc = scenario(PASSAGE, quad(8, patrol(8, 12), others=others), bot(17, Wait()))
     result = synthesize(compile_agent(sc, "quad"))
     want = Verdict.REALIZABLE if others == "ignore" else Verdict.UNREALIZABLE
     assert result.verdict is want
@@ -447,7 +450,7 @@ def test_another_agent_that_may_hold_the_only_passage_makes_crossing_unrealizabl
 def test_a_staying_agent_elsewhere_may_wander_but_must_come_back():
     """A `stay` agent is assumed to return to its cell infinitely often, so it cannot be
     parked in the passage for ever, and the patrol through it is realizable."""
-    sc = scenario(PASSAGE, quad(8, patrol(8, 12), others="avoid"), bot(26, Objective("stay")))
+    sc = scenario(PASSAGE, quad(8, patrol(8, 12), others="avoid"), bot(26, Wait()))
     compiled = compile_agent(sc, "quad")
     assert formulas_of(compiled.structured, "ENV_LIVENESS")[0].startswith("cell_bot = 26 | ")
     assert synthesize(compiled).verdict is Verdict.REALIZABLE
@@ -480,8 +483,8 @@ def test_three_agents_assume_the_other_two_never_meet_and_their_objectives_live(
     sc = scenario(
         OPEN,
         quad(6, patrol(6, 18), others="avoid"),
-        bot(12, Objective("visit", (18, 8)), "v"),
-        bot(16, Objective("stay"), "s"),
+        bot(12, Visit((18, 8)), "v"),
+        bot(16, Wait(), "s"),
     )
     compiled = compile_agent(sc, "quad")
     text = compiled.structured
@@ -493,7 +496,7 @@ def test_three_agents_assume_the_other_two_never_meet_and_their_objectives_live(
         "cell_s = 16 | cell_quad = 16",
     ]
     # resynthesis: the objectives the others pursue now
-    now = compile_agent(sc, "quad", other_objectives={"v": Objective("reach", (7, 11))})
+    now = compile_agent(sc, "quad", other_objectives={"v": Reach((7, 11))})
     assert formulas_of(now.structured, "ENV_LIVENESS")[0] == "cell_v = 7 | cell_v = 11"
     # Two others can hold a cell for ever by taking turns (one leaves it as the other steps
     # in), running their errands in between: the patrol is unrealizable.
@@ -502,9 +505,7 @@ def test_three_agents_assume_the_other_two_never_meet_and_their_objectives_live(
 
 @pytest.mark.parametrize("end,verdict", [(8, Verdict.REALIZABLE), (18, Verdict.UNREALIZABLE)])
 def test_an_other_agent_whose_visit_ends_on_a_target_may_keep_it_for_ever(end, verdict):
-    sc = scenario(
-        OPEN, quad(6, patrol(6, 18), others="avoid"), bot(12, Objective("visit", (18, end)))
-    )
+    sc = scenario(OPEN, quad(6, patrol(6, 18), others="avoid"), bot(12, Visit((18, end))))
     assert synthesize(compile_agent(sc, "quad")).verdict is verdict
 
 
@@ -525,7 +526,7 @@ def test_an_unreachable_target_of_the_other_gives_no_assumption():
     [
         ({"agent_name": "qaud"}, "unknown agent 'qaud'; agents are: quad"),
         ({"objective": patrol(4, 4)}, "patrol needs two different cells"),
-        ({"objective": Objective("visit", ())}, "visit needs at least one cell"),
+        ({"objective": Visit(())}, "visit needs at least one cell"),
         ({"start": 7}, "starts at 7, not a free cell"),
         ({"known_obstacles": (0,)}, "starts at 0, on an obstacle it avoids"),
         ({"known_obstacles": (HiddenObstacle(3, "lava"),)}, "unknown obstacle type 'lava'"),
@@ -543,7 +544,7 @@ def test_bad_requests_are_clear_errors(kw, message):
     [
         ({"others": {"bott": 8}}, "others: 'bott' is no agent; other agents are: bot"),
         ({"others": {"quad": 8}}, "others: 'quad' is the agent itself; other agents are: bot"),
-        ({"other_objectives": {"x": Objective("stay")}}, "other_objectives: 'x' is no agent"),
+        ({"other_objectives": {"x": Wait()}}, "other_objectives: 'x' is no agent"),
         ({"others": {"bot": 0}}, "others: agent 'bot' at 0, not a free cell"),
         ({"others": {"bot": 6}}, "agents 'quad' and 'bot' are both at 6; under others: avoid"),
         ({"known_obstacles": (8,)}, "agent 'bot' is at 8, on an obstacle it avoids"),

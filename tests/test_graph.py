@@ -27,8 +27,12 @@ from teamsynth.scenario.model import (
     Heading,
     HiddenObstacle,
     Motion,
-    Objective,
+    Patrol,
+    Reach,
     Scenario,
+    Stay,
+    Visit,
+    Wait,
 )
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.synth.agent import by_graph, solve_agent
@@ -53,15 +57,15 @@ def random_scenario(seed: int) -> Scenario:
     kind = rng.choice(["patrol", "visit", "stay", "stay at", "reach"])
     pick = lambda k: tuple(rng.choice(free) for _ in range(k))  # noqa: E731
     if kind == "patrol" and len(free) >= 2:
-        objective = Objective("patrol", tuple(rng.sample(free, 2)))
+        objective = Patrol(*rng.sample(free, 2))
     elif kind == "visit":
-        objective = Objective("visit", pick(rng.randint(1, 3)))
+        objective = Visit(pick(rng.randint(1, 3)))
     elif kind == "stay at":
-        objective = Objective("stay", pick(1))
+        objective = Stay(*pick(1))
     elif kind == "reach":
-        objective = Objective("reach", pick(rng.randint(1, 2)))
+        objective = Reach(pick(rng.randint(1, 2)))
     else:
-        objective = Objective("stay")
+        objective = Wait()
     start = rng.choice(free)
     if rng.random() < 0.5:
         agent = Agent("quad", frozenset({"sense"}), Motion.OMNI, start, None, objective)
@@ -86,9 +90,9 @@ def cases():
         for agent in scenario.agents:
             for objective in (
                 None,
-                Objective("stay"),
-                Objective("reach", tuple(cells)),
-                Objective("visit", (agent.start, *cells)),
+                Wait(),
+                Reach(tuple(cells)),
+                Visit((agent.start, *cells)),
             ):
                 for known in ((), scenario.hidden):
                     yield pytest.param(scenario, agent.name, objective, known, id=f"{path.stem}")

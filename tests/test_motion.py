@@ -10,7 +10,7 @@ from support.verified import solve_verified
 from teamsynth.compiler.compile import CompiledAgent, compile_agent
 from teamsynth.compiler.encoding import automaton_values, decode, encode
 from teamsynth.scenario import motion as mm
-from teamsynth.scenario.model import Agent, Grid, Heading, Motion, Objective, Scenario
+from teamsynth.scenario.model import Agent, Grid, Heading, Motion, Patrol, Scenario, Visit
 from teamsynth.synth.result import Verdict
 from teamsynth.synth.symbolic import build
 
@@ -89,8 +89,8 @@ def compile_on(grid: Grid, agent: Agent, **kw) -> CompiledAgent:
 
 LSHAPE = grid_of("#...", "..#.", "#...")
 AGENTS = {
-    "omni": quad(0, Objective("patrol", (0, 11))),
-    "heading": digit(0, E, Objective("patrol", (0, 11))),
+    "omni": quad(0, Patrol(0, 11)),
+    "heading": digit(0, E, Patrol(0, 11)),
 }
 
 
@@ -99,7 +99,7 @@ AGENTS = {
 def test_spec_allows_exactly_the_motion_rules(model, grid):
     agent = AGENTS[model]
     start = 1 if grid is LSHAPE else 0
-    objective = Objective("patrol", (start, 11))
+    objective = Patrol(start, 11)
     agent = Agent(agent.name, agent.capabilities, agent.motion, start, agent.heading, objective)
     compiled = compile_on(grid, agent)
     allowed = spec_successors(compiled)
@@ -108,7 +108,7 @@ def test_spec_allows_exactly_the_motion_rules(model, grid):
 
 
 def test_spec_allows_the_rules_minus_known_obstacles():
-    compiled = compile_on(RING, quad(0, Objective("patrol", (0, 11))), known_obstacles=(6,))
+    compiled = compile_on(RING, quad(0, Patrol(0, 11)), known_obstacles=(6,))
     for state, nexts in spec_successors(compiled).items():
         assert nexts == set(mm.omni(RING, state)) - {6}, state
 
@@ -129,10 +129,10 @@ def automaton_moves(compiled: CompiledAgent, automaton) -> set:
 @pytest.mark.parametrize(
     "agent",
     [
-        quad(0, Objective("patrol", (3, 8))),
-        quad(4, Objective("visit", (11, 0, 7))),
-        digit(0, E, Objective("patrol", (3, 8))),
-        digit(8, N, Objective("visit", (11, 2, 9))),
+        quad(0, Patrol(3, 8)),
+        quad(4, Visit((11, 0, 7))),
+        digit(0, E, Patrol(3, 8)),
+        digit(8, N, Visit((11, 2, 9))),
     ],
     ids=["omni-patrol", "omni-visit", "heading-patrol", "heading-visit"],
 )

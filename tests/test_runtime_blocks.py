@@ -14,7 +14,7 @@ from teamsynth.runtime.task_replanning import Frame, ObjectiveStack
 from teamsynth.runtime.violation_resolution import assign
 from teamsynth.runtime.world import Status, World
 from teamsynth.scenario.load import parse_scenario
-from teamsynth.scenario.model import Heading, Objective
+from teamsynth.scenario.model import Heading, Objective, Patrol, Reach, Stay, Visit, Wait
 from teamsynth.scenario.motion import Pose
 
 SCOUTING_MAP = """\
@@ -213,9 +213,7 @@ def test_a_controller_refuses_a_state_its_automaton_does_not_have():
 
     s = scenario(DIGIT_AND_QUAD)
     world = World.initial(s)
-    made = synthesize(
-        world, "quad", Objective("stay"), 14, False, get_backend("builtin"), SynthOptions()
-    )
+    made = synthesize(world, "quad", Wait(), 14, False, get_backend("builtin"), SynthOptions())
     assert made.controller.state == 14
     with pytest.raises(ControllerError, match="no node for state 15"):
         made.controller.started_at(15)
@@ -223,12 +221,10 @@ def test_a_controller_refuses_a_state_its_automaton_does_not_have():
 
 
 def test_a_resolved_frame_waits_for_the_frames_above_that_share_its_agents():
-    patrol, wait = Objective("patrol", (1, 2)), Objective("stay")
+    patrol, wait = Patrol(1, 2), Wait()
     chained = ObjectiveStack()
     chained = chained.push(Frame(43, "digit", "quad", {"digit": patrol, "quad": patrol}))
-    chained = chained.push(
-        Frame(47, "quad", "digit", {"quad": Objective("reach", (42,)), "digit": wait})
-    )
+    chained = chained.push(Frame(47, "quad", "digit", {"quad": Reach((42,)), "digit": wait}))
     stack, popped = chained.mark_resolved(43).pop_resolved()
     assert popped == [] and stack.depth == 2  # 43 is below 47, and they share agents
     stack, popped = stack.mark_resolved(47).pop_resolved()
@@ -238,11 +234,11 @@ def test_a_resolved_frame_waits_for_the_frames_above_that_share_its_agents():
 def test_conflicts_that_share_no_agent_pop_independently_and_each_pop_tells_its_depth():
     from teamsynth.runtime.task_replanning import after_resolution
 
-    mine = {"a": Objective("patrol", (1, 2)), "b": Objective("patrol", (3, 4))}
-    theirs = {"c": Objective("patrol", (5, 6)), "d": Objective("patrol", (7, 8))}
+    mine = {"a": Patrol(1, 2), "b": Patrol(3, 4)}
+    theirs = {"c": Patrol(5, 6), "d": Patrol(7, 8)}
     stack = ObjectiveStack().push(Frame(10, "a", "b", mine)).push(Frame(20, "c", "d", theirs))
-    now = {"a": Objective("stay"), "b": Objective("reach", (10,))}
-    now |= {"c": Objective("stay"), "d": Objective("reach", (20,))}
+    now = {"a": Wait(), "b": Reach((10,))}
+    now |= {"c": Wait(), "d": Reach((20,))}
     replan = after_resolution(now, stack, [10])
     assert [f.obstacle for f in replan.stack.frames] == [20]
     assert replan.objectives == {**now, **mine}
@@ -356,8 +352,6 @@ def test_visit_and_stay_agents_finish_too_and_the_trace_says_how_far_a_visit_got
 
 
 def test_objectives_are_types_that_describe_themselves_and_round_trip_through_json():
-    from teamsynth.scenario.model import Patrol, Reach, Stay, Visit, Wait
-
     kinds = [Patrol(28, 58), Visit((16, 28, 12)), Stay(30), Wait(), Reach((35, 33))]
     assert [o.describe() for o in kinds] == [
         "patrol [28, 58]",
@@ -367,14 +361,13 @@ def test_objectives_are_types_that_describe_themselves_and_round_trip_through_js
         "reach one of [35, 33]",
     ]
     assert [Objective.from_json(o.to_json()) for o in kinds] == kinds
-    # the generic (kind, cells) form of a scenario file or trace header; a stay without a
-    # cell is the runtime's wait
-    assert Objective("patrol", (28, 58)) == Patrol(28, 58)
-    assert Objective("stay") == Wait()
+    # a trace header's record names its kind and cells: a bad one says what is wrong
     with pytest.raises(ValueError, match="unknown objective 'dance'; objectives are: patrol"):
-        Objective("dance")
-    with pytest.raises(ValueError, match="patrol cannot have the cells"):
-        Objective("patrol", (1, 2, 3))
+        Objective.from_json({"kind": "dance", "cells": []})
+    with pytest.raises(ValueError, match=r"patrol cannot have the cells \[1, 2, 3\]"):
+        Objective.from_json({"kind": "patrol", "cells": [1, 2, 3]})
+    with pytest.raises(ValueError, match="a list of cells, not 'abc'"):
+        Objective.from_json({"kind": "visit", "cells": "abc"})
 
 
 def test_a_helper_never_waits_for_an_obstacle_whose_helper_waits_for_it():
@@ -384,9 +377,9 @@ def test_a_helper_never_waits_for_an_obstacle_whose_helper_waits_for_it():
 
     s = scenario(THREE, "  - {cell: 41, type: uncertain}\n  - {cell: 47, type: door}", DOOR_MAP)
     world = World.initial(s).discover(41).discover(47)
-    patrol = Objective("patrol", (1, 2))
+    patrol = Patrol(1, 2)
     stack = ObjectiveStack().push(Frame(41, "near", "quad", {"near": patrol, "quad": patrol}))
-    stack = stack.push(Frame(47, "quad", "near", {"quad": patrol, "near": Objective("stay")}))
+    stack = stack.push(Frame(47, "quad", "near", {"quad": patrol, "near": Wait()}))
     states = {a.name: a.start for a in s.agents}
     decided = violation_resolution(world, stack, world.obstacles[41], states, "near", "nearest")
     assert isinstance(decided, Avoid)

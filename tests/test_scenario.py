@@ -15,9 +15,11 @@ from teamsynth.scenario.model import (
     Heading,
     HiddenObstacle,
     Motion,
-    Objective,
     ObstacleType,
+    Patrol,
     ResolveAt,
+    Stay,
+    Visit,
 )
 from teamsynth.scenario.validate import check_scenario
 
@@ -86,7 +88,7 @@ def test_small_scenario_loads_into_the_model():
     bot = s.agent("bot")
     assert bot.capabilities == frozenset({"push"})
     assert (bot.motion, bot.start, bot.heading, bot.others) == (Motion.OMNI, 6, None, "ignore")
-    assert bot.objective == Objective("patrol", (16, 18))
+    assert bot.objective == Patrol(16, 18)
     assert str(bot.location) == "s.yaml:14:3"
 
 
@@ -110,16 +112,16 @@ def test_agents_keep_scenario_order():
 
 def test_stay_true_stays_at_the_start_and_stay_cell_goes_there():
     assert parse_scenario(edit("patrol: [16, 18]", "stay: true")).agent("bot").objective == (
-        Objective("stay", (6,))
+        Stay(6)
     )
     assert parse_scenario(edit("patrol: [16, 18]", "stay: [3, 3]")).agent("bot").objective == (
-        Objective("stay", (18,))
+        Stay(18)
     )
 
 
 def test_visit_keeps_the_cells_in_order():
     s = parse_scenario(edit("patrol: [16, 18]", "visit: [18, 7, 16]"))
-    assert s.agent("bot").objective == Objective("visit", (18, 7, 16))
+    assert s.agent("bot").objective == Visit((18, 7, 16))
 
 
 def test_heading_agent_others_and_cell_size():
@@ -526,8 +528,8 @@ def test_paper_scenario_matches_the_papers_facts(name):
         Motion.HEADING,
         Heading.E,
     )
-    assert (digit.start, digit.objective) == (digit_start, Objective("patrol", digit_patrol))
-    assert (quad.start, quad.objective) == (quad_start, Objective("patrol", quad_patrol))
+    assert (digit.start, digit.objective) == (digit_start, Patrol(*digit_patrol))
+    assert (quad.start, quad.objective) == (quad_start, Patrol(*quad_patrol))
 
 
 @pytest.mark.parametrize("name", PAPER)

@@ -7,9 +7,9 @@ Every field keeps the user's source location so later stages can report errors t
 from __future__ import annotations
 
 import enum
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from teamsynth.errors import Location
 
@@ -95,18 +95,8 @@ class Motion(enum.Enum):
     HEADING = "heading"  # forward, turn left/right into the side cell, stop; never reverse
 
 
-class _ByKind(type):
-    """`Objective(kind, cells)`, the generic form a scenario file or trace header gives, builds
-    the objective of that kind; each kind is built from its own fields otherwise."""
-
-    def __call__(cls, *args, **kwargs):
-        if cls is Objective:
-            return Objective.of(*args, **kwargs)
-        return super().__call__(*args, **kwargs)
-
-
 @dataclass(frozen=True)
-class Objective(metaclass=_ByKind):
+class Objective:
     """What an agent pursues: a scenario's `Patrol`, `Visit` or `Stay`, or the runtime's
     `Wait` (a blocked agent) and `Reach` (a helper heading for resolution states)."""
 
@@ -126,26 +116,25 @@ class Objective(metaclass=_ByKind):
     def to_json(self) -> dict[str, object]:
         return {"kind": self.kind, "cells": list(self.cells)}
 
-    @classmethod
-    def from_json(cls, record: Mapping[str, object]) -> Objective:
-        return cls.of(str(record["kind"]), tuple(record["cells"]))  # type: ignore[arg-type]
-
     @staticmethod
-    def of(kind: str, cells: Sequence[int] = (), location: Location | None = None) -> Objective:
-        """The objective of `kind` over `cells`; "stay" without a cell is `Wait`."""
-        cells = tuple(cells)
+    def from_json(record: Mapping[str, Any]) -> Objective:
+        """The objective `to_json` wrote (a trace header's); a ValueError saying what is
+        wrong with the record."""
+        kind, cells = str(record["kind"]), record["cells"]
+        if not isinstance(cells, list) or not all(type(c) is int for c in cells):
+            raise ValueError(f"an objective's cells are a list of cells, not {cells!r}")
         if kind == "patrol" and len(cells) == 2:
-            return Patrol(cells[0], cells[1], location=location)
+            return Patrol(cells[0], cells[1])
         if kind == "visit":
-            return Visit(cells, location=location)
+            return Visit(tuple(cells))
         if kind == "stay" and len(cells) == 1:
-            return Stay(cells[0], location=location)
-        if kind in ("stay", "wait") and not cells:
-            return Wait(location=location)
+            return Stay(cells[0])
+        if kind == "wait" and not cells:
+            return Wait()
         if kind == "reach":
-            return Reach(cells, location=location)
+            return Reach(tuple(cells))
         if kind in OBJECTIVE_KINDS:
-            raise ValueError(f"{kind} cannot have the cells {list(cells)}")
+            raise ValueError(f"{kind} cannot have the cells {cells}")
         valid = ", ".join(OBJECTIVE_KINDS)
         raise ValueError(f"unknown objective '{kind}'; objectives are: {valid}")
 
