@@ -270,7 +270,7 @@ class _Reader:
                 raise self.fail(node, f"name must be one line of text, not {_describe(node)}")
             name = node.value
         grid = self.grid(top["grid"][1])
-        types = ()
+        types: tuple[ObstacleType, ...] = ()
         if "obstacle_types" in top:
             types = self.obstacle_types(top["obstacle_types"][1], grid)
         hidden = self.hidden(top["hidden"][1], grid, types) if "hidden" in top else ()
