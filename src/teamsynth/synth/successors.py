@@ -176,8 +176,10 @@ def _expand(
     begin = np.cumsum(count) - count
     repeat = count[group]
     total = int(repeat.sum())
-    offset = np.arange(total) - np.repeat(np.cumsum(repeat) - repeat, repeat)
-    pick = by_group[np.repeat(begin[group], repeat) + offset]
+    # the k-th copy of a path takes its group's k-th continuation: one repeat of (where
+    # the group's continuations begin, less where the path's copies begin), plus k
+    shift = np.repeat(begin[group] - (np.cumsum(repeat) - repeat), repeat)
+    pick = by_group[shift + np.arange(total)]
     return (
         np.repeat(owner, repeat),
         np.repeat(value, repeat) | sub_value[pick],
