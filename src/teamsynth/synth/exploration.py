@@ -113,13 +113,18 @@ def _advanced_ranks(
 
 
 class _Index:
-    """Node keys in id order, and the same keys sorted with their ids, for look-ups."""
+    """Node keys in id order, and the same keys sorted with their ids, for look-ups.
+
+    The sorted keys are two runs: a large one, and a small one that takes each batch's new
+    keys and is merged into the large one only when it has grown to a quarter of its size
+    (merging every batch copied the whole index each time: quadratic in the nodes).
+    """
 
     def __init__(self) -> None:
         self.keys = np.zeros(1024, dtype=np.int64)
         self._count = 0
-        self._sorted = np.zeros(0, dtype=np.int64)
-        self._ids = np.zeros(0, dtype=np.int64)
+        empty = np.zeros(0, dtype=np.int64)
+        self._runs = [(empty, empty), (empty, empty)]  # (sorted keys, their ids): large, small
 
     def __len__(self) -> int:
         return self._count
@@ -130,26 +135,38 @@ class _Index:
         if end > len(self.keys):
             self.keys = np.resize(self.keys, max(end, 2 * len(self.keys)))
         self.keys[self._count : end] = new
-        ids = np.arange(self._count, end)
         order = np.argsort(new)
-        at = np.searchsorted(self._sorted, new[order])
-        self._sorted = np.insert(self._sorted, at, new[order])
-        self._ids = np.insert(self._ids, at, ids[order])
+        small = _merged(self._runs[1], (new[order], np.arange(self._count, end)[order]))
+        large = self._runs[0]
+        if 4 * len(small[0]) > len(large[0]):
+            empty = small[0][:0]
+            self._runs = [_merged(large, small), (empty, empty)]
+        else:
+            self._runs = [large, small]
         self._count = end
 
     def ids_of(self, keys: np.ndarray) -> np.ndarray:
         """The id of every key, numbering the unknown ones in order of first appearance."""
         unique, first, inverse = _first_appearances(keys)
-        at = np.searchsorted(self._sorted, unique)
-        known = at < len(self._sorted)
-        known[known] = self._sorted[at[known]] == unique[known]
-        ids = np.empty(len(unique), dtype=np.int64)
-        ids[known] = self._ids[at[known]]
-        new = np.flatnonzero(~known)
+        ids = np.full(len(unique), -1, dtype=np.int64)
+        for sorted_keys, sorted_ids in self._runs:
+            at = np.searchsorted(sorted_keys, unique)
+            found = at < len(sorted_keys)
+            found[found] = sorted_keys[at[found]] == unique[found]
+            ids[found] = sorted_ids[at[found]]
+        new = np.flatnonzero(ids < 0)
         new = new[np.argsort(first[new])]
         ids[new] = np.arange(self._count, self._count + len(new))
         self.add(unique[new])
         return ids[inverse]
+
+
+def _merged(
+    a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Two runs of (sorted distinct keys, ids) as one."""
+    at = np.searchsorted(a[0], b[0])
+    return np.insert(a[0], at, b[0]), np.insert(a[1], at, b[1])
 
 
 def _first_appearances(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
