@@ -557,5 +557,12 @@ def test_bytes_that_are_not_utf8_are_an_error_naming_the_byte():
     )
 
 
+def test_a_rank_beyond_64_bits_is_named():
+    text = LINES.replace("STATE", "0, 1").replace("TRANS", "0").replace('"rank": 2', '"rank": 1e99')
+    assert unreadable(text) == "a.json: node 2: 'rank' must be an integer"
+    text = text.replace("1e99", str(2**63))
+    assert unreadable(text) == "a.json: node 2: 'rank' must lie in -2**63..2**63-1"
+
+
 def test_empty_input_is_not_json():
     assert unreadable("") == "a.json:1:1: not JSON: Expecting value"

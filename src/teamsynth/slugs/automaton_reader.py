@@ -241,8 +241,8 @@ class _Nodes:
     """The nodes in file order: ids, ranks, states (flat, with their lengths), successors.
 
     A node that breaks the schema in a way the count and width cannot tell (not an object,
-    a state that is not a list of 0/1, ...) is kept as a row too, with `faults` saying what
-    is wrong with the first such node, so that the first bad node can be named at the end.
+    a state that is not a list of 0/1, ...) is kept as a row too, and `first_fault` says
+    what is wrong with the first such node, so that the first bad node can be named at the end.
     """
 
     def __init__(self) -> None:
@@ -274,8 +274,11 @@ class _Nodes:
             if not isinstance(trans, list) or any(type(t) is not int or t < 0 for t in trans):
                 faults.add("trans")
                 trans = []
-            if type(rank) is not int or not -(2**63) <= rank < 2**63:
+            if type(rank) is not int:
                 faults.add("rank")
+                rank = 0
+            elif not -(2**63) <= rank < 2**63:
+                faults.add("rank size")
                 rank = 0
         if faults and self.first_fault is None:
             self.first_fault = (row, frozenset(faults))
@@ -505,6 +508,8 @@ def _check_nodes(nodes: _Nodes, a: dict[str, np.ndarray], width: int, loc: Locat
         message = f"{where}: 'trans' must list node ids 0..{count - 1}"
     elif "rank" in faults:
         message = f"{where}: 'rank' must be an integer"
+    elif "rank size" in faults:
+        message = f"{where}: 'rank' must lie in -2**63..2**63-1"
     else:
         message = f"node id '{key}' appears twice"
     raise AutomatonFormatError(message, loc)
