@@ -166,7 +166,7 @@ ERRORS = {
     "unknown top-level key": (
         edit("name: small", "nmae: small"),
         "s.yaml:1:1: unknown key 'nmae' in scenario (did you mean 'name'?); "
-        "keys are: name, grid, obstacle_types, hidden, agents",
+        "keys are: name, grid, obstacle_types, hidden, agents, collisions",
     ),
     "unknown agent key": (
         edit("capabilities", "capabilites"),
@@ -276,7 +276,7 @@ ERRORS = {
     ),
     "unknown others setting": (
         edit("motion: omni", "motion: omni\n    others: dodge"),
-        "s.yaml:17:13: unknown others setting 'dodge' for agent 'bot'; settings are: ignore, avoid",
+        "s.yaml:17:13: unknown others setting 'dodge' for agent 'bot'; settings are: ignore, observe, avoid",
     ),
     "heading motion without a heading": (
         edit("motion: omni", "motion: heading"),
@@ -370,7 +370,7 @@ ERRORS = {
     "empty file": (
         "",
         "s.yaml:1:1: empty scenario; expected a mapping with keys: "
-        "name, grid, obstacle_types, hidden, agents",
+        "name, grid, obstacle_types, hidden, agents, collisions",
     ),
     "a list instead of a mapping": ("- 1\n", "s.yaml:1:1: scenario must be a mapping, not a list"),
     "no agents": (

@@ -64,7 +64,10 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from teamsynth.errors import Location, ScenarioError
 from teamsynth.io import read_text
 from teamsynth.scenario.model import (
+    OTHERS_SETTINGS,
     Agent,
+    BeliefRegion,
+    CollisionRule,
     Grid,
     Heading,
     HiddenObstacle,
@@ -74,7 +77,9 @@ from teamsynth.scenario.model import (
     Patrol,
     ResolveAt,
     Scenario,
+    Sight,
     Stay,
+    TeammateModel,
     Visit,
 )
 from teamsynth.scenario.motion import Pose, cell_of
@@ -85,13 +90,17 @@ from teamsynth.scenario.validate import (
     start_state,
 )
 
-TOP_KEYS = ("name", "grid", "obstacle_types", "hidden", "agents")
+TOP_KEYS = ("name", "grid", "obstacle_types", "hidden", "agents", "collisions")
 GRID_KEYS = ("map", "cell_size")
 TYPE_KEYS = ("action", "resolve_at")
 HIDDEN_KEYS = ("cell", "type", "traversable", "seed")
 OBJECTIVES = ("patrol", "visit", "stay")
 AGENT_KEYS = ("capabilities", "motion", "start", "heading", *OBJECTIVES, "others")
-OTHERS = ("ignore", "avoid")
+OTHERS = tuple(OTHERS_SETTINGS)
+#: the settings one other agent may be given in the per-agent form of `others`
+SIGHTS = ("ignore", "observe", "avoid", "belief")
+BELIEF_KEYS = ("radius", "regions")
+RECTANGLE_KEYS = ("from", "to")
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _CELL = "a cell (an index or [row, col])"
@@ -207,6 +216,17 @@ class _Reader:
             raise self.fail(node, f"{what} must be {expected}, not {_describe(node)}")
         return v
 
+    def positive(self, node: Node, what: str, expected: str) -> float:
+        """A finite number above zero."""
+        v = self.value(node, what, expected)
+        if (
+            isinstance(v, bool)
+            or not isinstance(v, int | float)
+            or not (math.isfinite(v) and v > 0)
+        ):
+            raise self.fail(node, f"{what} must be {expected}, not {_describe(node)}")
+        return float(v)
+
     def name(self, node: Node, what: str) -> str:
         if not isinstance(node, ScalarNode) or not _NAME.match(node.value):
             raise self.fail(
@@ -275,25 +295,17 @@ class _Reader:
             types = self.obstacle_types(top["obstacle_types"][1], grid)
         hidden = self.hidden(top["hidden"][1], grid, types) if "hidden" in top else ()
         agents = self.agents(top["agents"][1], grid, hidden)
-        return Scenario(name, grid, types, hidden, agents, self.source)
+        collisions = self.collisions(top["collisions"][1], agents) if "collisions" in top else ()
+        return Scenario(name, grid, types, hidden, agents, self.source, collisions)
 
     def grid(self, node: Node) -> Grid:
         entries = self.mapping(node, "grid", GRID_KEYS, required=("map",))
         rows, cols, walls = self.grid_map(entries["map"][1])
         cell_size = 1.0
         if "cell_size" in entries:
-            size_node = entries["cell_size"][1]
-            v = self.value(size_node, "grid cell_size", "a number of metres")
-            if (
-                isinstance(v, bool)
-                or not isinstance(v, int | float)
-                or not (math.isfinite(v) and v > 0)
-            ):
-                raise self.fail(
-                    size_node,
-                    f"grid cell_size must be a positive number, not {_describe(size_node)}",
-                )
-            cell_size = float(v)
+            cell_size = self.positive(
+                entries["cell_size"][1], "grid cell_size", "a positive number"
+            )
         return Grid(rows, cols, walls, cell_size)
 
     def grid_map(self, node: Node) -> tuple[int, int, frozenset[int]]:
@@ -418,12 +430,20 @@ class _Reader:
         entries = self.mapping(node, "agents", None, item="agent")
         if not entries:
             raise self.fail(node, "agents: a scenario needs at least one agent")
+        names = tuple(entries)
         return tuple(
-            self.agent(name, key, value, grid, hidden) for name, (key, value) in entries.items()
+            self.agent(name, key, value, grid, hidden, names)
+            for name, (key, value) in entries.items()
         )
 
     def agent(
-        self, name: str, key: Node, node: Node, grid: Grid, hidden: tuple[HiddenObstacle, ...]
+        self,
+        name: str,
+        key: Node,
+        node: Node,
+        grid: Grid,
+        hidden: tuple[HiddenObstacle, ...],
+        names: tuple[str, ...],
     ) -> Agent:
         what = f"agent '{name}'"
         fields = self.mapping(node, what, AGENT_KEYS, ("capabilities", "motion", "start"), at=key)
@@ -456,12 +476,146 @@ class _Reader:
         target_node = fields[objective.kind][1]
         begin = start_state(motion, start, heading)
         self.check_reachable(what, target_node, objective, grid, motion, begin)
-        others = "ignore"
+        others, teammates = "ignore", ()
         if "others" in fields:
-            others = self.choice(fields["others"][1], "others setting", what, OTHERS, "settings")
+            others_node = fields["others"][1]
+            if isinstance(others_node, MappingNode):
+                teammates = self.teammates(others_node, what, name, names, grid)
+            else:
+                others = self.choice(others_node, "others setting", what, OTHERS, "settings")
         return Agent(
-            name, frozenset(capabilities), motion, start, heading, objective, others, self.at(key)
+            name,
+            frozenset(capabilities),
+            motion,
+            start,
+            heading,
+            objective,
+            others,
+            self.at(key),
+            teammates,
         )
+
+    def teammates(
+        self, node: MappingNode, what: str, me: str, names: tuple[str, ...], grid: Grid
+    ) -> tuple[tuple[str, TeammateModel], ...]:
+        """`others` per agent: NAME -> ignore | observe | avoid | {belief: {...}}."""
+        valid = ", ".join(n for n in names if n != me) or "(none)"
+        out = []
+        for other, (key, value) in self.mapping(node, f"{what} others", None, "agent").items():
+            if other == me:
+                raise self.fail(key, f"{what} cannot model itself; other agents are: {valid}")
+            if other not in names:
+                raise self.fail(
+                    key, f"{what} others: unknown agent '{other}'; other agents are: {valid}"
+                )
+            whose = f"{what}'s model of '{other}'"
+            if isinstance(value, MappingNode):
+                model = self.belief(value, whose, grid)
+            else:
+                sight = self.choice(value, "model", whose, SIGHTS, "models")
+                if sight == "belief":
+                    raise self.fail(value, f"{whose}: belief needs {{belief: {{radius: R}}}}")
+                model = TeammateModel(OTHERS_SETTINGS[sight], location=self.at(value))
+            out.append((other, model))
+        return tuple(out)
+
+    def belief(self, node: MappingNode, whose: str, grid: Grid) -> TeammateModel:
+        """`{belief: {radius: R, regions: {NAME: [cells or rectangles], ...}}}`."""
+        (key, body) = self.mapping(node, whose, ("belief",), ("belief",))["belief"]
+        fields = self.mapping(body, f"{whose} belief", BELIEF_KEYS, ("radius",), at=key)
+        radius_node = fields["radius"][1]
+        r = self.positive(radius_node, f"{whose} belief radius", "a positive number of cells")
+        regions: tuple[BeliefRegion, ...] = ()
+        if "regions" in fields:
+            regions = self.regions(fields["regions"][1], f"{whose} belief regions", grid)
+        return TeammateModel(Sight.BELIEF, float(r), regions, self.at(key))
+
+    def regions(self, node: Node, what: str, grid: Grid) -> tuple[BeliefRegion, ...]:
+        """Named regions that partition the free cells: each free cell in exactly one."""
+        owner: dict[int, str] = {}
+        out = []
+        for name, (key, value) in self.mapping(node, what, None, "region").items():
+            cells: list[int] = []
+            for item in self.sequence(value, f"{what} '{name}'", "a list of cells or rectangles"):
+                for cell in self.region_item(item, f"{what} '{name}'", grid):
+                    if cell in owner:
+                        row, col = grid.row_col(cell)
+                        raise self.fail(
+                            item,
+                            f"{what}: cell {cell} [{row}, {col}] is in both '{owner[cell]}' "
+                            f"and '{name}'; regions must not overlap",
+                        )
+                    owner[cell] = name
+                    cells.append(cell)
+            if not cells:
+                raise self.fail(key, f"{what}: region '{name}' has no free cell")
+            out.append(BeliefRegion(name, tuple(sorted(cells))))
+        missing = [c for c in grid.free_cells if c not in owner]
+        if not out:
+            raise self.fail(node, f"{what}: give at least one region, or leave regions out")
+        if missing:
+            row, col = grid.row_col(missing[0])
+            more = f" and {len(missing) - 1} more" if len(missing) > 1 else ""
+            raise self.fail(
+                node,
+                f"{what} must cover every free cell; cell {missing[0]} [{row}, {col}]{more} "
+                "is in none",
+            )
+        return tuple(out)
+
+    def region_item(self, node: Node, what: str, grid: Grid) -> list[int]:
+        """A cell, or a rectangle `{from: [r0, c0], to: [r1, c1]}` (corners included; its
+        walls left out)."""
+        if not isinstance(node, MappingNode):
+            return [self.cell(node, f"{what} cell", grid)]
+        corners = self.mapping(node, f"{what} rectangle", RECTANGLE_KEYS, RECTANGLE_KEYS)
+        (r0, c0), (r1, c1) = (
+            grid.row_col(self.cell_or_wall(corners[k][1], f"{what} rectangle {k}", grid))
+            for k in RECTANGLE_KEYS
+        )
+        return [
+            grid.cell(r, c)
+            for r in range(min(r0, r1), max(r0, r1) + 1)
+            for c in range(min(c0, c1), max(c0, c1) + 1)
+            if grid.free(grid.cell(r, c))
+        ]
+
+    def cell_or_wall(self, node: Node, what: str, grid: Grid) -> int:
+        """A cell inside the grid that may be a wall (a rectangle's corner)."""
+        walls = Grid(grid.rows, grid.cols, frozenset(), grid.cell_size)
+        return self.cell(node, what, walls)
+
+    def collisions(self, node: Node, agents: tuple[Agent, ...]) -> tuple[CollisionRule, ...]:
+        """`collisions: {A-B: true|false, ...}`: whether agents A and B can collide, over the
+        capability rule (a flier does not collide with a non-flier)."""
+        names = [a.name for a in agents]
+        valid = ", ".join(names)
+        if not isinstance(node, MappingNode):
+            raise self.fail(node, f"collisions must be a mapping, not {_describe(node)}")
+        out: list[CollisionRule] = []
+        for key, value in node.value:
+            text = key.value if isinstance(key, ScalarNode) else ""
+            pair = text.split("-")
+            if len(pair) != 2 or not all(_NAME.match(p) for p in pair):
+                raise self.fail(
+                    key, f"collisions: a key is two agent names joined by '-', not {_describe(key)}"
+                )
+            for p in pair:
+                if p not in names:
+                    raise self.fail(key, f"collisions: unknown agent '{p}'; agents are: {valid}")
+            if pair[0] == pair[1]:
+                raise self.fail(key, f"collisions: '{text}' pairs an agent with itself")
+            agents = frozenset(pair)
+            for rule in out:
+                if rule.agents == agents:
+                    raise self.fail(key, f"collisions: the pair '{text}' is given twice")
+            collide = self.value(value, f"collisions '{text}'", "true or false")
+            if not isinstance(collide, bool):
+                raise self.fail(
+                    value, f"collisions '{text}' must be true or false, not {_describe(value)}"
+                )
+            out.append(CollisionRule(agents, collide, self.at(key)))
+        return tuple(out)
 
     def objective(self, what: str, key: Node, fields: dict, grid: Grid, start: int) -> Objective:
         given = [k for k in OBJECTIVES if k in fields]

@@ -217,6 +217,41 @@ class Reach(Objective):
 OBJECTIVE_KINDS = ("patrol", "visit", "stay", "wait", "reach")
 
 
+class Sight(enum.Enum):
+    """How an agent models another agent in its spec."""
+
+    IGNORE = "ignore"  # not at all (the paper's quadcopter flies above Digit)
+    OBSERVE = "observe"  # its cell, always seen (`avoid` is the older spelling)
+    BELIEF = "belief"  # its cell while in sight, else the belief region it is in
+
+
+@dataclass(frozen=True)
+class BeliefRegion:
+    """A named part of a belief partition: "out of sight, somewhere in these cells"."""
+
+    name: str
+    cells: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class TeammateModel:
+    """How one agent models one other agent. `radius` (Euclidean, in cells) and `regions`
+    are for BELIEF only; no regions means one region of every free cell."""
+
+    sight: Sight
+    radius: float = 0.0
+    regions: tuple[BeliefRegion, ...] = ()
+    location: Location | None = field(default=None, compare=False)
+
+    def partition(self, grid: Grid) -> tuple[BeliefRegion, ...]:
+        """The belief regions, the default one spelled out."""
+        return self.regions or (BeliefRegion("anywhere", grid.free_cells),)
+
+
+#: the scalar `others` settings and what each means for every other agent
+OTHERS_SETTINGS = {"ignore": Sight.IGNORE, "observe": Sight.OBSERVE, "avoid": Sight.OBSERVE}
+
+
 @dataclass(frozen=True)
 class Agent:
     name: str
@@ -225,8 +260,34 @@ class Agent:
     start: int
     heading: Heading | None
     objective: Objective
-    #: "ignore" (default; the paper's quadcopter flies above Digit) or "avoid"
+    #: the scalar `others` setting for every other agent: "ignore" (default), "observe" or
+    #: "avoid" (its older spelling); `teammates` overrides it per agent
     others: str = "ignore"
+    location: Location | None = field(default=None, compare=False)
+    #: `others` given per agent: (other agent's name, model), in the file's order; an agent
+    #: not listed is ignored
+    teammates: tuple[tuple[str, TeammateModel], ...] = ()
+
+    def model_of(self, other: str) -> TeammateModel:
+        """How this agent models the agent named `other` (the one place that decides)."""
+        for name, model in self.teammates:
+            if name == other:
+                return model
+        if self.teammates:
+            return TeammateModel(Sight.IGNORE)
+        return TeammateModel(OTHERS_SETTINGS[self.others])
+
+
+#: the capability of agents that fly above the others
+FLY = "fly"
+
+
+@dataclass(frozen=True)
+class CollisionRule:
+    """A scenario's word on whether two agents can collide, over the capability rule."""
+
+    agents: frozenset[str]
+    collide: bool
     location: Location | None = field(default=None, compare=False)
 
 
@@ -239,6 +300,17 @@ class Scenario:
     #: in the scenario's order (the order agents move in a tick)
     agents: tuple[Agent, ...]
     source: str = "<scenario>"
+    #: overrides of `collide`'s capability rule, one per pair at most
+    collisions: tuple[CollisionRule, ...] = ()
+
+    def collide(self, a: Agent, b: Agent) -> bool:
+        """Whether agents `a` and `b` can collide: a flier (capability `fly`) flies above a
+        non-flier, so those two cannot; two fliers or two walkers can; a CollisionRule of
+        the scenario decides over that."""
+        for rule in self.collisions:
+            if rule.agents == {a.name, b.name}:
+                return rule.collide
+        return (FLY in a.capabilities) == (FLY in b.capabilities)
 
     def agent(self, name: str) -> Agent:
         for a in self.agents:
