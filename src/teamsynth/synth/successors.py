@@ -12,6 +12,7 @@ and its primed copy sit at the same bit of a code.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -187,56 +188,68 @@ def _expand(
     )
 
 
+#: paths as columns: (owner, edge reached, next-state bits set, next-state bits left free)
+_Rows = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
 def _follow(
     f: BddArrays, levels: Levels, start: int, stop: int, edges: np.ndarray, states: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """The paths from edges[i] through levels start..stop-1: (i, edge reached, next-state
-    bits set, next-state bits left free) rows, in no particular order.
+    bits set, next-state bits left free) rows, in no particular order, and the level they
+    stopped before: `stop`, or sooner once the paths have grown GROWTH times in number
+    (then merging them pays before they multiply further).
 
     A next-state variable that a path skips is free: recorded from the levels of the two
     nodes around the gap, and expanded only at the end (most paths die further down).
     """
     owner = np.flatnonzero(edges != FALSE)
-    edge = edges[owner]
-    value = np.zeros(len(owner), dtype=np.int64)
-    free = np.zeros(len(owner), dtype=np.int64)
-    at_level = f.level[edge >> 1]  # kept up to date for the rows that move
+    zeros = np.zeros(len(owner), dtype=np.int64)
+    rows: _Rows = (owner, edges[owner], zeros, zeros)
     entering = max(len(owner), 1)
     for level in range(start, stop):
-        at = np.flatnonzero(at_level == level)
-        if len(at) == 0:
-            continue
-        n = edge[at] >> 1
-        neg = edge[at] & 1
-        gaps = levels.gaps[level + 1]
-        if not levels.primed[level]:
-            # a current-state variable: the state's bit picks the branch
-            bit = (states[owner[at]] >> levels.shift[level]) & 1
-            child = np.where(bit == 1, f.high[n], f.low[n]) ^ neg
-            edge[at] = child
-            at_level[at] = below = f.level[child >> 1]
-            free[at] |= gaps[below]
-        else:
-            # a next-state variable: both values, each down its branch (the high one as
-            # a new row)
-            low, high = f.low[n] ^ neg, f.high[n] ^ neg
-            low_level, high_level = f.level[low >> 1], f.level[high >> 1]
-            high_free = free[at] | gaps[high_level]
-            edge[at] = low
-            at_level[at] = low_level
-            free[at] |= gaps[low_level]
-            owner = np.concatenate((owner, owner[at]))
-            value = np.concatenate((value, value[at] | (1 << int(levels.shift[level]))))
-            free = np.concatenate((free, high_free))
-            edge = np.concatenate((edge, high))
-            at_level = np.concatenate((at_level, high_level))
-        alive = edge != FALSE
-        if not alive.all():
-            owner, edge, value, free = owner[alive], edge[alive], value[alive], free[alive]
-            at_level = at_level[alive]
-        if len(owner) > GROWTH * entering:
-            return owner, edge, value, free, level + 1
-    return owner, edge, value, free, stop
+        here = f.level[rows[1] >> 1] == level
+        if here.all():
+            # usually every path stands at this level: whole columns, no index arrays
+            rows = _step(f, levels, level, states, rows)
+        elif here.any():
+            others = [column[~here] for column in rows]
+            moved = _step(f, levels, level, states, _rows(column[here] for column in rows))
+            rows = _rows(np.concatenate(pair) for pair in zip(others, moved, strict=True))
+        if len(rows[0]) > GROWTH * entering:
+            return (*rows, level + 1)
+    return (*rows, stop)
+
+
+def _rows(columns: Iterable[np.ndarray]) -> _Rows:
+    owner, edge, value, free = columns
+    return owner, edge, value, free
+
+
+def _step(f: BddArrays, levels: Levels, level: int, states: np.ndarray, rows: _Rows) -> _Rows:
+    """Rows (owner, edge, value, free) whose node is at `level`, one level down; paths
+    that reach FALSE are dropped."""
+    owner, edge, value, free = rows
+    n, neg = edge >> 1, edge & 1
+    gaps = levels.gaps[level + 1]
+    if not levels.primed[level]:
+        # a current-state variable: the state's bit picks the branch
+        bit = (states[owner] >> levels.shift[level]) & 1
+        child = np.where(bit == 1, f.high[n], f.low[n]) ^ neg
+        live = np.flatnonzero(child != FALSE)
+        child = child[live]
+        return owner[live], child, value[live], free[live] | gaps[f.level[child >> 1]]
+    # a next-state variable: both values, each down its branch
+    low, high = f.low[n] ^ neg, f.high[n] ^ neg
+    low_live, high_live = np.flatnonzero(low != FALSE), np.flatnonzero(high != FALSE)
+    child = np.concatenate((low[low_live], high[high_live]))
+    set_bit = 1 << int(levels.shift[level])
+    return (
+        np.concatenate((owner[low_live], owner[high_live])),
+        child,
+        np.concatenate((value[low_live], value[high_live] | set_bit)),
+        np.concatenate((free[low_live], free[high_live])) | gaps[f.level[child >> 1]],
+    )
 
 
 def _with_free_bits(
