@@ -106,8 +106,9 @@ def _block_texts(nodes: NodeBlocks, width: int) -> Iterator[str]:
     count = len(nodes)  # type: ignore[arg-type]
     for first, states, ranks, offsets, trans in nodes.blocks():
         last = first + len(states) == count
-        ranks, offsets = np.asarray(ranks), np.asarray(offsets, dtype=np.int64)
-        yield _block_lines(first, states, ranks, offsets, trans, width, last)
+        yield _block_lines(
+            first, states, np.asarray(ranks), np.asarray(offsets, np.int64), trans, width, last
+        )
 
 
 #: the fixed text of a node line, around its id, rank, state and transitions
@@ -198,7 +199,7 @@ def _number_cells(values: np.ndarray, digits: int, suffix: str = "") -> np.ndarr
     for place in reversed(range(digits)):
         rest, digit = np.divmod(rest, ten)
         # a zero with nothing before it is no digit, except in the units place
-        shown = (rest > 0) | (digit > 0) if place < digits - 1 else True
+        shown = (rest != 0) | (digit != 0) if place < digits - 1 else True
         cells[:, place] = np.where(shown, digit + ord("0"), 0)
     return cells
 
