@@ -153,7 +153,7 @@ def _block_lines(
     trans_at = np.arange(len(trans)) + np.repeat(line_start + per_head - local, degree)
     items[trans_at] = _cell_items(trans_cells)
     items[line_start + per_head + degree] = _cell_items(tail)
-    flat = lines.reshape(-1)
+    flat = items.view(np.uint8)
     return flat[flat != 0].tobytes().decode("ascii")
 
 
@@ -178,7 +178,8 @@ def _head_cells(
 
 def _cell_items(matrix: np.ndarray, cell: int | None = None) -> np.ndarray:
     """A byte matrix's cells (its rows, or `cell` bytes each) as one array of items."""
-    return matrix.view(f"V{cell or matrix.shape[1]}").ravel()
+    # (np.concatenate may lay a small matrix out by columns)
+    return np.ascontiguousarray(matrix).view(f"V{cell or matrix.shape[1]}").ravel()
 
 
 def _bytes(text: str) -> np.ndarray:
