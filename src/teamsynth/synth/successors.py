@@ -146,15 +146,20 @@ def _expand(
     f: BddArrays, levels: Levels, start: int, edges: np.ndarray, states: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For each i, the next-state bits at levels >= start on the paths from edges[i] that
-    agree with states[i]: (i, bits, free bits) rows, in no particular order.
+    agree with states[i]: (i, bits, free bits) rows, ordered by i.
 
-    After BAND levels, paths that stand at the same node with the same unread bits of their
-    state have the same continuations: those are computed once, for one representative,
-    and joined back. This is what makes a batch cost less than its states one by one.
+    After a band of levels, paths that stand at the same node with the same unread bits of
+    their state have the same continuations: those are computed once, for one
+    representative, and joined back. This is what makes a batch cost less than its states
+    one by one.
     """
     owner, edge, value, free, stop = _follow(
         f, levels, start, min(start + BAND, levels.count), edges, states
     )
+    # rows by owner (they come as a few sorted runs, which a stable sort merges fast), so
+    # that the joined rows come out by owner as well
+    by_owner = np.argsort(owner, kind="stable")
+    owner, edge, value, free = owner[by_owner], edge[by_owner], value[by_owner], free[by_owner]
     if stop == levels.count:
         return owner, value, free
     width = levels.width
@@ -170,17 +175,15 @@ def _expand(
     group = np.empty(len(order), dtype=np.int64)
     group[order] = np.cumsum(first) - 1
     sub_owner, sub_value, sub_free = _expand(f, levels, stop, edge_s[first], unread_s[first])
-    # join: every path gets every continuation of its group (sub_owner comes as a few
-    # sorted runs, which a stable sort merges fast)
-    by_group = np.argsort(sub_owner, kind="stable")
+    # join: every path gets every continuation of its group (the continuations come
+    # ordered by group)
     count = np.bincount(sub_owner, minlength=int(first.sum()))
     begin = np.cumsum(count) - count
     repeat = count[group]
     total = int(repeat.sum())
     # the k-th copy of a path takes its group's k-th continuation: one repeat of (where
     # the group's continuations begin, less where the path's copies begin), plus k
-    shift = np.repeat(begin[group] - (np.cumsum(repeat) - repeat), repeat)
-    pick = by_group[shift + np.arange(total)]
+    pick = np.repeat(begin[group] - (np.cumsum(repeat) - repeat), repeat) + np.arange(total)
     return (
         np.repeat(owner, repeat),
         np.repeat(value, repeat) | sub_value[pick],
