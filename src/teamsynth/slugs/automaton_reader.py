@@ -485,7 +485,7 @@ def _check_nodes(nodes: _Nodes, a: dict[str, np.ndarray], width: int, loc: Locat
         bad_trans[has] = np.maximum.reduceat(a["targets"], offsets[has]) >= count
     duplicate = np.zeros(count, dtype=bool)
     valid = np.flatnonzero(~bad_key)
-    if len(valid):
+    if len(valid) and not np.array_equal(ids, np.arange(count)):  # in order: all distinct
         order = valid[np.argsort(ids[valid], kind="stable")]
         again = ids[order][1:] == ids[order][:-1]
         duplicate[order[1:][again]] = True

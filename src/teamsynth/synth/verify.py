@@ -44,13 +44,16 @@ Problems name their part as "variables", "structure", "ENV_INIT", "SYS_INIT", "i
 coverage", "SYS_TRANS", "ENV_TRANS", "ENV_TRANS coverage" or "SYS_LIVENESS j" (j counts from 0,
 as SLUGS's ranks do); at most MAX_PER_PART are listed per part, the rest only counted.
 
-Speed: formulas are evaluated on all edges at once, bit-parallel (one bit per edge, numpy
-arrays), clause by clause, so the first violated clause of every edge comes for free. BDDs are
-used only where a check quantifies over valuations (the coverage checks 2 and 4), on a manager
-of the verifier's own holding just ENV_INIT, SYS_INIT and ENV_TRANS (never SYS_TRANS, often
-the largest). Coverage is decided by counting (distinct inputs of the successors against the
-valuations of ENV_TRANS restricted to the node, one restriction per distinct projection of the
-node's state on ENV_TRANS's support); a BDD difference is formed only to show a missing
+Speed and memory (a strategy may have millions of nodes and a hundred million transitions):
+the nodes are arrays (one row of bits per variable, successors as CSR offsets and targets,
+taken as they are from the file's reader), and formulas are evaluated bit-parallel (one bit
+per edge, numpy arrays) on a batch of transitions at a time, clause by clause, so the first
+violated clause of every edge comes for free. BDDs are used only where a check quantifies
+over valuations (the coverage checks 2 and 4), on a manager of the verifier's own holding
+just ENV_INIT, SYS_INIT and ENV_TRANS (never SYS_TRANS, often the largest). Coverage is
+decided by counting: distinct inputs of the successors against the valuations of ENV_TRANS
+with the node's values fixed, counted for thousands of nodes at once in one pass over the
+BDD's nodes (`_restricted_counts`); a BDD difference is formed only to show a missing
 valuation. SCCs come from an iterative Tarjan (no recursion limit).
 """
 
@@ -77,10 +80,10 @@ from teamsynth.synth.result import Semantics
 MAX_PER_PART = 20
 #: clause text longer than this is shortened in messages
 _TEXT_WIDTH = 72
-#: cells of _restricted_counts' table (BDD nodes × rows, floats) at a time: 128 MB
-_COUNT_CELLS = 1 << 24
+#: cells of _restricted_counts' table (BDD nodes × rows, floats) at a time: 32 MB
+_COUNT_CELLS = 1 << 22
 #: transitions evaluated at a time (what is made per transition stays a few times this)
-_BATCH = 1 << 22
+_BATCH = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -418,10 +421,12 @@ class _Verifier:
                 truth[first : first + len(src)] = cols.run(program)
         return out
 
-    def rows(self, variables: Sequence[int], nodes: np.ndarray | None = None) -> np.ndarray:
-        """Node × variable matrix of the given variables' values (all nodes, or `nodes`)."""
-        picked = self.bits[list(variables)]
-        return (picked if nodes is None else picked[:, nodes]).T
+    def rows(
+        self, variables: Sequence[int], nodes: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The distinct rows of the node × variable matrix of `variables` (over all nodes,
+        or `nodes`), and each node's index among them; see _rows."""
+        return _rows(self.bits, list(variables), nodes)
 
     def init_truth(self) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], list[np.ndarray]]:
         """Per node: ENV_INIT, SYS_INIT, and each clause of both, evaluated on its state."""
@@ -468,7 +473,7 @@ class _Verifier:
             target = env_init & self.bdd("SYS_INIT")
             demand = "a state allowed by ENV_INIT ∧ SYS_INIT"
             rule = "robotics semantics: every such state must be an initial node"
-        rows, _ = _rows(self.rows(range(width), good))
+        rows, _ = self.rows(range(width), good)
         if len(rows) == _count(mgr, target, width):
             return  # the initial nodes' distinct rows, all inside `target`, fill it
         covered = mgr.false
@@ -555,9 +560,9 @@ class _Verifier:
         # ENV_TRANS restricted to u depends only on u's values of its pre variables
         support = env_trans.support
         pre_support = [v for v in self.names if v in support]
-        proj, proj_id = _rows(self.rows([self.index[v] for v in pre_support], nodes_r))
+        proj, proj_id = self.rows([self.index[v] for v in pre_support], nodes_r)
         expected = _restricted_counts(mgr, env_trans, pre_support, proj, set(post_inputs))
-        in_rows, in_id = _rows(self.rows(range(len(inputs))))
+        in_rows, in_id = self.rows(range(len(inputs)))
         have = np.zeros(self.n, dtype=np.int64)
         for first, src, dst in self.edge_batches():  # a batch holds whole nodes
             legal = self.env_legal[first : first + len(src)] & reachable[src]
@@ -711,22 +716,30 @@ def _ints(values: np.ndarray) -> array:
     return array("q", np.ascontiguousarray(values, dtype=np.int64).tobytes())
 
 
-def _rows(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct rows of a 0/1 matrix and each row's index among them."""
-    n, width = matrix.shape
-    if width == 0:
-        return np.zeros((1 if n else 0, 0), dtype=matrix.dtype), np.zeros(n, dtype=np.int64)
-    # sorting rows as one integer (or a few bytes) each is far faster than rows of bits;
-    # the integer is built a column at a time (a whole int64 copy of the matrix would
-    # take 8 bytes per node and variable)
-    if width < 63:
+def _rows(
+    bits: np.ndarray, variables: list[int], nodes: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of the 0/1 matrix bits[variables][:, nodes].T and each row's index
+    among them, without making the matrix (it may be nodes × variables of millions)."""
+    n = bits.shape[1] if nodes is None else len(nodes)
+
+    def values(v: int) -> np.ndarray:
+        return bits[v] if nodes is None else bits[v][nodes]
+
+    if not variables:
+        return np.zeros((1 if n else 0, 0), dtype=np.uint8), np.zeros(n, dtype=np.int64)
+    # sorting rows as one integer each (built a column at a time) is far faster than rows
+    # of bits; wider rows are sorted as bytes
+    if len(variables) < 63:
         keys = np.zeros(n, dtype=np.int64)
-        for j in range(width):
-            keys |= matrix[:, j].astype(np.int64) << j
+        for j, v in enumerate(variables):
+            keys |= values(v).astype(np.int64) << j
+        _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
     else:
-        keys = np.packbits(matrix.astype(np.uint8), axis=1)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    return matrix[first], inverse.reshape(-1)
+        packed = np.packbits(np.stack([values(v) for v in variables], axis=1), axis=1)
+        _, first, inverse = np.unique(packed, axis=0, return_index=True, return_inverse=True)
+    chosen = first if nodes is None else nodes[first]
+    return bits[np.ix_(variables, chosen)].T.copy(), inverse.reshape(-1)
 
 
 def _count(mgr: cudd.BDD, u: cudd.Function, nvars: int) -> float:
