@@ -18,6 +18,7 @@ from teamsynth.compiler.gr1 import Var
 from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import (
     Agent,
+    CollisionRule,
     Grid,
     Heading,
     HiddenObstacle,
@@ -44,7 +45,11 @@ def bot(start: int, objective: Objective, name: str = "bot") -> Agent:
 
 
 def scenario(grid: Grid, *agents: Agent, hidden=()) -> Scenario:
-    return Scenario("test", grid, TYPES, tuple(hidden), agents)
+    """Every pair of agents can collide, the quadcopter too: these tests are about agents
+    that meet (test_belief has the capability rule, a flier above a walker)."""
+    pairs = {frozenset((a.name, b.name)) for a in agents for b in agents if a != b}
+    rules = tuple(CollisionRule(p, True) for p in sorted(pairs, key=sorted))
+    return Scenario("test", grid, TYPES, tuple(hidden), agents, collisions=rules)
 
 
 def patrol(a: int, b: int) -> Objective:

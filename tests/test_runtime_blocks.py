@@ -298,7 +298,7 @@ def test_agents_that_avoid_each_other_never_share_a_cell_and_a_mutual_wait_is_a_
     environment assumption): the run does not crash or spin, it reports a deadlock."""
     s = scenario(
         "  a: {capabilities: [push], motion: omni, start: 8, patrol: [8, 26], others: avoid}\n"
-        "  b: {capabilities: [fly], motion: omni, start: 12, patrol: [12, 22], others: avoid}\n",
+        "  b: {capabilities: [grab], motion: omni, start: 12, patrol: [12, 22], others: avoid}\n",
         map_=OPEN_ROOM,
     )
     result = simulate(s, RunOptions(deadlock_ticks=5))
@@ -311,7 +311,7 @@ def test_agents_that_avoid_each_other_never_share_a_cell_and_a_mutual_wait_is_a_
 def test_an_ignoring_agent_walking_onto_an_avoiding_one_needs_an_operator_not_a_traceback():
     s = scenario(
         "  a: {capabilities: [push], motion: omni, start: 8, patrol: [8, 26], others: avoid}\n"
-        "  b: {capabilities: [fly], motion: omni, start: 12, patrol: [12, 22]}\n",
+        "  b: {capabilities: [grab], motion: omni, start: 12, patrol: [12, 22]}\n",
         map_=OPEN_ROOM,
     )
     result = simulate(s, RunOptions())

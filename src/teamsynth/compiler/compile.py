@@ -24,7 +24,13 @@ The formulation is the paper's, with the smallest encoding that carries it:
 - **Other agents**, `others: ignore` (the default): ignored (the paper's assumption that the
   quadcopter flies above Digit), so there are no inputs, the environment has a single trivial
   move, and the strategy is the agent's plan.
-- **Other agents**, `others: avoid`: fully observed moving obstacles, their motion an
+- **Other agents**, each modelled as `Agent.model_of` says: ignored, observed (below) or
+  through belief (`belief`'s docstring: the input also takes one value per belief region, and
+  the output `prev_<agent>` remembers where the agent last looked from). Collision lines (the
+  other never moves onto this agent, this agent never where the other moves to, and no two
+  others in one cell) are written only for agents that can collide (`Scenario.collide`: by
+  capability, a flier above a walker cannot; the scenario's `collisions` decide over that).
+- **Other agents**, observed (`others: avoid` or `observe`): moving obstacles, their motion an
   environment assumption. Each other agent o is an integer INPUT `cell_<o>` over the range of
   `cell_<agent>`; ENV_INIT is where o stands. ENV_TRANS: o stays or moves N/E/S/W into a free
   cell, the omni rule whatever o's model: exact for omni, a sound over-approximation of the
@@ -56,6 +62,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 
+from teamsynth.compiler.belief import BeliefInput, belief_lines
 from teamsynth.compiler.encoding import decode
 from teamsynth.compiler.gr1 import GR1Spec, Line, Var, comment
 from teamsynth.errors import InvariantViolation, TeamsynthError
@@ -69,6 +76,7 @@ from teamsynth.scenario.model import (
     Patrol,
     Reach,
     Scenario,
+    Sight,
     Stay,
     Visit,
     Wait,
@@ -93,8 +101,13 @@ class AgentEncoding:
     moving: Var | None = None
     scout: Var | None = None
     visit: Var | None = None
-    #: `others: avoid`: each other agent's name and the input holding its cell, scenario order
+    #: each other agent modelled (observed or through belief): its name and the input holding
+    #: its cell (or belief value), scenario order
     other_cells: tuple[tuple[str, Var], ...] = ()
+    #: the belief inputs among `other_cells`, and what their values mean
+    beliefs: tuple[BeliefInput, ...] = ()
+    #: with beliefs: where the agent stood one step ago (see `belief`)
+    prev: Var | None = None
 
     @property
     def outputs(self) -> tuple[Var, ...]:
@@ -102,7 +115,7 @@ class AgentEncoding:
         # variable, FALSE first): heading first makes Digit prefer, between equally short
         # routes, the turn towards the lower heading code (N, then E, S, W), the routes
         # the paper's Digit took on its case-study maps.
-        ordered = (self.heading, self.moving, self.cell, self.scout, self.visit)
+        ordered = (self.heading, self.moving, self.cell, self.scout, self.visit, self.prev)
         return tuple(v for v in ordered if v is not None)
 
     @property
@@ -110,8 +123,13 @@ class AgentEncoding:
         return tuple(v for _, v in self.other_cells)
 
     def input_values(self, cells: Mapping[str, int]) -> dict[str, int]:
-        """Input values from the other agents' observed cells (by agent name)."""
+        """Input values from the other agents' observed cells (by agent name); a belief
+        input's value comes from `BeliefInput.observe`."""
         return {v.name: int(cells[name]) for name, v in self.other_cells}
+
+    def belief_of(self, other: str) -> BeliefInput | None:
+        """The belief input modelling `other`, or None (observed fully, or ignored)."""
+        return next((b for b in self.beliefs if b.other == other), None)
 
     @property
     def pose(self) -> tuple[Var, Var]:
@@ -355,14 +373,22 @@ def _encoding(scenario: Scenario, agent: Agent, objective: Objective) -> AgentEn
         if not objective.targets:
             raise SpecCompileError("visit needs at least one cell", objective.location)
         visit = Var(f"visit_{n}", 0, len(objective.targets))
-    others: tuple[tuple[str, Var], ...] = ()
-    if agent.others == "avoid":
-        others = tuple(
-            (o.name, Var(f"cell_{o.name}", cell.low, cell.high))
-            for o in scenario.agents
-            if o.name != n
-        )
-    return AgentEncoding(n, agent.motion, cell, heading, moving, scout, visit, others)
+    others: list[tuple[str, Var]] = []
+    beliefs: list[BeliefInput] = []
+    for o in scenario.agents:
+        model = agent.model_of(o.name)
+        if o.name == n or model.sight is Sight.IGNORE:
+            continue
+        var = Var(f"cell_{o.name}", cell.low, cell.high)
+        if model.sight is Sight.BELIEF:
+            regions = model.partition(scenario.grid)
+            var = Var(var.name, cell.low, cell.bounds[1] + len(regions))
+            beliefs.append(BeliefInput(o.name, var, model.radius, regions, cell.bounds[1] + 1))
+        others.append((o.name, var))
+    prev = Var(f"prev_{n}", cell.low, cell.high) if beliefs else None
+    return AgentEncoding(
+        n, agent.motion, cell, heading, moving, scout, visit, tuple(others), tuple(beliefs), prev
+    )
 
 
 def compile_agent(
@@ -407,9 +433,16 @@ def compile_agent(
     init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
     if enc.scout is not None:
         init.append(Line(_is(enc.scout, scout)))
+    if enc.prev is not None:
+        init.append(Line(_is(enc.prev, here)))
     o_init, o_trans, o_live = _objective_lines(enc, objective, begin, settle)
     rest = notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
     rest += list(env.sys_trans) + o_trans
+    if enc.prev is not None:
+        rest += [
+            comment("where the agent stood one step ago"),
+            Line(f"{enc.prev.name}' = {enc.cell.name}"),
+        ]
 
     def make_gr1() -> GR1Spec:
         return GR1Spec(
@@ -479,40 +512,71 @@ def _avoid_lines(
     crowd: tuple[_Other, ...],
     known: tuple[int | HiddenObstacle, ...],
 ) -> _Env:
-    """Other agents as fully observed moving obstacles (see the module docstring)."""
+    """Other agents as moving obstacles, observed or through belief (the module docstring and
+    `belief`'s); collisions only between agents that can collide (`Scenario.collide`)."""
     grid, me = scenario.grid, enc.agent
-    taken = {here: me}
+    agent = scenario.agent(me)
+    modelled = {name: var for name, var in enc.other_cells}
+    taken: list[tuple[int, Agent]] = [(here, agent)]
     init, trans, live = [], [], []
-    sys_trans = [comment("collision avoidance: never where another agent moves to")]
-    for other, (_, var) in zip(crowd, enc.other_cells, strict=True):
+    sys_trans = []
+    for other in crowd:
         o, cell = other.agent, other.cell
-        if cell in taken:
+        if o.name not in modelled:
+            continue
+        var, belief = modelled[o.name], enc.belief_of(o.name)
+        collide = scenario.collide(agent, o)
+        meets = [a.name for at, a in taken if at == cell and scenario.collide(a, o)]
+        if meets:
             raise SpecCompileError(
-                f"agents '{taken[cell]}' and '{o.name}' are both at {cell}; "
+                f"agents '{meets[0]}' and '{o.name}' are both at {cell}; "
                 f"under others: avoid no two agents share a cell"
             )
-        taken[cell] = o.name
+        taken.append((cell, o))
         _, avoided = _avoided(scenario, o, known)
         if cell in avoided:
             raise SpecCompileError(f"agent '{o.name}' is at {cell}, on an obstacle it avoids")
-        init.append(Line(_is(var, cell)))
-        how = "exact" if o.motion is Motion.OMNI else "over-approximating its heading model"
-        trans.append(comment(f"{o.name} stays or moves N/E/S/W (the omni rule, {how})"))
-        for c in grid.free_cells:
-            nexts = " | ".join(_is(var, n, True) for n in sorted(mm.omni(grid, c)))
-            trans.append(Line(f"{_is(var, c)} -> ({nexts})"))
+        seen = cell if belief is None else belief.observe(grid, cell, here)
+        init.append(Line(_is(var, seen)))
+        if belief is None:
+            how = "exact" if o.motion is Motion.OMNI else "over-approximating its heading model"
+            trans.append(comment(f"{o.name} stays or moves N/E/S/W (the omni rule, {how})"))
+            for c in grid.free_cells:
+                nexts = " | ".join(_is(var, n, True) for n in sorted(mm.omni(grid, c)))
+                trans.append(Line(f"{_is(var, c)} -> ({nexts})"))
+        else:
+            if enc.prev is None:
+                raise InvariantViolation("a belief input comes with the previous own cell")
+            positions = frozenset(grid.free_cells) - set(avoided)
+            trans += belief_lines(grid, enc.cell, enc.prev, belief, positions)
         if avoided:
             trans.append(comment(f"{o.name} never enters the known obstacles it avoids"))
             trans += [Line(f"!({_is(var, c, True)})") for c in avoided]
-        trans.append(comment(f"{o.name} never moves onto {me}"))
-        trans.append(Line(f"{var.name}' != {enc.cell.name}"))
-        live += _liveness_lines(grid, enc, o, other.objective, cell, var, avoided)
-        sys_trans.append(Line(f"{enc.cell.name}' != {var.name}'"))
-    inputs = enc.inputs
-    if len(inputs) > 1:
+        if collide:
+            trans.append(comment(f"{o.name} never moves onto {me}"))
+            trans.append(Line(f"{var.name}' != {enc.cell.name}"))
+        live += _liveness_lines(grid, enc, o, other.objective, cell, var, avoided, belief)
+        if collide:
+            if not sys_trans:
+                sys_trans.append(comment("collision avoidance: never where another agent moves to"))
+            sys_trans.append(Line(f"{enc.cell.name}' != {var.name}'"))
+    pairs = [
+        (a, b)
+        for i, a in enumerate(crowd)
+        for b in crowd[i + 1 :]
+        if a.agent.name in modelled
+        and b.agent.name in modelled
+        and scenario.collide(a.agent, b.agent)
+    ]
+    if pairs:
         trans.append(comment("no two other agents move onto one cell"))
-        for i, a in enumerate(inputs):
-            trans += [Line(f"{a.name}' != {b.name}'") for b in inputs[i + 1 :]]
+    for a, b in pairs:
+        va, vb = modelled[a.agent.name], modelled[b.agent.name]
+        unequal = f"{va.name}' != {vb.name}'"
+        if enc.belief_of(a.agent.name) or enc.belief_of(b.agent.name):
+            # two belief values may be equal: both out of sight is no meeting
+            unequal = f"{unequal} | {va.name}' > {enc.cell.bounds[1]}"
+        trans.append(Line(unequal))
     return _Env(tuple(init), tuple(trans), tuple(live), tuple(sys_trans))
 
 
@@ -540,9 +604,11 @@ def _liveness_lines(
     cell: int,
     var: Var,
     avoided: tuple[int, ...],
+    belief: BeliefInput | None = None,
 ) -> list[Line]:
     """`other` keeps entering its targets, unless this agent stands on one or in the only way
-    there (a cell whose removal cuts `other` off from them)."""
+    there (a cell whose removal cuts `other` off from them). Through belief, a target's
+    region's belief value counts too: the other agent may be on it out of sight."""
     lines: list[Line] = []
     me = enc.cell
     for targets in _live_targets(objective, cell):
@@ -553,6 +619,8 @@ def _liveness_lines(
             lines.append(comment(f"{other.name} cannot reach {name}: no assumption"))
             continue
         options = [_is(var, t) for t in sorted(goal)]
+        if belief is not None:
+            options += [_is(var, v) for v in sorted({belief.region_value(t) for t in goal})]
         for m in sorted(reach):
             cut = reach - _reach(grid, goal - {m}, {*avoided, m}) - {m}
             if cut == reach - {m}:
@@ -612,9 +680,28 @@ def _header(scenario: Scenario, agent: Agent, enc: AgentEncoding, objective: Obj
     ]
     if enc.heading is not None and enc.moving is not None:
         lines.append(f"{enc.heading.name}: 0=N 1=E 2=S 3=W; {enc.moving.name}: false after a stop")
-    if enc.other_cells:
+    every = [scenario.agent(name) for name, _ in enc.other_cells]
+    if (
+        enc.other_cells
+        and not enc.beliefs
+        and agent.others == "avoid"
+        and all(scenario.collide(agent, o) for o in every)
+    ):
         names = ", ".join(v.name for v in enc.inputs)
         lines.append(f"inputs {names}: the other agents' cells (others: avoid), never shared")
+    elif enc.other_cells:
+        for o, (_, var) in zip(every, enc.other_cells, strict=True):
+            b = enc.belief_of(o.name)
+            seen = (
+                "cell, always seen"
+                if b is None
+                else f"cell within sight (radius {b.radius:g}), else {b.first} + "
+                f"the index of its belief region ({', '.join(r.name for r in b.regions)})"
+            )
+            meet = "never shared" if scenario.collide(agent, o) else "they cannot collide"
+            lines.append(f"input {var.name}: {o.name}'s {seen}; {meet}")
+        if enc.prev is not None:
+            lines.append(f"{enc.prev.name}: {agent.name}'s cell one step ago (for belief)")
     elif agent.others == "avoid":
         lines.append("no inputs: there is no other agent to avoid (others: avoid)")
     else:
