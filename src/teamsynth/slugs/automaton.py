@@ -196,12 +196,13 @@ def _number_cells(values: np.ndarray, digits: int, suffix: str = "") -> np.ndarr
     cells = np.zeros((len(values), digits + len(suffix)), dtype=np.uint8)
     cells[:, digits:] = _bytes(suffix)
     rest = values.astype(np.uint64 if digits > 9 else np.uint32)  # narrow division is faster
-    ten = rest.dtype.type(10)
     for place in reversed(range(digits)):
-        rest, digit = np.divmod(rest, ten)
-        # a zero with nothing before it is no digit, except in the units place
-        shown = (rest != 0) | (digit != 0) if place < digits - 1 else True
-        cells[:, place] = np.where(shown, digit + ord("0"), 0)
+        higher = rest // 10
+        digit = np.subtract(rest, higher * 10).astype(np.uint8) + ord("0")
+        if place < digits - 1:
+            digit *= rest != 0  # nothing left at this place: a leading zero, no digit
+        cells[:, place] = digit
+        rest = higher
     return cells
 
 
