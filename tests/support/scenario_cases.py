@@ -1,5 +1,6 @@
-"""The one registry of scenario cases: each file in scenarios/, the options it runs with, the
-outcome expected in each coordination mode it is run in, and that run's golden trace.
+"""The one registry of scenario cases: each file in scenarios/ (and the test scenarios in
+tests/scenarios/ that have a golden trace), the options it runs with, the outcome expected in
+each coordination mode it is run in, and that run's golden trace.
 
 The golden tests (tests/test_golden.py, and `make golden` through support/golden_runs.py),
 the narratives (tests/test_runtime_narratives.py) and the checked-in specs
@@ -21,6 +22,7 @@ from teamsynth.scenario.model import Scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
+TEST_SCENARIOS = ROOT / "tests" / "scenarios"
 GOLDEN = ROOT / "tests" / "golden"
 RESYNTHESIS, ASSIGNABLE = "resynthesis", "assignable"
 
@@ -31,10 +33,11 @@ class ScenarioCase:
     #: coordination mode -> the outcome its run ends with
     outcomes: Mapping[str, Outcome]
     options: RunOptions = field(default_factory=RunOptions)
+    folder: Path = SCENARIOS
 
     @property
     def path(self) -> Path:
-        return SCENARIOS / f"{self.name}.yaml"
+        return self.folder / f"{self.name}.yaml"
 
     def scenario(self) -> Scenario:
         return load_scenario(self.path)
@@ -88,7 +91,14 @@ CASES: tuple[ScenarioCase, ...] = (
     ScenarioCase("door-flipped", _completes(RESYNTHESIS)),
     ScenarioCase("door-even", _completes(RESYNTHESIS)),
 )
-RUNS: tuple[ScenarioRun, ...] = tuple(run for case in CASES for run in case.runs())
+#: teammates that avoid each other (issue 11): deadlock resolution, and a true deadlock
+TEST_CASES: tuple[ScenarioCase, ...] = (
+    ScenarioCase("two_fliers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    ScenarioCase("corridor_bay", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    ScenarioCase("doorway", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    ScenarioCase("corridor", {RESYNTHESIS: Outcome.DEADLOCK}, folder=TEST_SCENARIOS),
+)
+RUNS: tuple[ScenarioRun, ...] = tuple(run for case in CASES + TEST_CASES for run in case.runs())
 
 
 def scenario_run(name: str) -> ScenarioRun:

@@ -1,6 +1,7 @@
 """Checks every run's trace must pass, whatever the scenario: replayed against the actual
-world, no agent ever stands in a cell it cannot occupy, and every step obeys the agent's
-motion model (no teleport, Digit never reverses). And what a trace tells, read from its
+world, no agent ever stands in a cell it cannot occupy, every step obeys the agent's
+motion model (no teleport, Digit never reverses), and two agents that can collide never
+share a cell nor swap cells through each other in one tick. And what a trace tells, read from its
 events, for tests to derive their expectations from instead of copying tick numbers."""
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from typing import Any
 
 from teamsynth.runtime.trace import Trace
 from teamsynth.runtime.world import World
-from teamsynth.scenario.model import Heading, Motion, Scenario
+from teamsynth.scenario.model import Agent, Heading, Motion, Scenario
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E"}
 
@@ -30,7 +31,31 @@ def world_per_tick(scenario: Scenario, trace: Trace) -> list[World]:
     return out
 
 
+def can_collide(a: Agent, b: Agent) -> bool:
+    """Whether two agents can collide: unless both ignore the others (the paper's
+    quadcopter flies above Digit), an agent that avoids others stands where they can meet it."""
+    return a.others != "ignore" or b.others != "ignore"
+
+
+def check_no_collisions(scenario: Scenario, trace: Trace) -> None:
+    pairs = [
+        (a, b) for i, a in enumerate(scenario.agents) for b in scenario.agents[i + 1 :]
+        if can_collide(a, b)
+    ]  # fmt: skip
+    for prev, tick in zip((None, *trace.ticks[:-1]), trace.ticks, strict=True):
+        for a, b in pairs:
+            here_a, here_b = tick.agents[a.name].cell, tick.agents[b.name].cell
+            assert here_a != here_b, f"tick {tick.tick}: {a.name} and {b.name} both at {here_a}"
+            if prev is None:
+                continue
+            was_a, was_b = prev.agents[a.name].cell, prev.agents[b.name].cell
+            assert (was_a, was_b) != (here_b, here_a) or was_a == was_b, (
+                f"tick {tick.tick}: {a.name} and {b.name} swapped {was_a} and {was_b}"
+            )
+
+
 def check_trace(scenario: Scenario, trace: Trace) -> None:
+    check_no_collisions(scenario, trace)
     grid = scenario.grid
     worlds = world_per_tick(scenario, trace)
     for prev, tick, world in zip((None, *trace.ticks[:-1]), trace.ticks, worlds, strict=True):

@@ -264,8 +264,13 @@ class Deadlock(Event):
     kind = "deadlock"
     #: how many ticks nothing moved or was resolved
     ticks: int
+    #: why no agent can move on, where the team's specs show it (agents that cannot pass
+    #: each other); none when the run saw nothing move for --deadlock-ticks ticks
+    reason: str | None = _optional()
 
     def describe(self) -> str:
+        if self.reason is not None:
+            return f"deadlock: {self.reason}"
         return f"deadlock: nothing moved or was resolved for {self.ticks} ticks"
 
 
@@ -280,6 +285,38 @@ class Livelock(Event):
 
     def describe(self) -> str:
         return f"livelock: the team is where it was at tick {self.since}, with no progress since"
+
+
+@dataclass(frozen=True, eq=False)
+class GaveWay(Event):
+    """Deadlock resolution: an agent in a teammate's way steps towards a pocket off the
+    teammate's path, a move its own strategy allows."""
+
+    kind = "gave_way"
+    agent: str
+    #: the teammate given way to
+    to: str
+    #: the cell off the teammate's path the agent heads for
+    pocket: int
+    #: the cell the agent stepped to
+    cell: int
+
+    def describe(self) -> str:
+        return f"gave way to {self.to}: stepped to {self.cell}, towards {self.pocket}"
+
+
+@dataclass(frozen=True, eq=False)
+class PressedOn(Event):
+    """Deadlock resolution: of the agents waiting for each other, the first in the
+    scenario's order steps nearer its target, a move its winning set allows."""
+
+    kind = "pressed_on"
+    agent: str
+    #: the cell the agent stepped to
+    cell: int
+
+    def describe(self) -> str:
+        return f"went first: stepped to {self.cell}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -307,6 +344,8 @@ EVENTS: dict[str, type[Event]] = {
         Resolved,
         InputsSet,
         GoalReached,
+        GaveWay,
+        PressedOn,
         OperatorNeeded,
         Deadlock,
         Livelock,

@@ -30,6 +30,13 @@ from dataclasses import dataclass, field
 from teamsynth import __version__
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import Controller, ControllerError
+from teamsynth.runtime.deadlock_resolution import (
+    Crossing,
+    Yield,
+    deadlock_resolution,
+    hold,
+    press_on,
+)
 from teamsynth.runtime.environment_characterization import environment_characterization
 from teamsynth.runtime.events import (
     Deadlock,
@@ -44,6 +51,7 @@ from teamsynth.runtime.events import (
     TickLimit,
 )
 from teamsynth.runtime.progress import Progress, advance, done, goal
+from teamsynth.runtime.progress_choice import targets_of
 from teamsynth.runtime.resynthesis import (
     Coordination,
     ResynthesisCoordination,
@@ -133,6 +141,14 @@ class RunResult:
     syntheses: tuple[SynthesisRecord, ...]
 
 
+class _Deadlocked(Exception):
+    """Ends the run where the coordination mode found agents that cannot pass each other."""
+
+    def __init__(self, reason: str):
+        super().__init__(reason)
+        self.reason = reason
+
+
 class _Stop(Exception):
     """Ends the run from wherever a block decided that an operator is needed."""
 
@@ -173,6 +189,12 @@ class _Run:
             progress={a.name: Progress() for a in agents},
         )
         self.events: list[Event] = []
+        #: the agents that stood still in the last tick (deadlock resolution looks at them)
+        self.still: frozenset[str] = frozenset()
+        #: deadlock resolution: the agents holding a pocket, by the teammate they give way to
+        self.holding: dict[str, str] = {}
+        #: deadlock resolution: the agents going first, on their way to their targets
+        self.going_first: set[str] = set()
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
         mode = AssignableCoordination if options.coordination == "assignable" else None
@@ -200,6 +222,9 @@ class _Run:
                 before, syntheses = self.team, len(self.syntheses)
                 for agent in self.scenario.agents:
                     self.turn(agent)
+                self.still = frozenset(
+                    n for n, s in self.team.states.items() if s == before.states[n]
+                )
                 moved = (self.team.states, self.team.world.obstacles) != (
                     before.states,
                     before.world.obstacles,
@@ -231,6 +256,10 @@ class _Run:
                 if t == limit and outcome is Outcome.TICK_LIMIT:
                     self.note(TickLimit(limit))
                 self.record(t)
+        except _Deadlocked as stuck:
+            self.note(Deadlock(quiet, stuck.reason))
+            self.record(len(self.ticks))
+            outcome, message = Outcome.DEADLOCK, f"deadlock: {stuck.reason}"
         except _Stop as stop:
             self.note(stop.decision)
             self.record(len(self.ticks))
@@ -311,6 +340,7 @@ class _Run:
         name = agent.name
         planned, moved = self.plan(agent)
         here = cell_of(self.team.states[name])
+        planned, moved = self.give_way(agent, planned, moved)
         # discoveries and resolutions can change this agent's controller: plan again then
         for _ in range(len(self.team.world.obstacles) + 1):
             found = environment_characterization(
@@ -343,6 +373,50 @@ class _Run:
                 self.team = self.team.replace(stale=self.team.stale | {agent.name})
                 self.refresh()
         raise AssertionError("unreachable")
+
+    def give_way(self, agent: Agent, planned: State, moved: Controller) -> tuple[State, Controller]:
+        """Deadlock resolution (runtime/deadlock_resolution.py): an agent holding a pocket
+        stays there while its plan would step back onto the way of the teammate it gives way
+        to; one that stood still and would again gives way, or goes first; any other follows
+        its plan. One going first keeps on towards its target while it can."""
+        team, name = self.team, agent.name
+        state, controller, inputs = team.states[name], team.controllers[name], self.inputs(agent)
+        crossing = self.crossing()
+        if name in self.holding:
+            if crossing.keeps_waiting(name, cell_of(planned)):
+                held = hold(state, planned, controller, inputs)
+                return (planned, moved) if held is None else held
+            del self.holding[name]
+        if name in self.going_first:
+            step = press_on(crossing, name, state, controller, inputs)
+            if step is not None:
+                return step
+            self.going_first.discard(name)
+        if planned != state or name not in self.still:
+            return planned, moved
+        given = deadlock_resolution(crossing, name, state, controller, inputs)
+        if given is None:
+            return planned, moved
+        if isinstance(given, Yield):
+            self.holding[name] = given.event.to
+        else:
+            self.going_first.add(name)
+        self.note(given.event)
+        return given.state, given.controller
+
+    def crossing(self) -> Crossing:
+        """What deadlock resolution looks at, now."""
+        team, controllers = self.team, self.team.controllers.items()
+        return Crossing(
+            self.scenario.grid,
+            [a.name for a in self.scenario.agents],
+            {n: cell_of(s) for n, s in team.states.items()},
+            {n: targets_of(c.objective, c.encoding, c.values()) for n, c in controllers},
+            {n: c.avoided for n, c in controllers},
+            {n: frozenset(o for o, _ in c.encoding.other_cells) for n, c in controllers},
+            self.still,
+            dict(self.holding),
+        )
 
     def replace_move(self, agent: Agent, obstacle: Obstacle, planned: State) -> None:
         """Safe action replanning: the violating move replaced by a safe one."""
@@ -474,6 +548,8 @@ class _Run:
         self.events.extend(update.events)
         if update.operator_needed is not None:
             raise _Stop(update.operator_needed)
+        if update.deadlock is not None:
+            raise _Deadlocked(update.deadlock)
         if update.blocked is not None:
             # an obstacle known from afar that blocks an objective: as if met at the next step
             name, obstacle = update.blocked

@@ -4,25 +4,34 @@ on it, resynthesis (the paper's Algorithm 1)."""
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import partial
 from typing import Protocol
 
-from teamsynth.compiler.compile import AgentEncoding, SpecCompileError, compile_agent
+from teamsynth.compiler.compile import (
+    AgentEncoding,
+    CompiledAgent,
+    SpecCompileError,
+    compile_agent,
+)
 from teamsynth.errors import BackendFailure, SynthesisTimeout, UnsupportedSpec
 from teamsynth.runtime import events
 from teamsynth.runtime.automaton_controller import AutomatonController
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.environment_characterization import blocking
 from teamsynth.runtime.events import Event, OperatorNeeded
+from teamsynth.runtime.progress_choice import ProgressChoice
+from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.team import Team
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
 from teamsynth.scenario.motion import State, cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
+from teamsynth.synth.builtin import SymbolicStrategy
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
 
 
@@ -31,7 +40,7 @@ class Synthesis:
     agent: str
     objective: Objective
     result: SynthResult
-    controller: AutomatonController | None
+    controller: Controller | None
     seconds: float
 
     def record(self) -> SynthesisRecord:
@@ -87,8 +96,10 @@ def synthesize(
         other_objectives=other_objectives,
     )
     result = solve_agent(compiled, backend, options)
-    controller = None
-    if result.verdict is Verdict.REALIZABLE and result.strategy is not None:
+    controller: Controller | None = None
+    if result.verdict is Verdict.REALIZABLE and compiled.encoding.other_cells:
+        controller = _progressing(compiled, objective, result)
+    if controller is None and result.verdict is Verdict.REALIZABLE and result.strategy:
         controller = AutomatonController(
             agent,
             objective,
@@ -98,6 +109,27 @@ def synthesize(
             symbolic=result.symbolic,
         ).started_at(state, _initial_inputs(compiled.encoding, others))
     return Synthesis(agent, objective, result, controller, time.monotonic() - began)
+
+
+def _progressing(
+    compiled: CompiledAgent, objective: Objective, result: SynthResult
+) -> SymbolicController | None:
+    """Under `others: avoid`, the strategy stepped on its BDDs with the progress-preferring
+    choice among its moves (runtime/progress_choice.py: the extraction's least outputs would
+    wait for teammates that wait too). None where the strategy is not in memory on BDDs (the
+    slugs backend, a graph search): the automaton's own choice is kept there."""
+    if not isinstance(result.symbolic, SymbolicStrategy):
+        return None
+    stepper = Stepper(result.symbolic)
+    return SymbolicController(
+        compiled.agent,
+        objective,
+        compiled.encoding,
+        stepper,
+        compiled.avoided,
+        initial_bits(result.symbolic),
+        prefer=ProgressChoice(compiled.grid),
+    )
 
 
 def undecided(s: Synthesis) -> None:
@@ -133,6 +165,9 @@ class Update:
     #: an agent whose objective a known obstacle makes unrealizable, and that obstacle: for
     #: violation resolution, as if the agent had met it at its next step
     blocked: tuple[str, Obstacle] | None = None
+    #: why the team is deadlocked, where an objective is unrealizable only because of the
+    #: teammates it keeps clear of (agents that cannot pass each other)
+    deadlock: str | None = None
 
 
 class Coordination(Protocol):
@@ -161,6 +196,13 @@ def _kept_out(world: World, agent: Agent) -> str:
     return f" (it keeps out of {'; '.join(said)})" if said else ""
 
 
+def _alone(world: World, name: str) -> World:
+    """`world` with agent `name` ignoring its teammates: whether they are what stops it."""
+    s, replace = world.scenario, dataclasses.replace
+    agents = tuple(replace(a, others="ignore") if a.name == name else a for a in s.agents)
+    return replace(world, scenario=replace(s, agents=agents))
+
+
 class ResynthesisCoordination:
     """The paper's Algorithm 1: a new spec, and a new controller, for every agent whose
     objective or known obstacles changed, or whose state left its automaton."""
@@ -186,8 +228,11 @@ class ResynthesisCoordination:
         def update(
             operator_needed: OperatorNeeded | None = None,
             blocked: tuple[str, Obstacle] | None = None,
+            deadlock: str | None = None,
         ) -> Update:
-            return Update(controllers, tuple(made), frozenset(fresh), (), operator_needed, blocked)
+            return Update(
+                controllers, tuple(made), frozenset(fresh), (), operator_needed, blocked, deadlock
+            )
 
         for agent in self.scenario.agents:
             name = agent.name
@@ -231,6 +276,13 @@ class ResynthesisCoordination:
                 # new knowledge made the objective impossible, but the old plan may never meet
                 # it; environment characterization stops the agent if it does
                 continue
+            if agent.others == "avoid" and self.realizable(team, agent, _alone(team.world, name)):
+                kept = ", ".join(n for n in team.states if n != name)
+                return update(
+                    deadlock=f"{name} cannot meet its objective {objective.describe()} "
+                    f"from cell {cell_of(team.states[name])} while keeping clear of {kept}, "
+                    "though it could alone: they cannot pass each other"
+                )
             return update(
                 team.operator_needed(
                     name,

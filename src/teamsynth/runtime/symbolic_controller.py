@@ -17,6 +17,7 @@ from functools import cached_property
 from teamsynth.compiler.compile import AgentEncoding
 from teamsynth.compiler.encoding import decode, encode
 from teamsynth.runtime.controller import ControllerError
+from teamsynth.runtime.progress_choice import ProgressChoice, next_states, targets_of
 from teamsynth.scenario.model import Objective
 from teamsynth.scenario.motion import State
 from teamsynth.synth import cudd
@@ -55,6 +56,9 @@ class SymbolicController:
     #: the current state: a value for every input and output bit (unprimed names)
     bits: Mapping[str, bool]
     rank: int = 0
+    #: how to choose among the moves the strategy allows: None, the extraction's least
+    #: outputs; a ProgressChoice, the allowed move nearest the agent's target
+    prefer: ProgressChoice | None = None
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -76,6 +80,8 @@ class SymbolicController:
                 f"{self.agent}'s strategy has no move for inputs {dict(inputs)} from {self.state}"
             )
         outputs, _ = least_valuation(sym.mgr, moves, [v + "'" for v in sym.outputs])
+        if self.prefer is not None:
+            outputs = self.preferred(self.prefer, moves, outputs)
         nxt = {**primed, **outputs}
         rank, goals = self.rank, sym.sys_liveness
         for _ in range(len(goals)):
@@ -84,6 +90,32 @@ class SymbolicController:
             rank = (rank + 1) % len(goals)
         moved = dataclasses.replace(self, bits={k[:-1]: v for k, v in nxt.items()}, rank=rank)
         return moved.state, moved
+
+    def preferred(
+        self, prefer: ProgressChoice, moves: cudd.Function, least: dict[str, bool]
+    ) -> dict[str, bool]:
+        """The outputs of the allowed move `prefer` takes (`moves`: the strategy's moves from
+        here under the inputs observed; `least`: the extraction's choice among them)."""
+        sym, enc = self.stepper.strategy.spec, self.encoding
+        names = [v + "'" for v in sym.outputs]
+        values = self.values()
+
+        def motion_bits(state: State) -> dict[str, bool]:
+            bits = encode(sym.outputs, {**values, **enc.values(state)}, primed=True)
+            return {k: v for k, v in bits.items() if _is_motion(k, enc)}
+
+        allowed = {}
+        for s in next_states(enc.motion, prefer.grid, self.state):
+            there = sym.mgr.let(motion_bits(s), moves)
+            if there != sym.mgr.false:
+                allowed[s] = there
+        default = enc.state(decode(sym.outputs, tuple(least[v] for v in names)))
+        targets = targets_of(self.objective, enc, values)
+        chosen = prefer.choose(list(allowed), default, targets, self.avoided)
+        if chosen == default:
+            return least
+        outputs, _ = least_valuation(sym.mgr, allowed[chosen], names)
+        return {**outputs, **motion_bits(chosen)}
 
     def memory(self) -> tuple[tuple[tuple[str, bool], ...], int]:
         """The state's bits and the liveness goal it is at."""

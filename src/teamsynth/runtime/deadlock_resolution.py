@@ -1,0 +1,204 @@
+"""Deadlock resolution: an agent in a teammate's way gives way into a pocket.
+
+Two agents that avoid each other and meet head on (in a corridor, at a doorway) each win
+their own game by waiting: the spec assumes the teammate will back off, and neither does.
+The rule here is right of way by priority, with a yield to a pocket: when two agents stood
+still in the last tick and one stands on a shortest way of the other to the cell it heads
+for, the one in the way steps towards the nearest cell off that way (the pocket) and lets
+the other pass (only a teammate whose spec keeps clear of it can find it in the way: one that
+ignores it flies above). The earlier agent in the scenario has right of way, unless the later one
+has no pocket to go to (a corridor whose only bay is behind the earlier agent): then the
+earlier one gives way. The steps taken are moves the yielding agent's strategy accepts (its
+winning set, with its liveness goal kept), so its objective stays guaranteed; an agent whose
+controller cannot follow such a move (an automaton with no node there) does not yield.
+Where no agent can give way (a corridor with no bay) the run still ends in a deadlock.
+
+The decision is a plain value; the executor applies it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+from teamsynth.runtime.controller import Controller
+from teamsynth.runtime.events import GaveWay, PressedOn
+from teamsynth.runtime.progress_choice import distances, next_states
+from teamsynth.scenario.model import Grid
+from teamsynth.scenario.motion import State, cell_of
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """What deadlock resolution looks at, per agent: where each stands, what it heads for,
+    the cells it keeps out of, and whether it stood still in the last tick."""
+
+    grid: Grid
+    #: agent names in priority order (the scenario's)
+    order: Sequence[str]
+    cells: Mapping[str, int]
+    targets: Mapping[str, frozenset[int]]
+    avoided: Mapping[str, tuple[int, ...]]
+    #: the agents each agent's spec keeps clear of (its inputs): only those can be in its way
+    avoids: Mapping[str, frozenset[str]]
+    still: frozenset[str]
+    #: the agents holding a pocket, by the teammate they give way to
+    holding: Mapping[str, str]
+
+    def way(self, name: str) -> frozenset[int]:
+        """The cells on some shortest way of `name` to its targets (others not counted)."""
+        targets, avoided = self.targets[name], self.avoided[name]
+        to_target = distances(self.grid, targets, avoided)
+        here = self.cells[name]
+        if here not in to_target:
+            return frozenset()
+        from_here = distances(self.grid, {here}, avoided)
+        total = to_target[here]
+        return frozenset(c for c, d in from_here.items() if d + to_target.get(c, total) == total)
+
+    def in_way(self, name: str, of: str) -> bool:
+        """Whether `name` stands on `of`'s way, short of its targets, and `of` keeps clear of it."""
+        here = self.cells[name]
+        return name in self.avoids[of] and here in self.way(of) and here not in self.targets[of]
+
+    def pocket(self, name: str, of: str) -> int | None:
+        """The nearest cell `name` can reach (not through another agent) that is off `of`'s
+        way and not one of its targets; None if there is none."""
+        others = {c for n, c in self.cells.items() if n != name}
+        blocked = {*self.avoided[name], *others}
+        off = self.way(of) | self.targets[of]
+        reach = distances(self.grid, {self.cells[name]}, blocked)
+        options = [c for c in reach if c not in off]
+        return min(options, key=lambda c: (reach[c], c)) if options else None
+
+    def presses_on(self, name: str) -> bool:
+        """Whether `name` goes first: it is the earliest of the agents that stood still and
+        have somewhere to head for (the others wait for it, as their strategies do)."""
+        waiting = [
+            n for n in self.order if n in self.still and n not in self.holding and self.targets[n]
+        ]
+        waiting = [n for n in waiting if self.cells[n] not in self.targets[n]]
+        return bool(waiting) and waiting[0] == name
+
+    def keeps_waiting(self, name: str, cell: int) -> bool:
+        """Whether `name`, holding a pocket, must not step to `cell` yet: the teammate it gives
+        way to has not reached its target, and `cell` is on its way or where it stands."""
+        other = self.holding.get(name)
+        if other is None or self.cells[other] in self.targets[other]:
+            return False
+        return cell in self.way(other) or cell == self.cells[other]
+
+    def gives_way_to(self, name: str) -> tuple[str, int] | None:
+        """The teammate `name` gives way to and the pocket it heads for, or None."""
+        if name not in self.still:
+            return None
+        rank = self.order.index
+        for other in self.order:
+            if other == name or other not in self.still or not self.in_way(name, other):
+                continue
+            # the other has right of way if earlier, or if it cannot give way itself
+            other_yields = self.in_way(other, name) and self.pocket(other, name) is not None
+            if rank(other) > rank(name) and other_yields:
+                continue
+            pocket = self.pocket(name, other)
+            if pocket is not None:
+                return other, pocket
+        return None
+
+
+@dataclass(frozen=True)
+class Yield:
+    """The move an agent takes to give way, the controller moved there, and its event."""
+
+    state: State
+    controller: Controller
+    event: GaveWay
+
+
+@dataclass(frozen=True)
+class PressOn:
+    """The move an agent first in line takes towards its target, the controller moved
+    there, and its event."""
+
+    state: State
+    controller: Controller
+    event: PressedOn
+
+
+def deadlock_resolution(
+    crossing: Crossing,
+    name: str,
+    state: State,
+    controller: Controller,
+    inputs: Mapping[str, int | bool],
+) -> Yield | PressOn | None:
+    """What `name`, which stood still and would again, does instead: a step towards its
+    pocket to give way; or, in no one's way and first in line, a step nearer its own target;
+    or None (it waits)."""
+    chosen = crossing.gives_way_to(name)
+    if chosen is not None:
+        other, pocket = chosen
+        step = _nearer(crossing, name, state, controller, inputs, frozenset({pocket}), True)
+        if step is not None:
+            return Yield(*step, GaveWay(name, other, pocket, cell_of(step[0])))
+    if crossing.presses_on(name):
+        step = press_on(crossing, name, state, controller, inputs)
+        if step is not None:
+            return PressOn(*step, PressedOn(name, cell_of(step[0])))
+    return None
+
+
+def press_on(
+    crossing: Crossing,
+    name: str,
+    state: State,
+    controller: Controller,
+    inputs: Mapping[str, int | bool],
+) -> tuple[State, Controller] | None:
+    """The next step of an agent going first: nearer its target, a move its winning set
+    accepts; None at its target or where no such step is free (it follows its strategy
+    again: a finite detour from it, so the strategy's guarantee stands)."""
+    if crossing.cells[name] in crossing.targets[name]:
+        return None
+    return _nearer(crossing, name, state, controller, inputs, crossing.targets[name], False)
+
+
+def hold(
+    state: State, planned: State, controller: Controller, inputs: Mapping[str, int | bool]
+) -> tuple[State, Controller] | None:
+    """Staying at `state` instead of the `planned` move, for an agent holding a pocket (see
+    `Crossing.keeps_waiting`); None where it plans to stay anyway, or its winning set does
+    not accept staying (then it follows its strategy)."""
+    if planned == state:
+        return None
+    stayed = controller.accepts(state, inputs)
+    return None if stayed is None or stayed.state != state else (state, stayed)
+
+
+def _nearer(
+    crossing: Crossing,
+    name: str,
+    state: State,
+    controller: Controller,
+    inputs: Mapping[str, int | bool],
+    goal: frozenset[int],
+    around: bool,
+) -> tuple[State, Controller] | None:
+    """The move nearest `goal`, and strictly nearer than here, that the controller accepts
+    (its winning set), onto no teammate's cell; None if there is none. Distances go
+    `around` the teammates, or through them (pressing on never takes a detour round a
+    teammate, which would only meet it again)."""
+    taken = {c for n, c in crossing.cells.items() if n != name}
+    dist = distances(crossing.grid, goal, {*crossing.avoided[name], *(taken if around else ())})
+    here = cell_of(state)
+    best: tuple[int, State, Controller] | None = None
+    for move in next_states(controller.encoding.motion, crossing.grid, state):
+        cell = cell_of(move)
+        if cell in taken or dist.get(cell, len(dist)) >= dist.get(here, len(dist)):
+            continue
+        moved = controller.accepts(move, inputs)
+        if moved is None or moved.state != move:
+            continue
+        if best is None or dist[cell] < best[0]:
+            best = (dist[cell], move, moved)
+    return None if best is None else best[1:]
