@@ -18,6 +18,7 @@ from teamsynth.scenario.model import (
     ObstacleType,
     Patrol,
     ResolveAt,
+    Sight,
     Stay,
     Visit,
 )
@@ -276,7 +277,8 @@ ERRORS = {
     ),
     "unknown others setting": (
         edit("motion: omni", "motion: omni\n    others: dodge"),
-        "s.yaml:17:13: unknown others setting 'dodge' for agent 'bot'; settings are: ignore, observe, avoid",
+        "s.yaml:17:13: unknown others setting 'dodge' for agent 'bot'; "
+        "settings are: ignore, observe, avoid",
     ),
     "heading motion without a heading": (
         edit("motion: omni", "motion: heading"),
@@ -378,6 +380,144 @@ ERRORS = {
         "s.yaml:13:9: agents: a scenario needs at least one agent",
     ),
 }
+
+
+# -- teammates: how each agent models the others, and who collides -------------------------
+
+# SMALL's map with two agents: a walker and a flier. Line numbers are used below.
+TEAM = """\
+grid:
+  map: |
+    #####
+    #...#
+    #.#.#
+    #...#
+    #####
+agents:
+  bot:
+    capabilities: [push]
+    motion: omni
+    start: 6
+    patrol: [16, 18]
+    others:
+      quad:
+        belief:
+          radius: 4
+          regions: {west: [6, [2, 1], 16], east: [{from: [1, 2], to: [3, 3]}]}
+  quad: {capabilities: [fly], motion: omni, start: 18, patrol: [18, 6], others: observe}
+collisions: {bot-quad: true}
+"""
+
+
+def test_teammates_load_with_their_models_regions_and_collisions():
+    s = parse_scenario(TEAM, "t.yaml")
+    bot, quad = s.agents
+    model = bot.model_of("quad")
+    assert (model.sight, model.radius) == (Sight.BELIEF, 4.0)
+    assert [(r.name, r.cells) for r in model.regions] == [
+        ("west", (6, 11, 16)),
+        ("east", (7, 8, 13, 17, 18)),  # the rectangle's free cells: the wall at 12 left out
+    ]
+    assert quad.model_of("bot").sight is Sight.OBSERVE
+    assert s.collide(bot, quad)  # the scenario's word over the capability rule
+    assert not parse_scenario(TEAM.replace("collisions: {bot-quad: true}\n", "")).collide(bot, quad)
+
+
+def test_others_ignore_and_avoid_still_mean_every_other_agent():
+    for setting, sight in (("ignore", Sight.IGNORE), ("avoid", Sight.OBSERVE)):
+        text = edit("others: observe", f"others: {setting}", TEAM)
+        assert parse_scenario(text).agent("quad").model_of("bot").sight is sight
+    # a per-agent mapping ignores those it does not list
+    text = edit("    others:\n      quad:\n", "    others:\n      quad: observe\n", TEAM)
+    text = text.replace("        belief:\n          radius: 4\n", "").replace(
+        "          regions: {west: [6, [2, 1], 16], east: [{from: [1, 2], to: [3, 3]}]}\n", ""
+    )
+    assert parse_scenario(text).agent("bot").model_of("quad").sight is Sight.OBSERVE
+
+
+def team(old: str, new: str) -> str:
+    return edit(old, new, TEAM)
+
+
+TEAM_ERRORS = {
+    "unknown agent modelled": (
+        team("      quad:\n        belief", "      qaud:\n        belief"),
+        "s.yaml:15:7: agent 'bot' others: unknown agent 'qaud'; other agents are: quad",
+    ),
+    "an agent modelling itself": (
+        team("others: observe", "others: {quad: observe}"),
+        "s.yaml:19:82: agent 'quad' cannot model itself; other agents are: bot",
+    ),
+    "unknown model": (
+        team("others: observe", "others: {bot: watch}"),
+        "s.yaml:19:87: unknown model 'watch' for agent 'quad''s model of 'bot'; "
+        "models are: ignore, observe, avoid, belief",
+    ),
+    "belief without its radius": (
+        team("others: observe", "others: {bot: belief}"),
+        "s.yaml:19:87: agent 'quad''s model of 'bot': belief needs {belief: {radius: R}}",
+    ),
+    "no radius": (
+        team("          radius: 4\n", ""),
+        "s.yaml:16:9: agent 'bot''s model of 'quad' belief has no 'radius'",
+    ),
+    "a radius that is no positive number": (
+        team("radius: 4", "radius: 0"),
+        "s.yaml:17:19: agent 'bot''s model of 'quad' belief radius must be a positive number "
+        "of cells, not int 0",
+    ),
+    "a radius that is text": (
+        team("radius: 4", "radius: far"),
+        "s.yaml:17:19: agent 'bot''s model of 'quad' belief radius must be a positive number "
+        "of cells, not 'far'",
+    ),
+    "regions that overlap": (
+        team("16], east", "17], east"),
+        "s.yaml:18:51: agent 'bot''s model of 'quad' belief regions: cell 17 [3, 2] is in both "
+        "'west' and 'east'; regions must not overlap",
+    ),
+    "regions that leave out a free cell": (
+        team("[6, [2, 1], 16]", "[6, [2, 1]]"),
+        "s.yaml:18:20: agent 'bot''s model of 'quad' belief regions must cover every free "
+        "cell; cell 16 [3, 1] is in none",
+    ),
+    "a region on a wall": (
+        team("[6, [2, 1], 16]", "[6, [2, 1], 16, 12]"),
+        "s.yaml:18:43: agent 'bot''s model of 'quad' belief regions 'west' cell 12 [2, 2] "
+        "is a wall",
+    ),
+    "a region with no free cell": (
+        team("{from: [1, 2], to: [3, 3]}", "{from: [1, 2], to: [3, 3]}], north: [{from: 2, to: 2}"),
+        "s.yaml:18:80: agent 'bot''s model of 'quad' belief regions: region 'north' has no "
+        "free cell",
+    ),
+    "a collision pair of one agent": (
+        team("bot-quad: true", "bot-bot: true"),
+        "s.yaml:20:14: collisions: 'bot-bot' pairs an agent with itself",
+    ),
+    "a collision pair naming no agent": (
+        team("bot-quad: true", "bot-qaud: true"),
+        "s.yaml:20:14: collisions: unknown agent 'qaud'; agents are: bot, quad",
+    ),
+    "a collision pair given twice": (
+        team("bot-quad: true", "bot-quad: true, quad-bot: false"),
+        "s.yaml:20:30: collisions: the pair 'quad-bot' is given twice",
+    ),
+    "a collision that is not true or false": (
+        team("bot-quad: true", "bot-quad: often"),
+        "s.yaml:20:24: collisions 'bot-quad' must be true or false, not 'often'",
+    ),
+    "a collision key that is no pair": (
+        team("bot-quad: true", "bot: true"),
+        "s.yaml:20:14: collisions: a key is two agent names joined by '-', not 'bot'",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", TEAM_ERRORS)
+def test_bad_teammates_give_one_located_line(case):
+    text, expected = TEAM_ERRORS[case]
+    assert error(text) == expected
 
 
 @pytest.mark.parametrize("case", ERRORS)
@@ -613,3 +753,17 @@ def test_any_text_loads_or_raises_a_scenario_error(text):
         parse_scenario(text, "t.yaml")
     except ScenarioError:
         pass
+
+
+def test_check_reports_a_bad_teammate_model_at_its_place_and_exits_2(tmp_path):
+    from click.testing import CliRunner
+
+    from teamsynth.cli import main
+
+    path = tmp_path / "t.yaml"
+    path.write_text(TEAM.replace("radius: 4", "radius: -1"))
+    result = CliRunner().invoke(main, ["check", str(path)])
+    assert result.exit_code == 2
+    assert f"{path}:17:19: agent 'bot''s model of 'quad' belief radius must be" in result.output
+    path.write_text(TEAM)
+    assert CliRunner().invoke(main, ["check", str(path)]).exit_code == 0

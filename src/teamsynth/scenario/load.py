@@ -501,7 +501,7 @@ class _Reader:
         """`others` per agent: NAME -> ignore | observe | avoid | {belief: {...}}."""
         valid = ", ".join(n for n in names if n != me) or "(none)"
         out = []
-        for other, (key, value) in self.mapping(node, f"{what} others", None, "agent").items():
+        for other, (key, value) in self.mapping(node, f"{what} others", None, item="agent").items():
             if other == me:
                 raise self.fail(key, f"{what} cannot model itself; other agents are: {valid}")
             if other not in names:
@@ -534,7 +534,7 @@ class _Reader:
         """Named regions that partition the free cells: each free cell in exactly one."""
         owner: dict[int, str] = {}
         out = []
-        for name, (key, value) in self.mapping(node, what, None, "region").items():
+        for name, (key, value) in self.mapping(node, what, None, item="region").items():
             cells: list[int] = []
             for item in self.sequence(value, f"{what} '{name}'", "a list of cells or rectangles"):
                 for cell in self.region_item(item, f"{what} '{name}'", grid):
