@@ -21,6 +21,7 @@ from support.trace_checks import episode, events
 from teamsynth.view import drawing
 from teamsynth.view.animate import CAPTION_LINES, Frames, caption
 from teamsynth.view.drawing import load_run
+from teamsynth.view.palette import agent_colours
 from teamsynth.view.terminal import LOG_QUIET
 
 DOOR, SCOUTING = (scenario_run(n).golden_path for n in ("door", "scouting"))
@@ -85,7 +86,7 @@ def test_frames_show_each_agent_at_its_cell_of_the_tick(door_run):
     images = list(frames)
     assert len(images) == len(frames) == len(door.trace.ticks)
     assert len({im.size for im in images}) == 1
-    colours = drawing.agent_colours(door.agents)
+    colours = agent_colours(door.agents)
     found = episode(door.trace).found
     for index in (0, found, door.last):
         tick = door.trace.ticks[index]

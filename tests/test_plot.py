@@ -18,6 +18,7 @@ from teamsynth.runtime.trace import Trace, read_trace, write_trace
 from teamsynth.runtime.world import Status
 from teamsynth.view import drawing
 from teamsynth.view.drawing import PictureError, load_run
+from teamsynth.view.palette import agent_colours
 from teamsynth.view.plot import draw_plot, panel_spans, save_picture
 
 DOOR, SCOUTING, CHAIN = (scenario_run(n).golden_path for n in ("door", "scouting", "chain"))
@@ -86,7 +87,7 @@ def test_wall_free_and_opened_door_cells_have_their_colours_at_the_end_of_the_do
 def test_each_agent_path_is_drawn_in_its_own_colour_beside_the_cell_centre(door_run, door_png):
     picture, image = door_png
     grid = door_run.scenario.grid
-    colours = drawing.agent_colours(door_run.agents)
+    colours = agent_colours(door_run.agents)
     offsets = drawing.agent_offsets(door_run.agents)
     for name in ("quad", "digit"):
         # halfway along the agent's first step, at its own offset from the centres

@@ -31,30 +31,48 @@ from teamsynth.runtime.trace import Tick
 from teamsynth.view.drawing import (
     STYLE,
     PictureError,
-    agent_colours,
     agent_offsets,
     centre,
     draw_grid,
     draw_targets,
     legend_handles,
     load_run,
+    numbered,
     output_format,
     paint_obstacles,
     view_limits,
 )
+from teamsynth.view.fitting import legend_layout, legend_options, shorten, wrap
 from teamsynth.view.live import agent_letters
+from teamsynth.view.palette import agent_colours
+from teamsynth.view.scale import cell_px
 from teamsynth.view.terminal import LOG_QUIET, event_words
 
 FORMATS = ("gif", "mp4")
 DPI = 80
+#: the tick's events get this many lines of the caption, then each agent one line
 CAPTION_LINES = 3
+#: a cell's side in a frame, unless the grid would then be larger than MOST_GRID_PX
+CELL_PX = 40.0
+MOST_GRID_PX = (1280.0, 1024.0)
+#: a frame is never narrower than this, so that the caption and legend have room
+MIN_WIDTH_PX = 640.0
+#: the layout, top to bottom, in pixels: title strip, (rulers), grid, caption, legend
+TITLE_PX = 48.0
+RULER_STRIP_PX = 24.0
+GAP_PX = 8.0
+LINE_PX = 16.0
+MARGIN_PX = 24.0
+CAPTION_PT = 9.0
+LEGEND_PT = 8.0
 MARKERS = {"N": "^", "E": ">", "S": "v", "W": "<"}
 FFMPEG_TIMEOUT_S = 300
 
 
 def caption(run: Replay, tick: Tick) -> list[tuple[str, str]]:
     """(text, colour) lines under the grid: the tick's events, else the latest earlier one
-    in grey; then each agent's goal and stack depth."""
+    in grey (CAPTION_LINES of them); then a line per agent, in its colour, with its goal and
+    stack depth."""
     events = [e for e in tick.events if type(e) not in LOG_QUIET]
     lines: list[tuple[str, str]] = []
     if events:
@@ -70,8 +88,9 @@ def caption(run: Replay, tick: Tick) -> list[tuple[str, str]]:
             t, e = earlier[-1]
             lines = [(f"(tick {t}) {_event_line(e)}", "#888888")]
     lines += [("", "black")] * (CAPTION_LINES - len(lines))
-    goals = "   ".join(f"{n}: {s.goal} [stack {s.stack}]" for n, s in tick.agents.items())
-    return [*lines, (goals, "#333333")]
+    colours = agent_colours(run.agents)
+    goals = [(f"{n}: {s.goal} [stack {s.stack}]", colours[n]) for n, s in tick.agents.items()]
+    return [*lines, *goals]
 
 
 def _event_line(e: Event) -> str:
@@ -91,36 +110,57 @@ class Frames:
     def _build(self) -> None:
         run, grid = self.run, self.run.scenario.grid
         (x0, x1), (y0, y1) = view_limits(grid)
-        c = min(0.5, 7.4 / (x1 - x0), 6 / (y1 - y0))
-        gw, gh = (x1 - x0) * c, (y1 - y0) * c
+        cell = cell_px(x1 - x0, y1 - y0, CELL_PX, MOST_GRID_PX)
+        gw, gh = (x1 - x0) * cell, (y1 - y0) * cell
+        ruler = 0.0 if numbered(grid, cell) else RULER_STRIP_PX
         names = run.agents
         colours = agent_colours(names)
         handles = legend_handles(run, colours, paths=False)
-        line = 0.2
-        w = max(gw + 0.5, 8.0)
-        h = 0.6 + gh + 0.1 + (CAPTION_LINES + 1) * line + 0.1 + -(-len(handles) // 4) * line + 0.2
-        self.figure = fig = Figure(figsize=(w, h), dpi=DPI)
+        w = max(gw + 2 * (MARGIN_PX + ruler), MIN_WIDTH_PX)
+        self.figure = fig = Figure(figsize=(w / DPI, 1), dpi=DPI)
         self.canvas = FigureCanvasAgg(fig)
-        self.title = fig.text(
-            0.5, 1 - 0.4 / h, "", ha="center", va="center", fontsize=12, fontweight="bold"
+        self.renderer = self.canvas.get_renderer()
+        self.text_width = w - 2 * MARGIN_PX
+        legend = legend_layout(
+            self.renderer, [h.get_label() for h in handles], LEGEND_PT, self.text_width
         )
-        self.ax = ax = fig.add_axes(((w - gw) / 2 / w, 1 - (0.6 + gh) / h, gw / w, gh / h))
-        self.patches = draw_grid(ax, run.scenario, run.world_after(run.first - 1), c * 72)
-        draw_targets(ax, run.scenario, colours, c * 72)
-        top = 0.6 + gh + 0.1
+        top = TITLE_PX + ruler  # the grid's top edge
+        below = top + gh + GAP_PX  # the caption's
+        lines = CAPTION_LINES + len(names)
+        h = below + lines * LINE_PX + GAP_PX + legend.rows * LINE_PX + MARGIN_PX
+        fig.set_size_inches(w / DPI, h / DPI)
+        self.title = fig.text(
+            0.5,
+            1 - TITLE_PX * 0.6 / h,
+            "",
+            ha="center",
+            va="center",
+            fontsize=12,
+            fontweight="bold",
+        )
+        left = (w - gw) / 2 + ruler / 2  # the ruler strip on the left, the grid centred beside
+        self.ax = ax = fig.add_axes((left / w, 1 - (top + gh) / h, gw / w, gh / h))
+        self.patches = draw_grid(
+            ax, run.scenario, run.world_after(run.first - 1), cell * 72 / DPI, DPI
+        )
+        draw_targets(ax, run.scenario, colours, cell * 72 / DPI)
         self.texts = [
-            fig.text(0.3 / w, 1 - (top + (i + 0.5) * line) / h, "", fontsize=9, va="center")
-            for i in range(CAPTION_LINES + 1)
+            fig.text(
+                MARGIN_PX / w,
+                1 - (below + (i + 0.5) * LINE_PX) / h,
+                "",
+                fontsize=CAPTION_PT,
+                va="center",
+            )
+            for i in range(lines)
         ]
         fig.legend(
             handles=handles,
             loc="upper left",
-            bbox_to_anchor=(0.3 / w, 1 - (top + (CAPTION_LINES + 1) * line + 0.1) / h),
-            ncol=4,
-            fontsize=8,
-            frameon=False,
-            borderaxespad=0,
+            bbox_to_anchor=(MARGIN_PX / w, 1 - (below + lines * LINE_PX + GAP_PX) / h),
+            **legend_options(legend, LEGEND_PT, LINE_PX * 72 / DPI),
         )
+        c = cell / DPI  # inches per cell, for the marks' sizes below
         self.offsets = agent_offsets(names, radius=0.17)
         self.letters = letters = agent_letters(names)
         self.trails, self.bodies, self.labels = {}, {}, {}
@@ -166,6 +206,23 @@ class Frames:
         for artist in self.moving:
             artist.set_animated(True)  # left out of canvas.draw(), drawn per frame on top
 
+    def fitted(self, lines: list[tuple[str, str]]) -> list[tuple[str, str]]:
+        """The caption's lines as drawn, none wider than the frame: the events wrapped into
+        the free event lines (one left for each later event), the last shortened; each
+        agent's line shortened."""
+        events = [line for line in lines[:CAPTION_LINES] if line[0]]
+        out: list[tuple[str, str]] = []
+        for i, (words, colour) in enumerate(events):
+            room = CAPTION_LINES - len(out) - (len(events) - i - 1)
+            pieces = wrap(self.renderer, words, CAPTION_PT, self.text_width, room)
+            out += [(piece, colour) for piece in pieces]
+        out += [("", "black")] * (CAPTION_LINES - len(out))
+        agents = [
+            (shorten(self.renderer, words, CAPTION_PT, self.text_width), colour)
+            for words, colour in lines[CAPTION_LINES:]
+        ]
+        return [*out, *agents]
+
     def __len__(self) -> int:
         return len(self.run.trace.ticks)
 
@@ -202,7 +259,9 @@ class Frames:
                 self.bodies[n].set_marker(MARKERS.get(snap.heading or "", "o"))
                 self.labels[n].set_position(point)
                 self.labels[n].set_text(self.letters[n])
-            for text, (words, colour) in zip(self.texts, caption(run, tick), strict=True):
+            for text, (words, colour) in zip(
+                self.texts, self.fitted(caption(run, tick)), strict=True
+            ):
                 text.set_text(words)
                 text.set_color(colour)
             for artist in self.moving:

@@ -29,27 +29,22 @@ from teamsynth.errors import Location, TeamsynthError
 from teamsynth.runtime.replay import Replay, read_replay
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Grid, Scenario
-
-FREE = "#ffffff"
-GRID_LINE = "#d4d4d4"
-WALL = "#3f3f46"
-DOOR_CLOSED = "#9c5b2e"
-DOOR_OPEN = "#f0d9bd"
-UNKNOWN = "#f5c542"  # an uncertain region the team knows of, not yet sensed
-SENSED_FREE = "#c8e6c0"
-SENSED_WALL = "#77728c"
-NUMBER = "#9a9a9a"
-#: agents in scenario order; none of them is an obstacle's colour
-AGENT_COLOURS = (
-    "#1f5fbf",
-    "#d62728",
-    "#7b3fb5",
-    "#0f9b9b",
-    "#ef7d00",
-    "#d6449e",
-    "#6b8e23",
-    "#555555",
+from teamsynth.view.palette import (
+    DOOR_CLOSED,
+    DOOR_OPEN,
+    FREE,
+    GRID_LINE,
+    HIDDEN_EDGE,
+    LOOK_FILL,
+    NUMBER,
+    SENSED_FREE,
+    SENSED_WALL,
+    UNKNOWN,
+    WALL,
+    is_door_like,
+    look,
 )
+from teamsynth.view.scale import RULER_PX, number_px, numbers_readable, ruler_step, ruler_ticks
 
 #: matplotlib settings every picture is drawn and saved under: the bundled font, no
 #: random ids in SVG, so the same trace gives the same bytes
@@ -94,10 +89,6 @@ def output_format(path: Path, formats: Sequence[str]) -> str:
 # --- colours and geometry ------------------------------------------------------------------
 
 
-def agent_colours(names: Sequence[str]) -> dict[str, str]:
-    return {n: AGENT_COLOURS[i % len(AGENT_COLOURS)] for i, n in enumerate(names)}
-
-
 def agent_offsets(names: Sequence[str], radius: float = 0.2) -> dict[str, tuple[float, float]]:
     """Each agent's offset from a cell's centre: evenly round a circle, the first towards
     the top-left, so no path runs through a centre and two agents in a cell never meet."""
@@ -128,21 +119,11 @@ def view_limits(grid: Grid, border: float = 0.3) -> tuple[tuple[float, float], t
     )
 
 
-def is_door_like(obstacle: Obstacle) -> bool:
-    """Doors have no truth to find out (they open); uncertain regions have one."""
-    return obstacle.hidden.traversable is None
-
-
 def obstacle_style(obstacle: Obstacle) -> tuple[str, str, LineStyleType]:
     """(face colour, edge colour, line style) of an obstacle cell as the team knows it."""
-    door = is_door_like(obstacle)
     if obstacle.status is Status.HIDDEN:
-        return FREE, DOOR_CLOSED if door else "#c99a06", "--"
-    if obstacle.status is Status.KNOWN:
-        return (DOOR_CLOSED if door else UNKNOWN), GRID_LINE, "-"
-    if obstacle.status is Status.OPEN:
-        return (DOOR_OPEN if door else SENSED_FREE), GRID_LINE, "-"
-    return SENSED_WALL, GRID_LINE, "-"
+        return FREE, HIDDEN_EDGE[is_door_like(obstacle)], "--"
+    return LOOK_FILL[look(obstacle)], GRID_LINE, "-"
 
 
 def status_words(obstacle: Obstacle) -> str:
@@ -155,16 +136,16 @@ def status_words(obstacle: Obstacle) -> str:
     }[obstacle.status]
 
 
-def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float) -> dict[int, Rectangle]:
-    """Walls, free cells, cell numbers and the obstacles as `world` knows them; returns the
-    obstacle patches by cell, for `paint_obstacles` to recolour."""
+def draw_grid(
+    ax: Axes, scenario: Scenario, world: World, cell_pt: float, dpi: float
+) -> dict[int, Rectangle]:
+    """Walls, free cells, cell numbers (or rulers, see `label_cells`) and the obstacles as
+    `world` knows them; returns the obstacle patches by cell, for `paint_obstacles`."""
     grid = scenario.grid
     (x0, x1), (y0, y1) = view_limits(grid)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y1, y0)
     ax.set_facecolor(FREE)
-    ax.set_xticks([])
-    ax.set_yticks([])
     for spine in ax.spines.values():
         spine.set_visible(False)
     lines = [[(c, 0), (c, grid.rows)] for c in range(grid.cols + 1)]
@@ -176,18 +157,7 @@ def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float) -> dic
     ax.add_collection(
         PatchCollection(walls, facecolor=WALL, edgecolor=WALL, linewidth=0.5, zorder=2)
     )
-    for cell in grid.free_cells:
-        row, col = grid.row_col(cell)
-        ax.text(
-            col + 0.05,
-            row + 0.05,
-            str(cell),
-            fontsize=cell_pt * 0.15,
-            color=NUMBER,
-            ha="left",
-            va="top",
-            zorder=3,
-        )
+    label_cells(ax, grid, cell_pt * dpi / 72, dpi)
     patches = {}
     for cell in sorted(world.obstacles):
         row, col = grid.row_col(cell)
@@ -196,6 +166,49 @@ def draw_grid(ax: Axes, scenario: Scenario, world: World, cell_pt: float) -> dic
         patches[cell] = patch
     paint_obstacles(patches, world)
     return patches
+
+
+def numbered(grid: Grid, cell_px: float) -> bool:
+    """Whether cells `cell_px` pixels wide carry their numbers (else rulers: scale.py)."""
+    return numbers_readable(cell_px, max(grid.free_cells, default=0))
+
+
+def label_cells(ax: Axes, grid: Grid, cell_px: float, dpi: float) -> None:
+    """Each free cell's number in its top-left corner where it can be read, else each
+    `ruler_step`-th row and column numbered along the grid's left and top edges."""
+    pt = 72 / dpi  # points per pixel
+    if not numbered(grid, cell_px):
+        (x0, x1), (y0, y1) = view_limits(grid)
+        step = ruler_step(cell_px)
+        cols = ruler_ticks(math.ceil(x0 - 0.5), math.floor(x1 - 0.5), step)
+        rows = ruler_ticks(math.ceil(y0 - 0.5), math.floor(y1 - 0.5), step)
+        ax.xaxis.tick_top()
+        ax.set_xticks([c + 0.5 for c in cols], [str(c) for c in cols])
+        ax.set_yticks([r + 0.5 for r in rows], [str(r) for r in rows])
+        ax.tick_params(
+            length=RULER_PX * 0.4 * pt,
+            width=0.6,
+            pad=RULER_PX * 0.25 * pt,
+            color=NUMBER,
+            labelcolor=NUMBER,
+            labelsize=RULER_PX * pt,
+        )
+        return
+    ax.set_xticks([])
+    ax.set_yticks([])
+    size = number_px(cell_px, max(grid.free_cells, default=0)) * pt
+    for cell in grid.free_cells:
+        row, col = grid.row_col(cell)
+        ax.text(
+            col + 0.05,
+            row + 0.05,
+            str(cell),
+            fontsize=size,
+            color=NUMBER,
+            ha="left",
+            va="top",
+            zorder=3,
+        )
 
 
 def paint_obstacles(patches: Mapping[int, Rectangle], world: World) -> None:

@@ -26,26 +26,22 @@ from teamsynth.errors import check
 from teamsynth.io import write_atomically
 from teamsynth.runtime.replay import Replay, replay
 from teamsynth.runtime.trace import Trace, read_trace
-from teamsynth.runtime.world import Status
-from teamsynth.scenario.model import Scenario
+from teamsynth.scenario.model import Grid, Scenario
 from teamsynth.view.live import agent_letters
+from teamsynth.view.palette import agent_colours, css_variables, look
+from teamsynth.view.scale import cell_px, number_px, numbers_readable, ruler_step, ruler_ticks
 from teamsynth.view.terminal import event_words
 
 TEMPLATE = "replay.html"
 #: SVG user units per grid cell
 CELL = 40
-#: one colour per agent, in scenario order (then round again)
-COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b")
-#: what the page calls an obstacle's state: by (is it a door, i.e. no `traversable` truth; status)
-LOOKS = {
-    (True, Status.HIDDEN): "hidden",
-    (True, Status.KNOWN): "closed",
-    (True, Status.OPEN): "open",
-    (False, Status.HIDDEN): "hidden",
-    (False, Status.KNOWN): "unknown",
-    (False, Status.OPEN): "free",
-    (False, Status.WALL): "wall",
-}
+#: a cell's side on the page, in CSS pixels, unless the grid would then be wider or higher
+#: than PAGE_MOST_PX: the grid is shown at least this big (its box scrolls where it is
+#: wider than the page), so the cells' numbers follow the pictures' rule (view/scale.py)
+PAGE_CELL_PX = 32.0
+PAGE_MOST_PX = (2560.0, 2560.0)
+#: the rulers' strip along the grid's top and left edges, in user units
+RULER = 28
 _DATA_ID = "trace-data"
 _SLOT = re.compile(r"\{\{(\w+)\}\}")
 
@@ -75,9 +71,7 @@ def obstacle_tracks(run: Replay) -> tuple[ObstacleTrack, ...]:
             h.cell,
             h.type,
             h.traversable,
-            tuple(
-                LOOKS[h.traversable is None, world.obstacles[h.cell].status] for world in run.worlds
-            ),
+            tuple(look(world.obstacles[h.cell]) for world in run.worlds),
         )
         for h in run.scenario.hidden
     )
@@ -130,9 +124,13 @@ def _svg(
     letters: Mapping[str, str],
 ) -> str:
     g = scenario.grid
+    shown = page_cell_px(g)
+    box = f"{-RULER} {-RULER} {g.cols * CELL + RULER + 2} {g.rows * CELL + RULER + 2}"
+    width = (g.cols * CELL + RULER + 2) * shown / CELL
     out = [
-        f'<svg id="grid"{_attrs(viewBox=f"-2 -2 {g.cols * CELL + 4} {g.rows * CELL + 4}")}'
+        f'<svg id="grid"{_attrs(viewBox=box, style=f"min-width: {width:.0f}px")}'
         f' role="img" aria-label="the grid of {html.escape(scenario.name)}">',
+        _rulers(g, shown),
         '<g id="cells">',
     ]
     for cell in range(g.rows * g.cols):
@@ -144,7 +142,9 @@ def _svg(
             f"<title>cell {cell} [{row}, {col}]{' wall' if kind == 'wall' else ''}"
             f"</title></rect>"
         )
-    out.append('</g><g id="targets">')
+    out.append("</g>")
+    out.append(_numbers(g, shown))
+    out.append('<g id="targets">')
     for a in scenario.agents:
         for i, cell in enumerate(a.objective.cells):
             x, y = _centre(scenario, cell)
@@ -167,7 +167,8 @@ def _svg(
         x0, y0, m = col * CELL, row * CELL, CELL * 0.12
         out.append(
             f"<g{_attrs(id=f'obstacle-{t.cell}', class_='obstacle', data_obstacle=t.cell)}"
-            f"{_attrs(data_type=t.type, data_state=t.looks[0])}>"
+            f"{_attrs(data_type=t.type, data_door=str(t.traversable is None).lower())}"
+            f"{_attrs(data_state=t.looks[0])}>"
             f'<rect class="body"{_attrs(x=x0 + 1, y=y0 + 1, width=CELL - 2, height=CELL - 2)}/>'
             f'<path class="bar"{_attrs(d=f"M{x0 + m} {y0 + CELL / 2}h{CELL - 2 * m}")}/>'
             f'<path class="cross"{_attrs(d=_cross(x0, y0, m))}/>'
@@ -202,6 +203,40 @@ def _svg(
 
 
 _ROTATE = {"N": 0, "E": 90, "S": 180, "W": 270}
+
+
+def page_cell_px(grid: Grid) -> float:
+    """A cell's side on the page, in CSS pixels (see PAGE_CELL_PX)."""
+    return cell_px(grid.cols, grid.rows, PAGE_CELL_PX, PAGE_MOST_PX)
+
+
+def _numbers(grid: Grid, shown: float) -> str:
+    """Each free cell's number in its top-left corner, where the page shows it readably
+    (else the rulers and the hover readout say which cell is which)."""
+    largest = max(grid.free_cells, default=0)
+    if not numbers_readable(shown, largest):
+        return '<g id="numbers"></g>'
+    size = number_px(CELL, largest)
+    out = [f'<g id="numbers"{_attrs(font_size=f"{size:.2f}")}>']
+    for cell in grid.free_cells:
+        row, col = grid.row_col(cell)
+        out.append(f"<text{_attrs(x=col * CELL + 2, y=row * CELL + 2)}>{cell}</text>")
+    out.append("</g>")
+    return "".join(out)
+
+
+def _rulers(grid: Grid, shown: float) -> str:
+    """Column numbers along the top, row numbers down the left, `ruler_step` apart."""
+    step = ruler_step(shown)
+    out = ['<g id="rulers">']
+    for col in ruler_ticks(0, grid.cols - 1, step):
+        x = (col + 0.5) * CELL
+        out.append(f"<text{_attrs(class_='col', x=x, y=-RULER / 2)}>{col}</text>")
+    for row in ruler_ticks(0, grid.rows - 1, step):
+        y = (row + 0.5) * CELL
+        out.append(f"<text{_attrs(class_='row', x=-RULER / 2, y=y)}>{row}</text>")
+    out.append("</g>")
+    return "".join(out)
 
 
 def _arrow() -> str:
@@ -258,7 +293,7 @@ def replay_html(trace: Trace, source: str = "<trace>") -> str:
     scenario = run.scenario
     tracks = obstacle_tracks(run)
     names = list(run.agents)
-    colours = {n: COLOURS[i % len(COLOURS)] for i, n in enumerate(names)}
+    colours = agent_colours(names)
     outcome = str(trace.end.get("outcome", "?"))
     message = f"{outcome}: {trace.end.get('message', '')}".rstrip(": ")
     options = trace.header.get("options") or {}
@@ -269,6 +304,7 @@ def replay_html(trace: Trace, source: str = "<trace>") -> str:
     ]
     slots = {
         "title": html.escape(f"{scenario.name}: teamsynth replay"),
+        "palette": css_variables(),
         "scenario": html.escape(scenario.name),
         "outcome": html.escape(outcome, quote=True),
         "message": html.escape(message),

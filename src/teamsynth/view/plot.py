@@ -47,16 +47,18 @@ from teamsynth.view.drawing import (
     METADATA,
     STYLE,
     PictureError,
-    agent_colours,
     agent_offsets,
     centre,
     draw_grid,
     draw_targets,
     legend_handles,
     load_run,
+    numbered,
     output_format,
     view_limits,
 )
+from teamsynth.view.fitting import LegendLayout, legend_layout, legend_options, shorten
+from teamsynth.view.palette import agent_colours
 
 FORMATS = ("png", "svg", "pdf")
 DPI = 150
@@ -66,6 +68,8 @@ MAX_NOTES = 14
 FONT = 7.5
 LINE = 0.19  # inches per line of legend or event list
 MARGIN = 0.25
+#: room for the rulers (row and column numbers) where cells are too small for their numbers
+RULER = 0.25
 MARKERS = {"N": "^", "E": ">", "S": "v", "W": "<"}
 NOTE_COLOURS = {
     "discovered": "#d99a00",
@@ -361,9 +365,13 @@ def draw_note_list(
     top: float,
     numbered: Sequence[tuple[int, Note]],
     size: tuple[float, float],
+    width: float,
 ) -> None:
-    """The numbered event list at (x, top) inches from the figure's top-left corner."""
+    """The numbered event list at (x, top) inches from the figure's top-left corner, each
+    line shortened to `width` inches."""
     w, h = size
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+    room = (width - 0.24) * fig.dpi
     shown = list(numbered[:MAX_NOTES])
     if not shown:
         fig.text(
@@ -378,7 +386,8 @@ def draw_note_list(
     for i, (number, note) in enumerate(shown):
         y = 1 - (top + (i + 0.5) * LINE) / h
         _badge(fig, (x + 0.09) / w, y, number, note.colour, FONT * 0.85)
-        fig.text((x + 0.24) / w, y, note.text, fontsize=FONT, va="center", ha="left")
+        text = shorten(renderer, note.text, FONT, room)
+        fig.text((x + 0.24) / w, y, text, fontsize=FONT, va="center", ha="left")
     if len(numbered) > MAX_NOTES:
         y = 1 - (top + (MAX_NOTES + 0.5) * LINE) / h
         fig.text(
@@ -422,15 +431,18 @@ def _draw_whole(run: Replay) -> Picture:
     grid = run.scenario.grid
     cols, rows = _extent(grid)
     c = min(0.7, 10 / cols, 8 / rows)
+    ruler = 0.0 if numbered(grid, c * DPI) else RULER
     gw, gh = cols * c, rows * c
     colours = agent_colours(run.agents)
     handles = legend_handles(run, colours)
-    numbered = list(enumerate(notes(run, colours), 1))
-    w = max(gw + 2 * MARGIN, 9.0)
-    bottom = max(math.ceil(len(handles) / 2), _note_lines(len(numbered))) * LINE + 0.15
-    h = MARGIN + 0.4 + gh + 0.2 + bottom + MARGIN
-    fig = Figure(figsize=(w, h), dpi=DPI)
-    FigureCanvasAgg(fig)
+    numbered_notes = list(enumerate(notes(run, colours), 1))
+    w = max(gw + 2 * (MARGIN + ruler), 9.0)
+    fig = _figure(w, DPI)
+    # the legend on the left half, the event list on the right
+    legend = _legend_layout(fig, handles, w * 0.5 - MARGIN - 0.1, most=2)
+    bottom = max(legend.rows, _note_lines(len(numbered_notes))) * LINE + 0.15
+    h = MARGIN + 0.4 + ruler + gh + 0.2 + bottom + MARGIN
+    fig.set_size_inches(w, h)
     fig.text(
         0.5,
         1 - (MARGIN + 0.15) / h,
@@ -440,23 +452,18 @@ def _draw_whole(run: Replay) -> Picture:
         fontsize=11,
         fontweight="bold",
     )
-    top = MARGIN + 0.4
-    ax = fig.add_axes(((w - gw) / 2 / w, 1 - (top + gh) / h, gw / w, gh / h))
-    _draw_span(ax, run, whole_run(run), numbered, colours, c * 72)
+    top = MARGIN + 0.4 + ruler
+    left = (w - gw) / 2 + ruler / 2
+    ax = fig.add_axes((left / w, 1 - (top + gh) / h, gw / w, gh / h))
+    _draw_span(ax, run, whole_run(run), numbered_notes, colours, c * 72)
     below = top + gh + 0.2
     fig.legend(
         handles=handles,
         loc="upper left",
         bbox_to_anchor=(MARGIN / w, 1 - below / h),
-        ncol=2,
-        fontsize=FONT,
-        frameon=False,
-        borderaxespad=0,
-        handlelength=2.2,
-        columnspacing=1.2,
-        labelspacing=(LINE * 72 - FONT) / FONT,
+        **legend_options(legend, FONT, LINE * 72),
     )
-    draw_note_list(fig, w * 0.5, below, numbered, (w, h))
+    draw_note_list(fig, w * 0.5, below, numbered_notes, (w, h), w * 0.5 - MARGIN)
     return Picture(fig, (ax,), grid, DPI)
 
 
@@ -465,23 +472,26 @@ def _draw_panels(run: Replay) -> Picture:
     spans = panel_spans(run)
     cols, rows = _extent(grid)
     c = min(0.46, 5.4 / cols, 6 / rows)
+    ruler = 0.0 if numbered(grid, c * PANELS_DPI) else RULER
     gw, gh = cols * c, rows * c
-    gap = 0.35
+    gap = 0.35 + ruler
     colours = agent_colours(run.agents)
     handles = legend_handles(run, colours)
     all_notes = notes(run, colours)
     per_panel = [[n for n in all_notes if s.notes_from <= n.tick <= s.notes_to] for s in spans]
-    numbered: list[list[tuple[int, Note]]] = []
+    numbered_notes: list[list[tuple[int, Note]]] = []
     number = 1
     for panel in per_panel:
-        numbered.append(list(enumerate(panel, number)))
+        numbered_notes.append(list(enumerate(panel, number)))
         number += len(panel)
-    note_rows = max(_note_lines(len(g)) for g in numbered)
-    legend_cols = math.ceil(len(handles) / 3)
-    w = 3 * gw + 2 * gap + 2 * MARGIN
-    h = MARGIN + 0.4 + 0.3 + gh + 0.15 + note_rows * LINE + 0.2 + 3 * LINE + MARGIN
-    fig = Figure(figsize=(w, h), dpi=PANELS_DPI)
-    FigureCanvasAgg(fig)
+    note_rows = max(_note_lines(len(g)) for g in numbered_notes)
+    w = 3 * gw + 2 * gap + 2 * MARGIN + ruler
+    fig = _figure(w, PANELS_DPI)
+    # three rows where the columns fit, more where they do not
+    legend = _legend_layout(fig, handles, w - 2 * MARGIN, most=math.ceil(len(handles) / 3))
+    h = MARGIN + 0.4 + 0.3 + ruler + gh + 0.15 + note_rows * LINE + 0.2
+    h += legend.rows * LINE + MARGIN
+    fig.set_size_inches(w, h)
     fig.text(
         0.5,
         1 - (MARGIN + 0.15) / h,
@@ -491,34 +501,42 @@ def _draw_panels(run: Replay) -> Picture:
         fontsize=11,
         fontweight="bold",
     )
-    top = MARGIN + 0.4 + 0.3
+    top = MARGIN + 0.4 + 0.3 + ruler
     axes = []
-    for i, (span, group) in enumerate(zip(spans, numbered, strict=True)):
-        left = MARGIN + i * (gw + gap)
+    for i, (span, group) in enumerate(zip(spans, numbered_notes, strict=True)):
+        left = MARGIN + ruler + i * (gw + gap)
         ax = fig.add_axes((left / w, 1 - (top + gh) / h, gw / w, gh / h))
-        ax.set_title(span.title, fontsize=9, loc="left", pad=4)
+        ax.set_title(span.title, fontsize=9, loc="left", pad=4 + ruler * 72)
         _draw_span(ax, run, span, group, colours, c * 72)
-        draw_note_list(fig, left, top + gh + 0.15, group, (w, h))
+        draw_note_list(fig, left, top + gh + 0.15, group, (w, h), gw + gap - 0.1)
         axes.append(ax)
     below = top + gh + 0.15 + note_rows * LINE + 0.2
     fig.legend(
         handles=handles,
         loc="upper left",
         bbox_to_anchor=(MARGIN / w, 1 - below / h),
-        ncol=legend_cols,
-        fontsize=FONT,
-        frameon=False,
-        borderaxespad=0,
-        handlelength=2.2,
-        columnspacing=1.5,
-        labelspacing=(LINE * 72 - FONT) / FONT,
+        **legend_options(legend, FONT, LINE * 72),
     )
     return Picture(fig, tuple(axes), grid, PANELS_DPI)
 
 
+def _figure(width: float, dpi: int) -> Figure:
+    """A figure `width` inches wide on an Agg canvas, its height set once laid out."""
+    fig = Figure(figsize=(width, 1), dpi=dpi)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _legend_layout(fig: Figure, handles: Sequence[Any], width: float, most: int) -> LegendLayout:
+    renderer = fig.canvas.get_renderer()  # type: ignore[attr-defined]
+    labels = [h.get_label() for h in handles]
+    return legend_layout(renderer, labels, FONT, width * fig.dpi, most)
+
+
 def _draw_span(ax: Axes, run: Replay, span: Span, numbered, colours, cell_pt: float) -> None:
     offsets = agent_offsets(run.agents)
-    draw_grid(ax, run.scenario, run.world_after(span.known_at), cell_pt)
+    dpi = ax.figure.dpi
+    draw_grid(ax, run.scenario, run.world_after(span.known_at), cell_pt, dpi)
     draw_targets(ax, run.scenario, colours, cell_pt)
     draw_paths(ax, run, span, colours, offsets, cell_pt)
     draw_badges(ax, run.scenario.grid, numbered, cell_pt)
