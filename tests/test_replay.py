@@ -20,8 +20,9 @@ from support.browser import chromium
 from support.cli_run import run
 from support.scenario_cases import scenario_run
 from support.trace_checks import episode
-from teamsynth.runtime.trace import Trace, parse_trace, read_trace
-from teamsynth.view.html import embedded_data, replay_html
+from teamsynth.runtime.trace import Trace, parse_trace, read_trace, scenario_from_header
+from teamsynth.view import palette, scale
+from teamsynth.view.html import CELL, PAGE_MOST_PX, embedded_data, replay_html
 
 ROOT = Path(__file__).parents[1]
 GOLDEN = ROOT / "tests" / "golden"
@@ -144,6 +145,85 @@ def test_uncertain_regions_go_from_hidden_to_unknown_to_a_wall_or_free_as_sensed
         found, sensed = first_tick(trace, "discovered", cell), first_tick(trace, "resolved", cell)
         assert tracks[cell][found - 1 : found + 1] == ["hidden", "unknown"]
         assert tracks[cell][sensed - 1 :] == ["unknown"] + [truth] * (len(trace.ticks) - sensed)
+
+
+def shown_numbers(page: str) -> dict[int, tuple[float, float]]:
+    """The cell numbers the page's grid shows, each with its place in SVG units."""
+    group = re.search(r'<g id="numbers"[^>]*>(.*?)</g>', page, re.S)
+    assert group is not None, "no numbers group"
+    found = re.findall(r'<text x="([\d.]+)" y="([\d.]+)">(\d+)</text>', group.group(1))
+    return {int(n): (float(x), float(y)) for x, y, n in found}
+
+
+@pytest.mark.parametrize("name", ["door", "scouting", "chain"])
+def test_every_free_cell_shows_its_number_in_its_top_left_corner(name):
+    trace = read_trace(GOLDEN / f"{name}.jsonl")
+    scenario = scenario_from_header(trace.header)
+    grid = scenario.grid
+    numbers = shown_numbers(replay_html(trace))
+    assert set(numbers) == set(grid.free_cells)
+    for cell, (x, y) in numbers.items():
+        row, col = grid.row_col(cell)
+        assert col * CELL < x < (col + 0.25) * CELL and row * CELL < y < (row + 0.25) * CELL
+
+
+def test_the_rulers_number_every_row_and_column_of_a_small_map(door_trace, door_page):
+    grid = door_trace.header["world"]["grid"]
+    rulers = re.search(r'<g id="rulers">(.*?)</g>', door_page, re.S).group(1)
+    cols = [int(n) for n in re.findall(r'<text class="col"[^>]*>(\d+)</text>', rulers)]
+    rows = [int(n) for n in re.findall(r'<text class="row"[^>]*>(\d+)</text>', rulers)]
+    assert (cols, rows) == (list(range(grid["cols"])), list(range(grid["rows"])))
+
+
+def test_a_map_too_big_for_readable_numbers_has_rulers_and_no_numbers(door_trace):
+    """Door's run with walls added to the east of its map, until the page's cells are too
+    small for readable numbers: the same run, on a grid ten columns wider than that."""
+    world = door_trace.header["world"]
+    cols = world["grid"]["cols"]
+    smallest_readable = scale.MIN_NUMBER_PX / scale.NUMBER_SHARE  # a cell's side, px
+    extra = int(PAGE_MOST_PX[0] / smallest_readable) + 10 - cols
+    rows = ["".join(r) + "#" * extra for r in world["grid"]["map"]]
+    moved = lambda c: c // cols * (cols + extra) + c % cols  # noqa: E731
+    trace = parse_trace(widened_trace(door_trace, rows, moved))
+    page = replay_html(trace)
+    assert shown_numbers(page) == {}
+    rulers = [int(n) for n in re.findall(r'<text class="col"[^>]*>(\d+)</text>', page)]
+    step = rulers[1] - rulers[0]
+    assert rulers == list(range(0, cols + extra, step))
+
+
+def widened_trace(trace: Trace, rows: list[str], moved) -> str:
+    """`trace`'s text with its map's rows replaced and every cell number moved."""
+    lines = [json.loads(line) for line in trace_text(trace).splitlines()]
+    cellular = {"cell", "from", "from_cell", "start", "cells", "resolution_states"}
+
+    def move(value, key=None):
+        if isinstance(value, dict):
+            return {k: move(v, k) for k, v in value.items()}
+        if isinstance(value, list):
+            return [move(v, key) for v in value]
+        if key in cellular and isinstance(value, int) and not isinstance(value, bool):
+            return moved(value)
+        return value
+
+    out = [move(line) for line in lines]
+    out[0]["world"]["grid"]["map"] = rows
+    out[0]["world"]["grid"]["cols"] = len(rows[0])
+    return "\n".join(json.dumps(line) for line in out) + "\n"
+
+
+def trace_text(trace: Trace) -> str:
+    return "\n".join(json.dumps(line) for line in trace.lines()) + "\n"
+
+
+def test_the_page_takes_its_colours_from_the_pictures_palette(door_trace, door_page):
+    root = re.search(r":root \{([^}]*)\}", door_page).group(1)
+    declared = dict(re.findall(r"--([\w-]+): (#[0-9a-f]{6});", root))
+    assert {k: declared[k] for k in palette.NAMED} == palette.NAMED
+    colours = palette.agent_colours(list(door_trace.ticks[0].agents))
+    for name, colour in colours.items():
+        (marker,) = Elements(door_page).having(data_trail=name)
+        assert marker["stroke"] == colour
 
 
 def test_text_from_the_trace_cannot_break_out_of_the_page(door_trace):
@@ -436,6 +516,59 @@ def test_a_tick_in_the_address_opens_the_page_at_that_tick(browser, pages, door_
     assert seen["obstacles"][str(door.cell)]["state"] == "open"
 
 
+#: the fill each kind of cell has on the page: a wall, a free cell, every obstacle, every agent
+FILLS = """
+const fill = el => getComputedStyle(el).fill;
+const out = {wall: fill(document.querySelector('#cells .cell.wall')),
+             free: fill(document.querySelector('#cells .cell.free')), obstacles: {}, agents: {}};
+for (const g of document.querySelectorAll('#grid .obstacle')) {
+  out.obstacles[g.dataset.obstacle] = [g.dataset.state, fill(g.querySelector('.body'))];
+}
+for (const g of document.querySelectorAll('#grid .agent')) {
+  out.agents[g.dataset.agent] = fill(g.querySelector('circle'));
+}
+return out;
+"""
+
+
+def test_the_page_paints_walls_free_cells_obstacles_and_agents_as_the_plot_does(
+    browser, pages, tmp_path
+):
+    """At the end of scouting (one region sensed free, one a wall) each colour on the page is
+    the palette's, and the same pixel colour as the plot's PNG shows in that cell."""
+    from teamsynth.view.drawing import load_run  # matplotlib: only for the tests that draw
+    from teamsynth.view.plot import draw_plot, save_picture
+
+    run_ = load_run(SCOUTING)
+    picture = draw_plot(run_)
+    save_picture(picture, tmp_path / "scouting.png")
+    with Image.open(tmp_path / "scouting.png") as image:
+        png = image.convert("RGB")
+    browser.get(pages["scouting"].as_uri() + f"#tick={run_.last}")
+    seen = browser.execute_script(FILLS)
+    assert same_colour(rgb(palette.WALL), seen["wall"])
+    assert same_colour(rgb(palette.FREE), seen["free"])
+    assert {s for s, _ in seen["obstacles"].values()} == {"free", "wall"}
+    for cell, (state, fill) in seen["obstacles"].items():
+        assert same_colour(rgb(palette.LOOK_FILL[state]), fill), (cell, state, fill)
+        assert same_colour(png.getpixel(picture.pixel(int(cell))), fill), (cell, state)
+    colours = palette.agent_colours(run_.agents)
+    assert {n: f for n, f in seen["agents"].items()} and all(
+        same_colour(rgb(colours[n]), f) for n, f in seen["agents"].items()
+    )
+
+
+def test_pointing_at_a_cell_says_its_number_row_and_column(browser, pages, door_trace):
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    open_page(browser, pages["door"])
+    cols = door_trace.header["world"]["grid"]["cols"]
+    cell = door_trace.ticks[0].agents["quad"].cell + 1
+    ActionChains(browser).move_to_element(browser.find_element("id", f"cell-{cell}")).perform()
+    said = browser.find_element("id", "hover").text
+    assert said == f"cell {cell} [{cell // cols}, {cell % cols}]"
+
+
 #: an obstacle's body on screen: its box in CSS pixels and the screen's pixels per CSS pixel
 OBSTACLE_BOX = """
 const r = document.querySelector(`#grid .obstacle[data-obstacle="${arguments[0]}"] .body`)
@@ -456,6 +589,10 @@ def same_colour(pixel: tuple[int, int, int], css: str, tolerance: int = 2) -> bo
     """Whether a screen pixel is the CSS colour `rgb(r, g, b)` a computed style gives."""
     want = tuple(int(v) for v in re.fullmatch(r"rgb\((\d+), (\d+), (\d+)\)", css).groups())
     return all(abs(p - w) <= tolerance for p, w in zip(pixel, want, strict=True))
+
+
+def rgb(colour: str) -> tuple[int, int, int]:
+    return tuple(int(colour[i : i + 2], 16) for i in (1, 3, 5))  # type: ignore[return-value]
 
 
 def png_size(path: Path) -> tuple[int, int]:
