@@ -293,16 +293,17 @@ def test_a_trace_header_carries_the_scenario_it_was_made_from():
 OPEN_ROOM = "    #######\n    #.....#\n    #.....#\n    #.....#\n    #.....#\n    #######\n"
 
 
-def test_agents_that_avoid_each_other_never_share_a_cell_and_a_mutual_wait_is_a_deadlock():
+def test_agents_that_avoid_each_other_never_share_a_cell_nor_wait_for_each_other():
     """Each strategy may wait for the other to move (the other agent's progress is an
-    environment assumption): the run does not crash or spin, it reports a deadlock."""
+    environment assumption); the progress-preferring choice among its moves does not
+    (runtime/progress_choice.py), so the two complete instead of deadlocking."""
     s = scenario(
         "  a: {capabilities: [push], motion: omni, start: 8, patrol: [8, 26], others: avoid}\n"
         "  b: {capabilities: [grab], motion: omni, start: 12, patrol: [12, 22], others: avoid}\n",
         map_=OPEN_ROOM,
     )
     result = simulate(s, RunOptions(deadlock_ticks=5))
-    assert result.outcome is Outcome.DEADLOCK
+    assert result.outcome is Outcome.COMPLETED, result.message
     for tick in result.trace.ticks:
         assert tick.agents["a"].cell != tick.agents["b"].cell
     check_trace(s, result.trace)

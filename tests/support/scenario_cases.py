@@ -96,6 +96,7 @@ TEST_CASES: tuple[ScenarioCase, ...] = (
     ScenarioCase("two_fliers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("corridor_bay", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("doorway", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    ScenarioCase("doorway_three", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("corridor", {RESYNTHESIS: Outcome.DEADLOCK}, folder=TEST_SCENARIOS),
 )
 RUNS: tuple[ScenarioRun, ...] = tuple(run for case in CASES + TEST_CASES for run in case.runs())

@@ -11,7 +11,7 @@ from typing import Any
 
 from teamsynth.runtime.trace import Trace
 from teamsynth.runtime.world import World
-from teamsynth.scenario.model import Agent, Heading, Motion, Scenario
+from teamsynth.scenario.model import Agent, Heading, Motion, Scenario, Sight
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E"}
 
@@ -31,16 +31,18 @@ def world_per_tick(scenario: Scenario, trace: Trace) -> list[World]:
     return out
 
 
-def can_collide(a: Agent, b: Agent) -> bool:
-    """Whether two agents can collide: unless both ignore the others (the paper's
-    quadcopter flies above Digit), an agent that avoids others stands where they can meet it."""
-    return a.others != "ignore" or b.others != "ignore"
+def can_collide(scenario: Scenario, a: Agent, b: Agent) -> bool:
+    """Whether the run must keep two agents apart: they can collide (`Scenario.collide`: a
+    flier flies above a walker) and at least one of them models the other (two that ignore
+    each other are not coordinated at all)."""
+    models = (a.model_of(b.name).sight, b.model_of(a.name).sight)
+    return scenario.collide(a, b) and any(m is not Sight.IGNORE for m in models)
 
 
 def check_no_collisions(scenario: Scenario, trace: Trace) -> None:
     pairs = [
         (a, b) for i, a in enumerate(scenario.agents) for b in scenario.agents[i + 1 :]
-        if can_collide(a, b)
+        if can_collide(scenario, a, b)
     ]  # fmt: skip
     for prev, tick in zip((None, *trace.ticks[:-1]), trace.ticks, strict=True):
         for a, b in pairs:

@@ -413,9 +413,19 @@ class _Run:
             {n: cell_of(s) for n, s in team.states.items()},
             {n: targets_of(c.objective, c.encoding, c.values()) for n, c in controllers},
             {n: c.avoided for n, c in controllers},
-            {n: frozenset(o for o, _ in c.encoding.other_cells) for n, c in controllers},
+            {n: self.keeps_clear_of(n, c) for n, c in controllers},
             self.still,
             dict(self.holding),
+        )
+
+    def keeps_clear_of(self, name: str, controller: Controller) -> frozenset[str]:
+        """The teammates the agent's controller keeps clear of: those its spec models that
+        can collide with it (a flier modelling a walker only watches it)."""
+        agent, scenario = self.scenario.agent(name), self.scenario
+        return frozenset(
+            o
+            for o, _ in controller.encoding.other_cells
+            if scenario.collide(agent, scenario.agent(o))
         )
 
     def replace_move(self, agent: Agent, obstacle: Obstacle, planned: State) -> None:

@@ -27,7 +27,7 @@ from teamsynth.runtime.progress_choice import ProgressChoice
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.team import Team
 from teamsynth.runtime.world import Obstacle, Status, World
-from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario
+from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario, Sight
 from teamsynth.scenario.motion import State, cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
@@ -196,10 +196,16 @@ def _kept_out(world: World, agent: Agent) -> str:
     return f" (it keeps out of {'; '.join(said)})" if said else ""
 
 
+def _keeps_clear(agent: Agent, team: Team) -> bool:
+    """Whether the agent's spec models any teammate (observed or believed)."""
+    return any(agent.model_of(n).sight is not Sight.IGNORE for n in team.states if n != agent.name)
+
+
 def _alone(world: World, name: str) -> World:
     """`world` with agent `name` ignoring its teammates: whether they are what stops it."""
     s, replace = world.scenario, dataclasses.replace
-    agents = tuple(replace(a, others="ignore") if a.name == name else a for a in s.agents)
+    alone = {"others": "ignore", "teammates": ()}
+    agents = tuple(replace(a, **alone) if a.name == name else a for a in s.agents)
     return replace(world, scenario=replace(s, agents=agents))
 
 
@@ -276,12 +282,12 @@ class ResynthesisCoordination:
                 # new knowledge made the objective impossible, but the old plan may never meet
                 # it; environment characterization stops the agent if it does
                 continue
-            if agent.others == "avoid" and self.realizable(team, agent, _alone(team.world, name)):
+            if _keeps_clear(agent, team) and self.realizable(team, agent, _alone(team.world, name)):
                 kept = ", ".join(n for n in team.states if n != name)
                 return update(
                     deadlock=f"{name} cannot meet its objective {objective.describe()} "
                     f"from cell {cell_of(team.states[name])} while keeping clear of {kept}, "
-                    "though it could alone: they cannot pass each other"
+                    "though it could alone: its spec lets them stand in its way for ever"
                 )
             return update(
                 team.operator_needed(

@@ -1,0 +1,191 @@
+"""Teammates that avoid each other never stall where their tasks do not conflict (issue 11,
+point 4): a progress-preferring choice among the strategy's moves, right of way with a yield
+to a pocket, and a true deadlock reported as one. Expectations come from the traces' events
+and the maps, not from copied tick numbers."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from support.scenario_cases import scenario_run
+from support.trace_checks import check_no_collisions, check_trace, events
+from teamsynth.compiler.encoding import encode
+from teamsynth.runtime.deadlock_resolution import Crossing
+from teamsynth.runtime.executor import Outcome, RunOptions, simulate
+from teamsynth.runtime.progress_choice import ProgressChoice, distances
+from teamsynth.runtime.resynthesis import synthesize
+from teamsynth.runtime.symbolic_controller import SymbolicController
+from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace
+from teamsynth.runtime.world import World
+from teamsynth.scenario.load import parse_scenario
+from teamsynth.synth.backend import get_backend
+from teamsynth.synth.result import SynthOptions
+
+BAY = parse_scenario(
+    """\
+name: bay
+grid:
+  map: |
+    #########
+    ####.####
+    #.......#
+    #########
+agents:
+  west: {capabilities: [walk], motion: omni, start: 19, patrol: [19, 25], others: avoid}
+  east: {capabilities: [walk], motion: omni, start: 25, patrol: [25, 19], others: avoid}
+"""
+)
+
+
+def crossing(cells, targets, still=("west", "east"), avoids=None, holding=None, grid=BAY.grid):
+    names = list(cells)
+    return Crossing(
+        grid,
+        names,
+        cells,
+        {n: frozenset(t) for n, t in targets.items()},
+        {n: () for n in names},
+        avoids or {n: frozenset(names) - {n} for n in names},
+        frozenset(still),
+        holding or {},
+    )
+
+
+def test_the_agent_with_the_only_pocket_gives_way_though_it_has_right_of_way():
+    # head on at 22 and 23; the bay (13) is above west's cell, east has nothing behind it
+    c = crossing({"west": 22, "east": 23}, {"west": {25}, "east": {19}})
+    assert c.pocket("east", "west") is None
+    assert c.gives_way_to("west") == ("east", 13)
+    assert c.gives_way_to("east") is None
+
+
+def test_with_pockets_on_both_sides_the_later_agent_gives_way():
+    grid = parse_scenario(
+        "name: b2\ngrid:\n  map: |\n    #########\n    ###.#.###\n    #.......#\n"
+        "    #########\nagents:\n  a: {capabilities: [walk], motion: omni, start: 19, "
+        "patrol: [19, 25]}\n"
+    ).grid
+    c = crossing({"west": 21, "east": 23}, {"west": {25}, "east": {19}}, grid=grid)
+    assert c.gives_way_to("west") is None
+    assert c.gives_way_to("east") == ("west", 14)
+
+
+def test_no_one_gives_way_to_an_agent_that_moved_or_that_does_not_keep_clear_of_it():
+    targets = {"west": {25}, "east": {19}}
+    moving = crossing({"west": 22, "east": 23}, targets, still=("west",))
+    assert moving.gives_way_to("west") is None
+    blind = crossing(
+        {"west": 22, "east": 23}, targets, avoids={"west": frozenset(), "east": frozenset()}
+    )
+    assert blind.gives_way_to("west") is None and blind.gives_way_to("east") is None
+
+
+def test_a_pocket_is_held_until_the_teammate_has_passed_it():
+    c = crossing({"west": 13, "east": 22}, {"west": {25}, "east": {19}}, holding={"west": "east"})
+    assert c.keeps_waiting("west", 22)  # where east stands
+    passed = replace(c, cells={"west": 13, "east": 21})
+    assert passed.keeps_waiting("west", 22) is False  # behind east now: off its way
+
+
+def test_the_progress_choice_takes_the_nearest_allowed_move_and_keeps_the_extractions_on_ties():
+    choice = ProgressChoice(BAY.grid)
+    assert choice.choose([21, 22, 23], 21, frozenset({25}), ()) == 23
+    assert choice.choose([13, 21, 23], 23, frozenset({22}), ()) == 23  # 21 and 23 tie
+    # distances go round what is avoided: with 23 avoided, 25 is out of reach from 19
+    assert 19 not in distances(BAY.grid, {25}, {23}) and distances(BAY.grid, {25}, ())[19] == 6
+
+
+def test_the_progress_choice_only_takes_moves_the_strategy_allows():
+    run = scenario_run("two_fliers")
+    scenario = run.case.scenario()
+    world = World.initial(scenario)
+    others = {"east": 24}
+    s = synthesize(
+        world,
+        "west",
+        scenario.agent("west").objective,
+        14,
+        False,
+        get_backend("builtin"),
+        SynthOptions(),
+        others=others,
+    )
+    controller = s.controller
+    assert isinstance(controller, SymbolicController) and controller.prefer is not None
+    least = replace(controller, prefer=None)
+    cell, stayed = 14, 0
+    for _ in range(8):
+        inputs = controller.encoding.input_values(others)
+        near = (cell, *scenario.grid.neighbours(cell))
+        allowed = {c for c in near if least_allows(least, inputs, c)}
+        nxt, controller = controller.propose(inputs)
+        assert nxt in allowed
+        stayed += nxt == cell
+        cell, least = nxt, replace(controller, prefer=None)
+    assert stayed < 8  # it heads for its patrol's cells
+
+
+def least_allows(controller: SymbolicController, inputs, cell: int) -> bool:
+    """Whether the strategy's move relation has a move to `cell` from here."""
+    sym = controller.stepper.strategy.spec
+    primed = encode(sym.inputs, {**controller.values(), **inputs}, primed=True)
+    moves = sym.mgr.let({**controller.bits, **primed}, controller.stepper.moves[controller.rank])
+    there = encode(
+        [b for b in sym.outputs if b.startswith(controller.encoding.cell.name)],
+        {controller.encoding.cell.name: cell},
+        primed=True,
+    )
+    return sym.mgr.let(there, moves) != sym.mgr.false
+
+
+def test_two_fliers_whose_patrols_never_meet_complete_without_any_resolution():
+    result = scenario_run("two_fliers").run()
+    assert result.outcome is Outcome.COMPLETED, result.message
+    assert not events(result.trace, "gave_way") and not events(result.trace, "pressed_on")
+
+
+def test_walkers_crossing_in_a_corridor_with_a_bay_both_complete_west_giving_way_into_it():
+    result = scenario_run("corridor_bay").run()
+    assert result.outcome is Outcome.COMPLETED, result.message
+    gave = [e for _, e in events(result.trace, "gave_way")]
+    assert gave and all(e["pocket"] == 13 and e["agent"] == "west" for e in gave)
+
+
+@pytest.mark.parametrize("name", ["doorway", "doorway_three"])
+def test_walkers_crossing_at_a_doorway_complete_one_going_first(name):
+    result = scenario_run(name).run()
+    assert result.outcome is Outcome.COMPLETED, result.message
+    assert events(result.trace, "pressed_on")
+    check_trace(scenario_run(name).case.scenario(), result.trace)
+
+
+def test_a_corridor_with_no_bay_is_a_true_deadlock_at_once_not_an_operator_call():
+    result = scenario_run("corridor").run()
+    assert result.outcome is Outcome.DEADLOCK
+    ((tick, deadlock),) = events(result.trace, "deadlock")
+    assert tick == 0 and "keeping clear of east" in deadlock["reason"]
+    assert "could alone" in result.message
+
+
+def test_the_same_corridor_without_avoiding_is_not_a_deadlock():
+    alone = BAY  # west alone reaches both ends; only the teammate made it impossible
+    result = simulate(replace(alone, agents=alone.agents[:1]), RunOptions(cycles=1))
+    assert result.outcome is Outcome.COMPLETED
+
+
+def snap(cell: int) -> AgentSnapshot:
+    return AgentSnapshot(cell, None, "patrol", 0)
+
+
+@pytest.mark.parametrize(
+    ("first", "second", "words"),
+    [((22, 23), (23, 23), "both at 23"), ((22, 23), (23, 22), "swapped 22 and 23")],
+)
+def test_the_trace_check_refuses_two_walkers_in_one_cell_or_swapping(first, second, words):
+    ticks = tuple(
+        Tick(t, {"west": snap(w), "east": snap(e)}) for t, (w, e) in enumerate((first, second))
+    )
+    with pytest.raises(AssertionError, match=words):
+        check_no_collisions(BAY, Trace({}, ticks))
