@@ -1,6 +1,7 @@
-"""What `plot` and `animate` share: the grid's colours and geometry, the legend and the output
-formats. Both read their run through `teamsynth.runtime.replay`, as `replay` and `trace diff`
-do, and write their file with teamsynth.io.write_atomically, whole or not at all.
+"""What `plot` and `animate` share: the grid's geometry and cell labels, the legend and the
+output formats (the colours are view/palette.py's, the sizes view/scale.py's). Both read
+their run through `teamsynth.runtime.replay`, as `replay` and `trace diff` do, and write their
+file with teamsynth.io.write_atomically, whole or not at all.
 
 Geometry: one data unit per cell, x = column, y = row, the y axis inverted so that row 0
 (north) is at the top as in the paper; a cell's centre is (col + 0.5, row + 0.5). Inside a
