@@ -18,10 +18,9 @@ from support.pictures import near as close_to
 from support.scenario_cases import scenario_run
 from support.scripts import shell_script
 from support.trace_checks import episode, events
-from teamsynth.view import drawing
+from teamsynth.view import drawing, palette
 from teamsynth.view.animate import CAPTION_LINES, Frames, caption
 from teamsynth.view.drawing import load_run
-from teamsynth.view.palette import agent_colours
 from teamsynth.view.terminal import LOG_QUIET
 
 DOOR, SCOUTING = (scenario_run(n).golden_path for n in ("door", "scouting"))
@@ -66,18 +65,18 @@ def test_the_door_changes_from_hidden_to_closed_to_open_as_the_team_learns(door_
     vacant = [t.tick for t in door_run.trace.ticks if door.cell not in cells_at(t)]
     opened = next(t for t in vacant if t >= door.resolved)
     checks = (
-        (door.found - 1, drawing.FREE),
-        (door.found, drawing.DOOR_CLOSED),
-        (door.resolved - 1, drawing.DOOR_CLOSED),
-        (opened, drawing.DOOR_OPEN),
-        (door_run.last, drawing.DOOR_OPEN),
+        (door.found - 1, palette.FREE),
+        (door.found, palette.DOOR_CLOSED),
+        (door.resolved - 1, palette.DOOR_CLOSED),
+        (opened, palette.DOOR_OPEN),
+        (door_run.last, palette.DOOR_OPEN),
     )
     for tick, colour in checks:
         assert tick in vacant, f"tick {tick}: an agent stands in the door at {door.cell}"
         got = gif_frame(path, tick).getpixel(xy)
         assert close_to(got, colour), (tick, got, colour)
     wall = gif_frame(path, 0).getpixel(frames.pixel(inner_wall(door_run.scenario.grid)))
-    assert close_to(wall, drawing.WALL), wall
+    assert close_to(wall, palette.WALL), wall
 
 
 def test_frames_show_each_agent_at_its_cell_of_the_tick(door_run):
@@ -86,7 +85,7 @@ def test_frames_show_each_agent_at_its_cell_of_the_tick(door_run):
     images = list(frames)
     assert len(images) == len(frames) == len(door.trace.ticks)
     assert len({im.size for im in images}) == 1
-    colours = agent_colours(door.agents)
+    colours = palette.agent_colours(door.agents)
     found = episode(door.trace).found
     for index in (0, found, door.last):
         tick = door.trace.ticks[index]
@@ -132,12 +131,12 @@ def test_scouting_shows_the_uncertain_regions_sensed_wall_and_sensed_free_at_the
     scouting = load_run(SCOUTING)
     frames = Frames(scouting)
     last = len(frames) - 1
-    sensed = {"not traversable": drawing.SENSED_WALL, "traversable": drawing.SENSED_FREE}
+    sensed = {"not traversable": palette.SENSED_WALL, "traversable": palette.SENSED_FREE}
     regions = [episode(scouting.trace, e["cell"]) for _, e in events(scouting.trace, "discovered")]
     assert {r.resolution["outcome"] for r in regions} == set(sensed)
     for region in regions:
         xy = frames.pixel(region.cell)
-        assert close_to(gif_frame(path, region.found - 1).getpixel(xy), drawing.FREE)
+        assert close_to(gif_frame(path, region.found - 1).getpixel(xy), palette.FREE)
         assert close_to(gif_frame(path, region.found).getpixel(xy), drawing.UNKNOWN)
         assert close_to(gif_frame(path, region.resolved - 1).getpixel(xy), drawing.UNKNOWN)
         colour = sensed[region.resolution["outcome"]]

@@ -16,9 +16,8 @@ from support.scenario_cases import scenario_run
 from support.trace_checks import back_at_depth_zero, episode, events
 from teamsynth.runtime.trace import Trace, read_trace, write_trace
 from teamsynth.runtime.world import Status
-from teamsynth.view import drawing
+from teamsynth.view import drawing, palette
 from teamsynth.view.drawing import PictureError, load_run
-from teamsynth.view.palette import agent_colours
 from teamsynth.view.plot import draw_plot, panel_spans, save_picture
 
 DOOR, SCOUTING, CHAIN = (scenario_run(n).golden_path for n in ("door", "scouting", "chain"))
@@ -79,15 +78,15 @@ def test_wall_free_and_opened_door_cells_have_their_colours_at_the_end_of_the_do
     assert image.size == (round(picture.figure.bbox.width), round(picture.figure.bbox.height))
     door = episode(door_run.trace)
     assert door.resolution["outcome"] == "opened"
-    assert_colour(image, picture.pixel(inner_wall(door_run.scenario.grid)), drawing.WALL, "wall")
-    assert_colour(image, picture.pixel(untouched_free_cell(door_run)), drawing.FREE, "free")
-    assert_colour(image, picture.pixel(door.cell), drawing.DOOR_OPEN, "door opened by digit")
+    assert_colour(image, picture.pixel(inner_wall(door_run.scenario.grid)), palette.WALL, "wall")
+    assert_colour(image, picture.pixel(untouched_free_cell(door_run)), palette.FREE, "free")
+    assert_colour(image, picture.pixel(door.cell), palette.DOOR_OPEN, "door opened by digit")
 
 
 def test_each_agent_path_is_drawn_in_its_own_colour_beside_the_cell_centre(door_run, door_png):
     picture, image = door_png
     grid = door_run.scenario.grid
-    colours = agent_colours(door_run.agents)
+    colours = palette.agent_colours(door_run.agents)
     offsets = drawing.agent_offsets(door_run.agents)
     for name in ("quad", "digit"):
         # halfway along the agent's first step, at its own offset from the centres
@@ -108,7 +107,7 @@ def test_uncertain_regions_end_as_sensed_wall_and_sensed_free_in_scouting(tmp_pa
     scouting = load_run(SCOUTING)
     picture = draw_plot(scouting)
     image = saved(picture, tmp_path / "scouting.png")
-    expected = {"not traversable": drawing.SENSED_WALL, "traversable": drawing.SENSED_FREE}
+    expected = {"not traversable": palette.SENSED_WALL, "traversable": palette.SENSED_FREE}
     sensed = events(scouting.trace, "resolved")
     assert {e["outcome"] for _, e in sensed} == set(expected)
     for _, e in sensed:
@@ -127,7 +126,7 @@ def test_a_hidden_obstacle_is_free_in_its_middle_until_it_is_discovered(door_run
     assert run_early.world_after(door.found - 1).obstacles[door.cell].status is Status.HIDDEN
     picture = draw_plot(run_early)
     image = saved(picture, tmp_path / "early.png")
-    assert_colour(image, picture.pixel(door.cell), drawing.FREE, "undiscovered door")
+    assert_colour(image, picture.pixel(door.cell), palette.FREE, "undiscovered door")
 
 
 def test_the_event_list_numbers_the_coordination_of_the_door(door_run):
@@ -189,9 +188,9 @@ def test_panels_are_three_grids_side_by_side_showing_the_door_hidden_closed_then
     xs = [ax.get_position().x0 for ax in picture.grids]
     assert xs == sorted(xs)
     cell = episode(door_run.trace).cell
-    assert_colour(image, picture.pixel(cell, 0), drawing.FREE, "panel 1: still hidden")
-    assert_colour(image, picture.pixel(cell, 1), drawing.DOOR_CLOSED, "panel 2: closed")
-    assert_colour(image, picture.pixel(cell, 2), drawing.DOOR_OPEN, "panel 3: open")
+    assert_colour(image, picture.pixel(cell, 0), palette.FREE, "panel 1: still hidden")
+    assert_colour(image, picture.pixel(cell, 1), palette.DOOR_CLOSED, "panel 2: closed")
+    assert_colour(image, picture.pixel(cell, 2), palette.DOOR_OPEN, "panel 3: open")
     assert [ax.get_title(loc="left").split(" (")[0] for ax in picture.grids] == [
         "1 · before the violation",
         "2 · while resolving",
