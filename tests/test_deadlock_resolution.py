@@ -20,6 +20,7 @@ from teamsynth.runtime.symbolic_controller import SymbolicController
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace
 from teamsynth.runtime.world import World
 from teamsynth.scenario.load import parse_scenario
+from teamsynth.scenario.model import Motion
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions
 
@@ -45,6 +46,7 @@ def crossing(cells, targets, still=("west", "east"), avoids=None, holding=None, 
         grid,
         names,
         cells,
+        {n: Motion.OMNI for n in names},
         {n: frozenset(t) for n, t in targets.items()},
         {n: () for n in names},
         avoids or {n: frozenset(names) - {n} for n in names},
@@ -57,7 +59,7 @@ def test_the_agent_with_the_only_pocket_gives_way_though_it_has_right_of_way():
     # head on at 22 and 23; the bay (13) is above west's cell, east has nothing behind it
     c = crossing({"west": 22, "east": 23}, {"west": {25}, "east": {19}})
     assert c.pocket("east", "west") is None
-    assert c.gives_way_to("west") == ("east", 13)
+    assert c.gives_way_to("west") == ("east", (13, 13))
     assert c.gives_way_to("east") is None
 
 
@@ -69,7 +71,7 @@ def test_with_pockets_on_both_sides_the_later_agent_gives_way():
     ).grid
     c = crossing({"west": 21, "east": 23}, {"west": {25}, "east": {19}}, grid=grid)
     assert c.gives_way_to("west") is None
-    assert c.gives_way_to("east") == ("west", 14)
+    assert c.gives_way_to("east") == ("west", (14, 14))
 
 
 def test_no_one_gives_way_to_an_agent_that_moved_or_that_does_not_keep_clear_of_it():
@@ -85,7 +87,7 @@ def test_no_one_gives_way_to_an_agent_that_moved_or_that_does_not_keep_clear_of_
 def test_a_pocket_is_held_until_the_teammate_has_passed_it():
     c = crossing({"west": 13, "east": 22}, {"west": {25}, "east": {19}}, holding={"west": "east"})
     assert c.keeps_waiting("west", 22)  # where east stands
-    passed = replace(c, cells={"west": 13, "east": 21})
+    passed = replace(c, states={"west": 13, "east": 21})
     assert passed.keeps_waiting("west", 22) is False  # behind east now: off its way
 
 

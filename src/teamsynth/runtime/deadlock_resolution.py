@@ -18,13 +18,13 @@ The decision is a plain value; the executor applies it.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.events import GaveWay, PressedOn
 from teamsynth.runtime.progress_choice import distances, next_states
-from teamsynth.scenario.model import Grid
+from teamsynth.scenario.model import Grid, Motion
 from teamsynth.scenario.motion import State, cell_of
 
 
@@ -36,7 +36,8 @@ class Crossing:
     grid: Grid
     #: agent names in priority order (the scenario's)
     order: Sequence[str]
-    cells: Mapping[str, int]
+    states: Mapping[str, State]
+    motions: Mapping[str, Motion]
     targets: Mapping[str, frozenset[int]]
     avoided: Mapping[str, tuple[int, ...]]
     #: the agents each agent's spec keeps clear of (its inputs): only those can be in its way
@@ -44,6 +45,10 @@ class Crossing:
     still: frozenset[str]
     #: the agents holding a pocket, by the teammate they give way to
     holding: Mapping[str, str]
+
+    @property
+    def cells(self) -> dict[str, int]:
+        return {n: cell_of(s) for n, s in self.states.items()}
 
     def way(self, name: str) -> frozenset[int]:
         """The cells on some shortest way of `name` to its targets (others not counted)."""
@@ -61,15 +66,18 @@ class Crossing:
         here = self.cells[name]
         return name in self.avoids[of] and here in self.way(of) and here not in self.targets[of]
 
-    def pocket(self, name: str, of: str) -> int | None:
-        """The nearest cell `name` can reach (not through another agent) that is off `of`'s
-        way and not one of its targets; None if there is none."""
+    def pocket(self, name: str, of: str) -> tuple[int, State] | None:
+        """The nearest cell `name` can reach by its motion model (not through another agent)
+        that is off `of`'s way and not one of its targets, and the first step there; None if
+        there is none (a Digit cannot back out of a corridor it faces along)."""
         others = {c for n, c in self.cells.items() if n != name}
-        blocked = {*self.avoided[name], *others}
         off = self.way(of) | self.targets[of]
-        reach = distances(self.grid, {self.cells[name]}, blocked)
-        options = [c for c in reach if c not in off]
-        return min(options, key=lambda c: (reach[c], c)) if options else None
+        for state, first in _routes(
+            self.grid, self.motions[name], self.states[name], {*self.avoided[name], *others}
+        ):
+            if cell_of(state) not in off:
+                return cell_of(state), first
+        return None
 
     def presses_on(self, name: str) -> bool:
         """Whether `name` goes first: it is the earliest of the agents that stood still and
@@ -88,8 +96,9 @@ class Crossing:
             return False
         return cell in self.way(other) or cell == self.cells[other]
 
-    def gives_way_to(self, name: str) -> tuple[str, int] | None:
-        """The teammate `name` gives way to and the pocket it heads for, or None."""
+    def gives_way_to(self, name: str) -> tuple[str, tuple[int, State]] | None:
+        """The teammate `name` gives way to, the pocket it heads for and its first step
+        there, or None."""
         if name not in self.still:
             return None
         rank = self.order.index
@@ -137,10 +146,10 @@ def deadlock_resolution(
     or None (it waits)."""
     chosen = crossing.gives_way_to(name)
     if chosen is not None:
-        other, pocket = chosen
-        step = _nearer(crossing, name, state, controller, inputs, frozenset({pocket}), True)
-        if step is not None:
-            return Yield(*step, GaveWay(name, other, pocket, cell_of(step[0])))
+        other, (pocket, first) = chosen
+        moved = controller.accepts(first, inputs)
+        if moved is not None and moved.state == first:
+            return Yield(first, moved, GaveWay(name, other, pocket, cell_of(first)))
     if crossing.presses_on(name):
         step = press_on(crossing, name, state, controller, inputs)
         if step is not None:
@@ -160,7 +169,50 @@ def press_on(
     again: a finite detour from it, so the strategy's guarantee stands)."""
     if crossing.cells[name] in crossing.targets[name]:
         return None
-    return _nearer(crossing, name, state, controller, inputs, crossing.targets[name], False)
+    return _nearer(crossing, name, state, controller, inputs, crossing.targets[name])
+
+
+def towards(
+    crossing: Crossing,
+    name: str,
+    pocket: int,
+    controller: Controller,
+    inputs: Mapping[str, int | bool],
+) -> tuple[State, Controller] | None:
+    """The next step of an agent on its way to the pocket it gives way into, if its
+    controller accepts it; None once there, or where no accepted step leads there."""
+    state = crossing.states[name]
+    if cell_of(state) == pocket:
+        return None
+    others = {c for n, c in crossing.cells.items() if n != name}
+    blocked = {*crossing.avoided[name], *others}
+    for reached, first in _routes(crossing.grid, crossing.motions[name], state, blocked):
+        if cell_of(reached) == pocket:
+            moved = controller.accepts(first, inputs)
+            return None if moved is None or moved.state != first else (first, moved)
+    return None
+
+
+def _routes(
+    grid: Grid, motion: Motion, start: State, blocked: set[int]
+) -> Iterator[tuple[State, State]]:
+    """The states reachable from `start` by the motion model through cells not `blocked`,
+    nearest first, each with the first step of a shortest way there."""
+    first: dict[State, State] = {}
+    layer = [start]
+    seen = {start}
+    while layer:
+        nxt = []
+        for s in layer:
+            for m in next_states(motion, grid, s):
+                if m in seen or cell_of(m) in blocked:
+                    continue
+                seen.add(m)
+                first[m] = m if s == start else first[s]
+                nxt.append(m)
+                if cell_of(m) != cell_of(start):
+                    yield m, first[m]
+        layer = nxt
 
 
 def hold(
@@ -182,14 +234,13 @@ def _nearer(
     controller: Controller,
     inputs: Mapping[str, int | bool],
     goal: frozenset[int],
-    around: bool,
 ) -> tuple[State, Controller] | None:
     """The move nearest `goal`, and strictly nearer than here, that the controller accepts
-    (its winning set), onto no teammate's cell; None if there is none. Distances go
-    `around` the teammates, or through them (pressing on never takes a detour round a
-    teammate, which would only meet it again)."""
+    (its winning set), onto no teammate's cell; None if there is none. Distances go through
+    the teammates: pressing on never takes a detour round one, which would only meet it
+    again."""
     taken = {c for n, c in crossing.cells.items() if n != name}
-    dist = distances(crossing.grid, goal, {*crossing.avoided[name], *(taken if around else ())})
+    dist = distances(crossing.grid, goal, crossing.avoided[name])
     here = cell_of(state)
     best: tuple[int, State, Controller] | None = None
     for move in next_states(controller.encoding.motion, crossing.grid, state):

@@ -36,6 +36,7 @@ from teamsynth.runtime.deadlock_resolution import (
     deadlock_resolution,
     hold,
     press_on,
+    towards,
 )
 from teamsynth.runtime.environment_characterization import environment_characterization
 from teamsynth.runtime.events import (
@@ -191,8 +192,8 @@ class _Run:
         self.events: list[Event] = []
         #: the agents that stood still in the last tick (deadlock resolution looks at them)
         self.still: frozenset[str] = frozenset()
-        #: deadlock resolution: the agents holding a pocket, by the teammate they give way to
-        self.holding: dict[str, str] = {}
+        #: deadlock resolution: the agents giving way, to which teammate and into which pocket
+        self.holding: dict[str, tuple[str, int]] = {}
         #: deadlock resolution: the agents going first, on their way to their targets
         self.going_first: set[str] = set()
         self.ticks: list[Tick] = []
@@ -375,14 +376,18 @@ class _Run:
         raise AssertionError("unreachable")
 
     def give_way(self, agent: Agent, planned: State, moved: Controller) -> tuple[State, Controller]:
-        """Deadlock resolution (runtime/deadlock_resolution.py): an agent holding a pocket
-        stays there while its plan would step back onto the way of the teammate it gives way
-        to; one that stood still and would again gives way, or goes first; any other follows
-        its plan. One going first keeps on towards its target while it can."""
+        """Deadlock resolution (runtime/deadlock_resolution.py): an agent giving way goes on
+        to its pocket, then stays there while its plan would step back onto the way of the
+        teammate it gives way to; one that stood still and would again gives way, or goes
+        first; any other follows its plan. One going first keeps on towards its target while
+        it can."""
         team, name = self.team, agent.name
         state, controller, inputs = team.states[name], team.controllers[name], self.inputs(agent)
         crossing = self.crossing()
         if name in self.holding:
+            step = towards(crossing, name, self.holding[name][1], controller, inputs)
+            if step is not None:
+                return step
             if crossing.keeps_waiting(name, cell_of(planned)):
                 held = hold(state, planned, controller, inputs)
                 return (planned, moved) if held is None else held
@@ -398,7 +403,7 @@ class _Run:
         if given is None:
             return planned, moved
         if isinstance(given, Yield):
-            self.holding[name] = given.event.to
+            self.holding[name] = (given.event.to, given.event.pocket)
         else:
             self.going_first.add(name)
         self.note(given.event)
@@ -410,12 +415,13 @@ class _Run:
         return Crossing(
             self.scenario.grid,
             [a.name for a in self.scenario.agents],
-            {n: cell_of(s) for n, s in team.states.items()},
+            dict(team.states),
+            {a.name: a.motion for a in self.scenario.agents},
             {n: targets_of(c.objective, c.encoding, c.values()) for n, c in controllers},
             {n: c.avoided for n, c in controllers},
             {n: self.keeps_clear_of(n, c) for n, c in controllers},
             self.still,
-            dict(self.holding),
+            {n: other for n, (other, _) in self.holding.items()},
         )
 
     def keeps_clear_of(self, name: str, controller: Controller) -> frozenset[str]:
