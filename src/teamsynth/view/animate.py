@@ -42,7 +42,7 @@ from teamsynth.view.drawing import (
     paint_obstacles,
     view_limits,
 )
-from teamsynth.view.fitting import legend_layout, legend_options, shorten, wrap
+from teamsynth.view.fitting import legend_layout, legend_options, wrap
 from teamsynth.view.live import agent_letters
 from teamsynth.view.palette import agent_colours
 from teamsynth.view.scale import cell_px
@@ -120,6 +120,7 @@ class Frames:
         self.figure = fig = Figure(figsize=(w / DPI, 1), dpi=DPI)
         self.canvas = FigureCanvasAgg(fig)
         self.renderer = self.canvas.get_renderer()
+        self._wraps: dict[tuple[str, int], list[str]] = {}
         self.text_width = w - 2 * MARGIN_PX
         legend = legend_layout(
             self.renderer, [h.get_label() for h in handles], LEGEND_PT, self.text_width
@@ -214,14 +215,17 @@ class Frames:
         out: list[tuple[str, str]] = []
         for i, (words, colour) in enumerate(events):
             room = CAPTION_LINES - len(out) - (len(events) - i - 1)
-            pieces = wrap(self.renderer, words, CAPTION_PT, self.text_width, room)
-            out += [(piece, colour) for piece in pieces]
+            out += [(piece, colour) for piece in self._wrapped(words, room)]
         out += [("", "black")] * (CAPTION_LINES - len(out))
-        agents = [
-            (shorten(self.renderer, words, CAPTION_PT, self.text_width), colour)
-            for words, colour in lines[CAPTION_LINES:]
-        ]
+        agents = [(self._wrapped(words, 1)[0], colour) for words, colour in lines[CAPTION_LINES:]]
         return [*out, *agents]
+
+    def _wrapped(self, words: str, lines: int) -> list[str]:
+        # remembered: most ticks repeat the agents' lines, and each measurement takes ~1 ms
+        key = (words, lines)
+        if key not in self._wraps:
+            self._wraps[key] = wrap(self.renderer, words, CAPTION_PT, self.text_width, lines)
+        return self._wraps[key]
 
     def __len__(self) -> int:
         return len(self.run.trace.ticks)
