@@ -15,7 +15,8 @@ from teamsynth.runtime.events import Discovered, Resolved
 from teamsynth.runtime.replay import read_replay, replay
 from teamsynth.runtime.trace import TraceError, read_trace
 from teamsynth.runtime.world import Status
-from teamsynth.view.html import LOOKS, embedded_data, replay_html
+from teamsynth.view.html import embedded_data, replay_html
+from teamsynth.view.palette import LOOKS
 
 DOOR = Path(__file__).resolve().parent / "golden" / "door.jsonl"
 
