@@ -20,7 +20,8 @@ from teamsynth.runtime.symbolic_controller import SymbolicController
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace
 from teamsynth.runtime.world import World
 from teamsynth.scenario.load import parse_scenario
-from teamsynth.scenario.model import Motion
+from teamsynth.scenario.model import Heading, Motion
+from teamsynth.scenario.motion import Pose
 from teamsynth.synth.backend import get_backend
 from teamsynth.synth.result import SynthOptions
 
@@ -72,6 +73,23 @@ def test_with_pockets_on_both_sides_the_later_agent_gives_way():
     c = crossing({"west": 21, "east": 23}, {"west": {25}, "east": {19}}, grid=grid)
     assert c.gives_way_to("west") is None
     assert c.gives_way_to("east") == ("west", (14, 14))
+
+
+def test_a_pocket_is_one_the_agents_motion_model_reaches():
+    grid = parse_scenario(
+        "name: nook\ngrid:\n  map: |\n    #########\n    #.#######\n    #.......#\n"
+        "    #########\nagents:\n  a: {capabilities: [walk], motion: omni, start: 19, "
+        "patrol: [19, 25]}\n"
+    ).grid
+    targets = {"west": {25}, "east": {19}}
+    omni = crossing({"west": 20, "east": 21}, targets, grid=grid)
+    assert omni.pocket("west", "east") == (10, 19)  # back to 19, then up into the nook
+    digit = replace(
+        omni,
+        states={"west": Pose(20, Heading.E, True), "east": 21},
+        motions={"west": Motion.HEADING, "east": Motion.OMNI},
+    )
+    assert digit.pocket("west", "east") is None  # a Digit facing east never backs out
 
 
 def test_no_one_gives_way_to_an_agent_that_moved_or_that_does_not_keep_clear_of_it():
