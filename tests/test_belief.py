@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import pytest
 
-from support.builders import TYPES, grid_of, quad
+from support.builders import TYPES, digit, grid_of, quad
 from teamsynth.compiler.compile import CompiledAgent, compile_agent
 from teamsynth.compiler.encoding import decode, encode
 from teamsynth.scenario.model import (
     Agent,
     BeliefRegion,
     CollisionRule,
+    Heading,
     Motion,
     Patrol,
     Scenario,
@@ -48,10 +49,13 @@ def scenario(me: Agent, *rules: CollisionRule) -> Scenario:
     return Scenario("belief", GRID, TYPES, (), (me, bot), collisions=rules)
 
 
-def expected_next(c: int, d: int, value: int, regions: tuple[BeliefRegion, ...], first: int):
+def expected_next(
+    c: int, d: int, value: int, regions: tuple[BeliefRegion, ...], first: int, collide: bool
+):
     """The values the other agent's input may take next, from where it may truly be: at
     `value`, or (a belief value) anywhere in its region that the agent, at `d` a step ago,
-    did not see; it stays or steps N/E/S/W; the agent at `c` sees it there or not."""
+    did not see; it stays or steps N/E/S/W, onto the agent's cell `c` only if they cannot
+    collide; the agent at `c` sees it there or not."""
     if value < first:
         truly = {value}
     else:
@@ -59,7 +63,7 @@ def expected_next(c: int, d: int, value: int, regions: tuple[BeliefRegion, ...],
         truly = {x for x in region.cells if not visible(GRID, d, x, RADIUS)}
     out = set()
     for x in truly:
-        for y in {x, *GRID.neighbours(x)}:
+        for y in {x, *GRID.neighbours(x)} - ({c} if collide else set()):
             if visible(GRID, c, y, RADIUS):
                 out.add(y)
             else:
@@ -95,17 +99,23 @@ def compiled_next(compiled: CompiledAgent):
     return out, b
 
 
+@pytest.mark.parametrize("motion", ["omni", "heading"])
 @pytest.mark.parametrize(
     "regions", [(), (WEST, EAST)], ids=["one region of every cell", "west and east"]
 )
-def test_compiled_belief_transitions_equal_the_visibility_rule_state_by_state(regions):
-    me = quad(0, Patrol(0, 4), teammates=believing(regions))
-    compiled = compile_agent(scenario(me), "quad")
-    got, b = compiled_next(compiled)
+def test_compiled_belief_transitions_equal_the_visibility_rule_state_by_state(regions, motion):
+    if motion == "omni":
+        me = quad(0, Patrol(0, 4), teammates=believing(regions))
+    else:
+        me = digit(0, Heading.E, Patrol(0, 4), teammates=believing(regions))
+    s = scenario(me)
+    collide = s.collide(me, s.agent("bot"))
+    assert collide is (motion == "heading")  # Digit walks, as the other agent does
+    got, b = compiled_next(compile_agent(s, me.name))
     assert b.regions == (regions or (BeliefRegion("anywhere", GRID.free_cells),))
     assert b.first == 15
     for (c, d, v), nexts in got.items():
-        assert nexts == expected_next(c, d, v, b.regions, b.first), (c, d, v)
+        assert nexts == expected_next(c, d, v, b.regions, b.first, collide), (c, d, v)
 
 
 def test_a_belief_value_may_become_any_cell_the_other_could_reach_from_where_it_was_unseen():
