@@ -26,6 +26,17 @@ Schema (every key below is the whole set of keys allowed at its level; unknown k
         patrol: [54, 49]             # exactly one objective: patrol | visit | stay
       digit: {capabilities: [push, grab], motion: heading, start: 71, heading: E,
               patrol: [58, 28], others: ignore}
+      walker:
+        ...
+        others:                      # per agent (one not listed is ignored), or one setting
+          quad:                      # for all: ignore (default) | observe | avoid
+            belief:
+              radius: 4              # > 0, Euclidean, in cells
+              regions:               # optional; a partition of the free cells
+                west: [14, [2, 3], {from: [1, 1], to: [5, 7]}]   # cells and rectangles
+                east: [{from: [1, 9], to: [5, 11]}]
+          digit: observe             # ignore | observe | avoid
+    collisions: {walker-digit: false}  # optional; over the capability rule (Scenario.collide)
 
 - A cell is an index (row * cols + col) or `[row, col]`; it must be inside the grid and free.
 - Names (agents, obstacle types, capabilities, actions) are letters, digits and `_`, starting
@@ -34,7 +45,11 @@ Schema (every key below is the whole set of keys allowed at its level; unknown k
 - Objectives: `patrol: [A, B]` (two different cells, A then B, forever); `visit: [cells...]`
   (in order, at least one); `stay: true` (stay at the start) or `stay: CELL` (go there and
   stay); the model keeps the cells, so `stay: true` is `Stay(start)`.
-- `others`: `ignore` (default; the paper's quadcopter flies above Digit) or `avoid`.
+- `others`: `ignore` (default; the paper's quadcopter flies above Digit), `observe` or
+  `avoid` (its older spelling) for every other agent, or a mapping per other agent; a belief's
+  regions must cover every free cell once (a rectangle's corners are included, its walls left
+  out); an agent cannot model itself. `collisions` keys are two different agents `A-B`, each
+  pair once, their values true or false.
 - `traversable` (an uncertain region's truth once sensed): true, false or random; omitted, the
   obstacle has no such truth (a door is passable once opened). `random` is drawn at load time
   from `seed` (an integer, default the cell index), the same on every run and machine; `seed`
