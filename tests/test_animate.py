@@ -137,8 +137,8 @@ def test_scouting_shows_the_uncertain_regions_sensed_wall_and_sensed_free_at_the
     for region in regions:
         xy = frames.pixel(region.cell)
         assert close_to(gif_frame(path, region.found - 1).getpixel(xy), palette.FREE)
-        assert close_to(gif_frame(path, region.found).getpixel(xy), drawing.UNKNOWN)
-        assert close_to(gif_frame(path, region.resolved - 1).getpixel(xy), drawing.UNKNOWN)
+        assert close_to(gif_frame(path, region.found).getpixel(xy), palette.UNKNOWN)
+        assert close_to(gif_frame(path, region.resolved - 1).getpixel(xy), palette.UNKNOWN)
         colour = sensed[region.resolution["outcome"]]
         assert close_to(gif_frame(path, last).getpixel(xy), colour), region.cell
 
