@@ -178,3 +178,42 @@ def test_the_first_look_is_from_the_start_the_other_out_of_sight_is_its_regions_
     near = compile_agent(scenario(far), "quad", start=13)
     assert "cell_bot = 14" in near.structured  # seen from 13
     assert "prev_quad = 13" in near.structured
+
+
+SMALL_TEAM = """\
+grid:
+  map: |
+    .....
+    .#.#.
+    .....
+agents:
+  quad: {capabilities: [fly], motion: omni, start: 0, patrol: [0, 4]}
+  bot:
+    capabilities: [push]
+    motion: omni
+    start: 14
+    patrol: [14, 10]
+    others:
+      quad: {belief: {radius: 2, regions: {west: [{from: [0, 0], to: [2, 1]}],
+                                           east: [{from: [0, 2], to: [2, 4]}]}}}
+collisions: {bot-quad: true}
+"""
+
+
+def test_compile_writes_a_belief_spec_that_parses_back_and_synthesize_decides_it(tmp_path):
+    from click.testing import CliRunner
+
+    from teamsynth.cli import main
+
+    path = tmp_path / "team.yaml"
+    path.write_text(SMALL_TEAM)
+    out = tmp_path / "specs"
+    compiled = CliRunner().invoke(main, ["compile", str(path), "-o", str(out)])
+    assert compiled.exit_code == 0, compiled.output
+    text = (out / "bot.structuredslugs").read_text()
+    assert "[INPUT]\ncell_quad:0...16\n" in text  # 15 cells' codes, then west and east
+    assert "cell_bot' != cell_quad'" in text  # the scenario says they collide
+    parse_slugsin(compile_structured(text, "bot.structuredslugs"))
+    result = CliRunner().invoke(main, ["synthesize", str(path), "-q", "--json", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert '"verdict": "realizable"' in result.stdout
