@@ -269,12 +269,16 @@ class _Run:
 
     def configuration(self) -> Hashable:
         """What the next ticks depend on besides the world, objectives, stack and progress
-        (which `progressed` watches): where each agent is and what its controller holds."""
+        (which `progressed` watches): where each agent is, what its controller holds, and
+        what deadlock resolution holds (who stood still, gives way or goes first)."""
         team = self.team
         return (
             tuple(team.states.items()),
             tuple((name, c.memory()) for name, c in team.controllers.items()),
             team.stale,
+            self.still,
+            tuple(sorted(self.holding.items())),
+            tuple(sorted(self.going_first)),
         )
 
     def progressed(self, before: Team) -> bool:
