@@ -65,8 +65,22 @@ def _is(var: Var, value: int) -> str:
 
 
 def _any(var: Var, values: Sequence[int], primed: bool = False) -> str:
-    tick = "'" if primed else ""
-    return " | ".join(f"{var.name}{tick} = {v}" for v in values)
+    """`var` is one of `values`; a run of three or more consecutive values is written as a
+    range, which keeps the slugsin text short (sight cuts the map into row segments)."""
+    name = var.name + ("'" if primed else "")
+    runs: list[list[int]] = []
+    for v in sorted(set(values)):
+        if runs and runs[-1][1] == v - 1:
+            runs[-1][1] = v
+        else:
+            runs.append([v, v])
+    terms = []
+    for lo, hi in runs:
+        if hi - lo >= 2:
+            terms.append(f"({lo} <= {name} & {name} <= {hi})")
+        else:
+            terms += [f"{name} = {v}" for v in range(lo, hi + 1)]
+    return " | ".join(terms)
 
 
 def belief_lines(
