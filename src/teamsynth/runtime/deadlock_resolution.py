@@ -1,19 +1,23 @@
-"""Deadlock resolution: an agent in a teammate's way gives way into a pocket.
+"""Deadlock resolution: agents that avoid each other and wait for each other move on.
 
-Two agents that avoid each other and meet head on (in a corridor, at a doorway) each win
-their own game by waiting: the spec assumes the teammate will back off, and neither does.
-The rule here is right of way by priority, with a yield to a pocket: when two agents stood
-still in the last tick and one stands on a shortest way of the other to the cell it heads
-for, the one in the way steps towards the nearest cell off that way (the pocket) and lets
-the other pass (only a teammate whose spec keeps clear of it can find it in the way: one that
-ignores it flies above). The earlier agent in the scenario has right of way, unless the later one
-has no pocket to go to (a corridor whose only bay is behind the earlier agent): then the
-earlier one gives way. The steps taken are moves the yielding agent's strategy accepts (its
-winning set, with its liveness goal kept), so its objective stays guaranteed; an agent whose
-controller cannot follow such a move (an automaton with no node there) does not yield.
-Where no agent can give way (a corridor with no bay) the run still ends in a deadlock.
+Two agents that avoid each other and meet (in a corridor, at a doorway) each win their own
+game by waiting: the spec assumes the teammate will back off or pass, and neither does. The
+rules, for an agent that stood still in the last tick and would again:
 
-The decision is a plain value; the executor applies it.
+- *give way*: when a teammate that also stood still, and whose spec keeps clear of this
+  agent (one that ignores it flies above), has this agent on a shortest way to the cell it
+  heads for, this agent goes to the nearest cell its motion model reaches off that way (the
+  pocket), and holds it until the teammate has passed. Right of way goes to the earlier agent
+  in the scenario, unless the later one has no pocket (a corridor whose only bay is behind
+  the earlier agent): then the earlier one gives way;
+- *go first*: the earliest of the agents that stood still, not holding a pocket, steps
+  nearer its target while it can (agents that each wait for the other to pass first).
+
+Every step taken is one the agent's controller accepts (its winning set, its liveness goal
+kept), and each detour from its strategy is finite, so its objective stays guaranteed; an
+agent whose controller cannot follow such a move (an automaton with no node there) keeps its
+own plan. Where nothing can be done (a corridor with no bay) the run still ends in a
+deadlock. The decisions are plain values; the executor applies them.
 """
 
 from __future__ import annotations
