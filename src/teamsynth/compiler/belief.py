@@ -91,7 +91,7 @@ def belief_lines(
     var, n = b.var, len(b.regions)
 
     def step(x: int) -> set[int]:
-        return mm.omni(grid, x) & positions
+        return set(mm.omni(grid, x) & positions)
 
     def sees(c: int) -> frozenset[int]:
         return visible_cells(grid, c, b.radius)

@@ -519,7 +519,7 @@ def _avoid_lines(
     modelled = {name: var for name, var in enc.other_cells}
     taken: list[tuple[int, Agent]] = [(here, agent)]
     init, trans, live = [], [], []
-    sys_trans = []
+    sys_trans: list[Line] = []
     for other in crowd:
         o, cell = other.agent, other.cell
         if o.name not in modelled:

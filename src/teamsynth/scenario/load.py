@@ -491,7 +491,8 @@ class _Reader:
         target_node = fields[objective.kind][1]
         begin = start_state(motion, start, heading)
         self.check_reachable(what, target_node, objective, grid, motion, begin)
-        others, teammates = "ignore", ()
+        others = "ignore"
+        teammates: tuple[tuple[str, TeammateModel], ...] = ()
         if "others" in fields:
             others_node = fields["others"][1]
             if isinstance(others_node, MappingNode):
@@ -620,16 +621,16 @@ class _Reader:
                     raise self.fail(key, f"collisions: unknown agent '{p}'; agents are: {valid}")
             if pair[0] == pair[1]:
                 raise self.fail(key, f"collisions: '{text}' pairs an agent with itself")
-            agents = frozenset(pair)
+            members = frozenset(pair)
             for rule in out:
-                if rule.agents == agents:
+                if rule.agents == members:
                     raise self.fail(key, f"collisions: the pair '{text}' is given twice")
             collide = self.value(value, f"collisions '{text}'", "true or false")
             if not isinstance(collide, bool):
                 raise self.fail(
                     value, f"collisions '{text}' must be true or false, not {_describe(value)}"
                 )
-            out.append(CollisionRule(agents, collide, self.at(key)))
+            out.append(CollisionRule(members, collide, self.at(key)))
         return tuple(out)
 
     def objective(self, what: str, key: Node, fields: dict, grid: Grid, start: int) -> Objective:
