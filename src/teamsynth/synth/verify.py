@@ -65,10 +65,11 @@ from collections import deque
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from itertools import chain
+from typing import TypeVar
 
 import numpy as np
 
-from teamsynth.errors import check
+from teamsynth.errors import InvariantViolation, check
 from teamsynth.graphs import gather
 from teamsynth.slugs.automaton import Automaton, AutomatonNode, ColumnNodes, NodeBlocks
 from teamsynth.slugs.formula import Formula
@@ -190,6 +191,20 @@ def _compile(f: Formula) -> _Program:
     return _Program(tuple(steps), tuple(tuple(x) for x in free))
 
 
+_T = TypeVar("_T")
+
+
+def _operand(vals: list[_T | None], k: int) -> _T:
+    """Step k's value, which a straight-line program computes before any step reads it and
+    frees only after its last reader (`_Program.free`)."""
+    v = vals[k]
+    if v is None:
+        raise InvariantViolation(
+            f"internal invariant failed: step {k} read before or after it lived"
+        )
+    return v
+
+
 class _Columns:
     """Packed truth values of every variable on a batch of edges (src → dst), made lazily."""
 
@@ -226,17 +241,17 @@ class _Columns:
             elif op == "0":
                 r = self.zeros
             elif op == "!":
-                r = np.invert(vals[a])
+                r = np.invert(_operand(vals, a))
             elif op == "&":
-                r = np.bitwise_and(vals[a], vals[b])
+                r = np.bitwise_and(_operand(vals, a), _operand(vals, b))
             elif op == "|":
-                r = np.bitwise_or(vals[a], vals[b])
+                r = np.bitwise_or(_operand(vals, a), _operand(vals, b))
             else:
-                r = np.bitwise_xor(vals[a], vals[b])
+                r = np.bitwise_xor(_operand(vals, a), _operand(vals, b))
             vals[k] = r
             for s in program.free[k]:
                 vals[s] = None
-        out = vals[-1]
+        out = _operand(vals, len(vals) - 1)
         return np.unpackbits(out, count=self.count).astype(bool)
 
 
@@ -252,17 +267,19 @@ def _section_bdd(mgr: cudd.BDD, program: _Program) -> cudd.Function:
         elif op == "0":
             r = mgr.false
         elif op == "!":
-            r = ~vals[a]
+            r = ~_operand(vals, a)
         elif op == "&":
-            r = vals[a] & vals[b]
+            r = _operand(vals, a) & _operand(vals, b)
         elif op == "|":
-            r = vals[a] | vals[b]
+            r = _operand(vals, a) | _operand(vals, b)
         else:
-            r = mgr.apply("xor", vals[a], vals[b])  # dd.cudd.Function has no `^`
+            r = mgr.apply(
+                "xor", _operand(vals, a), _operand(vals, b)
+            )  # dd.cudd.Function has no `^`
         vals[k] = r
         for s in program.free[k]:
             vals[s] = None
-    return vals[-1]
+    return _operand(vals, len(vals) - 1)
 
 
 # ----------------------------------------------------------------------------------------
@@ -739,7 +756,7 @@ def _rows(
         packed = np.packbits(np.stack([values(v) for v in variables], axis=1), axis=1)
         _, first, inverse = np.unique(packed, axis=0, return_index=True, return_inverse=True)
     chosen = first if nodes is None else nodes[first]
-    return bits[np.ix_(variables, chosen)].T.copy(), inverse.reshape(-1)
+    return bits[np.ix_(np.asarray(variables), chosen)].T.copy(), inverse.reshape(-1)
 
 
 def _count(mgr: cudd.BDD, u: cudd.Function, nvars: int) -> float:
