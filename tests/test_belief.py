@@ -8,6 +8,7 @@ import pytest
 from support.builders import TYPES, digit, grid_of, quad
 from teamsynth.compiler.compile import CompiledAgent, compile_agent
 from teamsynth.compiler.encoding import decode, encode
+from teamsynth.errors import InvariantViolation
 from teamsynth.scenario.model import (
     Agent,
     BeliefRegion,
@@ -217,3 +218,13 @@ def test_compile_writes_a_belief_spec_that_parses_back_and_synthesize_decides_it
     result = CliRunner().invoke(main, ["synthesize", str(path), "-q", "--json", "-o", str(out)])
     assert result.exit_code == 0, result.output
     assert '"verdict": "realizable"' in result.stdout
+
+
+def test_input_values_give_a_believed_agent_as_seen_from_where_the_agent_stood():
+    me = quad(0, Patrol(0, 4), teammates=believing((WEST, EAST)))
+    enc = compile_agent(scenario(me), "quad").encoding
+    assert enc.input_values({"bot": 14}, seen_from=13) == {"cell_bot": 14}  # in sight
+    assert enc.input_values({"bot": 14}, seen_from=0) == {"cell_bot": 16}  # east, unseen
+    assert enc.input_values({"bot": 11}, seen_from=1) == {"cell_bot": 15}  # behind the wall
+    with pytest.raises(InvariantViolation, match="cell_bot is a belief input"):
+        enc.input_values({"bot": 14})

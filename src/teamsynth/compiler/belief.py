@@ -41,6 +41,7 @@ class BeliefInput:
 
     other: str
     var: Var
+    grid: Grid
     radius: float
     regions: tuple[BeliefRegion, ...]
     #: the value of the first region
@@ -53,9 +54,9 @@ class BeliefInput:
                 return self.first + k
         raise ValueError(f"cell {cell} is in no belief region")
 
-    def observe(self, grid: Grid, cell: int, seen_from: int) -> int:
+    def observe(self, cell: int, seen_from: int) -> int:
         """The input value for the other agent at `cell` seen by an agent at `seen_from`."""
-        if cell in visible_cells(grid, seen_from, self.radius):
+        if cell in visible_cells(self.grid, seen_from, self.radius):
             return cell
         return self.region_value(cell)
 

@@ -122,10 +122,22 @@ class AgentEncoding:
     def inputs(self) -> tuple[Var, ...]:
         return tuple(v for _, v in self.other_cells)
 
-    def input_values(self, cells: Mapping[str, int]) -> dict[str, int]:
-        """Input values from the other agents' observed cells (by agent name); a belief
-        input's value comes from `BeliefInput.observe`."""
-        return {v.name: int(cells[name]) for name, v in self.other_cells}
+    def input_values(
+        self, cells: Mapping[str, int], seen_from: int | None = None
+    ) -> dict[str, int]:
+        """Input values from the other agents' true cells (by agent name); a believed agent's
+        is what this agent sees of it from `seen_from`, the cell it stood on a step ago (its
+        `prev`), which belief inputs need."""
+        out = {}
+        for name, v in self.other_cells:
+            b = self.belief_of(name)
+            if b is None:
+                out[v.name] = int(cells[name])
+            elif seen_from is None:
+                raise InvariantViolation(f"{v.name} is a belief input: give where it is seen from")
+            else:
+                out[v.name] = b.observe(int(cells[name]), seen_from)
+        return out
 
     def belief_of(self, other: str) -> BeliefInput | None:
         """The belief input modelling `other`, or None (observed fully, or ignored)."""
@@ -383,7 +395,8 @@ def _encoding(scenario: Scenario, agent: Agent, objective: Objective) -> AgentEn
         if model.sight is Sight.BELIEF:
             regions = model.partition(scenario.grid)
             var = Var(var.name, cell.low, cell.bounds[1] + len(regions))
-            beliefs.append(BeliefInput(o.name, var, model.radius, regions, cell.bounds[1] + 1))
+            first = cell.bounds[1] + 1
+            beliefs.append(BeliefInput(o.name, var, scenario.grid, model.radius, regions, first))
         others.append((o.name, var))
     prev = Var(f"prev_{n}", cell.low, cell.high) if beliefs else None
     return AgentEncoding(
@@ -536,7 +549,7 @@ def _avoid_lines(
         _, avoided = _avoided(scenario, o, known)
         if cell in avoided:
             raise SpecCompileError(f"agent '{o.name}' is at {cell}, on an obstacle it avoids")
-        seen = cell if belief is None else belief.observe(grid, cell, here)
+        seen = cell if belief is None else belief.observe(cell, here)
         init.append(Line(_is(var, seen)))
         if belief is None:
             how = "exact" if o.motion is Motion.OMNI else "over-approximating its heading model"
