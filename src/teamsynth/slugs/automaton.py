@@ -233,7 +233,7 @@ class ColumnNodes(Sequence[AutomatonNode]):
     def __len__(self) -> int:
         return len(self.ranks)
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i):
         if isinstance(i, slice):
             return tuple(self[j] for j in range(*i.indices(len(self))))
         if i < 0:

@@ -228,7 +228,7 @@ class StrategyNodes(Sequence[AutomatonNode]):
     def __len__(self) -> int:
         return len(self.keys)
 
-    def __getitem__(self, i):  # type: ignore[override]
+    def __getitem__(self, i):
         if isinstance(i, slice):
             return tuple(self[j] for j in range(*i.indices(len(self))))
         if i < 0:

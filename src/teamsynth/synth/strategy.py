@@ -127,7 +127,7 @@ def _extract_one_by_one(
 
     for state in initial:
         node_for(state, 0)
-    initial = len(nodes)
+    initial_nodes = len(nodes)
     while todo:
         n = todo.popleft()
         if timeout_check is not None and n % 256 == 0:
@@ -157,5 +157,5 @@ def _extract_one_by_one(
             AutomatonNode(rank, decode(state, width), t)
             for (state, rank), t in zip(nodes, trans, strict=True)
         ),
-        initial=initial,
+        initial=initial_nodes,
     )

@@ -108,9 +108,9 @@ class BddArrays:
         level_a, low_a, high_a = np.array(level), np.array(low), np.array(high)
         reads = np.zeros(len(level), dtype=np.int64)
         for at in reversed(range(levels.count)):
-            n = np.flatnonzero(level_a == at)
+            at_level = np.flatnonzero(level_a == at)
             own = 0 if levels.primed[at] else 1 << int(levels.shift[at])
-            reads[n] = own | reads[low_a[n] >> 1] | reads[high_a[n] >> 1]
+            reads[at_level] = own | reads[low_a[at_level] >> 1] | reads[high_a[at_level] >> 1]
         return cls(level_a, low_a, high_a, reads, root)
 
 
