@@ -51,6 +51,7 @@ from teamsynth.runtime.events import (
     Resolved,
     TickLimit,
 )
+from teamsynth.runtime.observation import observed_inputs, observed_record
 from teamsynth.runtime.progress import Progress, advance, done, goal
 from teamsynth.runtime.progress_choice import targets_of
 from teamsynth.runtime.resynthesis import (
@@ -322,12 +323,25 @@ class _Run:
             state, objective = team.states[a.name], team.objectives[a.name]
             heading = state.heading.value if isinstance(state, Pose) else None
             label = goal(objective, objective == a.objective, team.progress[a.name], cell_of(state))
-            agents[a.name] = AgentSnapshot(cell_of(state), heading, label, team.stack.depth)
+            agents[a.name] = AgentSnapshot(
+                cell_of(state), heading, label, team.stack.depth, self.observed(a.name)
+            )
         tick = Tick(t, agents, tuple(self.events))
         self.events = []
         self.ticks.append(tick)
         if self.on_tick is not None:
             self.on_tick(tick, team.world)
+
+    def observed(self, name: str) -> dict[str, int | str] | None:
+        """What `name` sees or believes of the teammates it models through belief, from
+        where it stands at the end of the tick (None without belief, or without a controller
+        yet)."""
+        controller = self.team.controllers.get(name)
+        if controller is None:
+            return None
+        cells = {n: cell_of(s) for n, s in self.team.states.items()}
+        here = cells[name]
+        return observed_record(controller.encoding, cells, here)
 
     def completed(self) -> bool:
         team, cycles = self.team, self.options.cycles
@@ -527,11 +541,14 @@ class _Run:
 
     # ---- applying decisions ----------------------------------------------------------
     def inputs(self, agent: Agent) -> dict[str, int | bool]:
-        """What the agent's controller is told: the other agents' cells it observes, and in
+        """What the agent's controller is told: the other agents' cells it observes (or,
+        through belief, their belief regions out of sight: runtime/observation.py), and in
         assignable mode the wait and goal inputs the coordination layer sets."""
-        controller = self.team.controllers[agent.name]
+        controller, here = self.team.controllers[agent.name], self.team.states[agent.name]
         cells = {n: cell_of(s) for n, s in self.team.states.items()}
-        observed: dict[str, int | bool] = dict(controller.encoding.input_values(cells))
+        observed: dict[str, int | bool] = dict(
+            observed_inputs(controller.encoding, cells, cell_of(here))
+        )
         observed.update(self.coordination.inputs(self.team, agent))
         return observed
 

@@ -9,6 +9,7 @@ then open (an opened door, a region sensed free) or a wall.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,7 +24,7 @@ from teamsynth.runtime.trace import (
     scenario_from_header,
 )
 from teamsynth.runtime.world import Status, World
-from teamsynth.scenario.model import Scenario
+from teamsynth.scenario.model import Agent, Scenario, Sight
 
 
 @dataclass(frozen=True)
@@ -75,7 +76,8 @@ def read_replay(path: str | Path) -> Replay:
 def replay(trace: Trace, source: str = "<trace>") -> Replay:
     """`trace` replayed; a TraceError when it is not a whole run of the scenario its header
     describes (no ticks, ticks out of order, an unknown or missing agent, a cell off the
-    grid, an event at a cell with no hidden obstacle, no end line)."""
+    grid, an event at a cell with no hidden obstacle, no end line, an `observed` record that
+    is not what the agent's belief models allow)."""
     scenario = scenario_from_header(trace.header, source)
     if not trace.ticks:
         raise TraceError("the trace has no tick lines to replay", Location(source))
@@ -121,6 +123,35 @@ def _check_tick(index: int, tick: Tick, scenario: Scenario, source: str) -> None
             raise TraceError(
                 f"tick {tick.tick}: {name} is at cell {snap.cell}, outside the "
                 f"{g.rows}x{g.cols} grid (cells 0-{size - 1})",
+                where,
+            )
+        if snap.observed is not None:
+            _check_observed(tick.tick, scenario, scenario.agent(name), snap.observed, where)
+
+
+def _check_observed(
+    tick: int, scenario: Scenario, agent: Agent, observed: object, where: Location
+) -> None:
+    """An `observed` record names exactly the teammates `agent` models through belief, each
+    with a free cell or one of that model's belief regions."""
+    believed = {
+        o.name: agent.model_of(o.name)
+        for o in scenario.agents
+        if o.name != agent.name and agent.model_of(o.name).sight is Sight.BELIEF
+    }
+    said = f"tick {tick}: {agent.name}'s observed"
+    if not isinstance(observed, dict) or set(observed) != set(believed):
+        names = ", ".join(sorted(believed)) or "none"
+        raise TraceError(
+            f"{said} is an object naming the teammates it models through belief ({names})", where
+        )
+    for other, value in observed.items():
+        regions = [r.name for r in believed[other].partition(scenario.grid)]
+        seen = type(value) is int and value in scenario.grid.free_cells
+        if not (seen or value in regions):
+            raise TraceError(
+                f"{said} {other} is {json.dumps(value)}; expected a free cell or one of its "
+                f"belief regions: {', '.join(regions)}",
                 where,
             )
 

@@ -12,7 +12,6 @@ from functools import partial
 from typing import Protocol
 
 from teamsynth.compiler.compile import (
-    AgentEncoding,
     CompiledAgent,
     SpecCompileError,
     compile_agent,
@@ -23,6 +22,7 @@ from teamsynth.runtime.automaton_controller import AutomatonController
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.environment_characterization import blocking
 from teamsynth.runtime.events import Event, OperatorNeeded
+from teamsynth.runtime.observation import observed_inputs
 from teamsynth.runtime.progress_choice import ProgressChoice
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.team import Team
@@ -107,7 +107,7 @@ def synthesize(
             result.strategy,
             compiled.avoided,
             symbolic=result.symbolic,
-        ).started_at(state, _initial_inputs(compiled.encoding, others))
+        ).started_at(state, _initial_inputs(compiled, state, others))
     return Synthesis(agent, objective, result, controller, time.monotonic() - began)
 
 
@@ -145,11 +145,15 @@ def undecided(s: Synthesis) -> None:
         raise failure(f"{said}, synthesizing {s.agent}'s controller for {s.objective.describe()}")
 
 
-def _initial_inputs(encoding: AgentEncoding, others: Mapping[str, State] | None) -> dict[str, int]:
-    """The start node must also agree with the other agents' cells the spec starts from."""
+def _initial_inputs(
+    compiled: CompiledAgent, state: State, others: Mapping[str, State] | None
+) -> dict[str, int]:
+    """The start node must also agree with what the spec starts from: the other agents'
+    cells, or through belief what the agent sees of them from where it starts."""
     if not others:
         return {}
-    return encoding.input_values({n: cell_of(s) for n, s in others.items()})
+    cells = {n: cell_of(s) for n, s in others.items()}
+    return observed_inputs(compiled.encoding, cells, cell_of(state))
 
 
 @dataclass(frozen=True)

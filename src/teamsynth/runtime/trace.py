@@ -4,7 +4,9 @@ Line 1 is the header: `{"type": "header", "scenario", "teamsynth", "backend", "a
 "options", "world"}`; `world` is the scenario itself (map, obstacle types, hidden obstacles,
 agents), so a trace can be drawn or replayed without its YAML (`scenario_from_header`).
 Then one line per tick, tick 0 being the initial configuration:
-`{"type": "tick", "tick", "agents": {name: {"cell", "heading", "goal", "stack"}}, "events"}`.
+`{"type": "tick", "tick", "agents": {name: {"cell", "heading", "goal", "stack"}}, "events"}`;
+an agent that models teammates through belief also has `"observed": {teammate: cell or
+belief region's name}` (what it sees or believes of each from where it stands).
 The last line is `{"type": "end", "outcome", "ticks", "message", ...}`.
 
 Every event is `{"event": KIND, ...}`, one of the classes of `teamsynth.runtime.events`, which
@@ -28,6 +30,8 @@ from teamsynth.io import read_text, write_atomically
 from teamsynth.runtime.events import EVENTS, Event, event_from_json
 from teamsynth.scenario.model import (
     Agent,
+    BeliefRegion,
+    CollisionRule,
     Grid,
     Heading,
     HiddenObstacle,
@@ -36,6 +40,8 @@ from teamsynth.scenario.model import (
     ObstacleType,
     ResolveAt,
     Scenario,
+    Sight,
+    TeammateModel,
 )
 
 #: the event kinds, in the order summaries count them (the fields: runtime/events.py)
@@ -58,9 +64,20 @@ class AgentSnapshot:
     goal: str
     #: depth of the objective stack when this snapshot was taken
     stack: int
+    #: only for an agent that models teammates through belief: per such teammate, its cell
+    #: where the agent sees it from where it stands, else the name of its belief region
+    observed: Mapping[str, int | str] | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {"cell": self.cell, "heading": self.heading, "goal": self.goal, "stack": self.stack}
+        out: dict[str, Any] = {
+            "cell": self.cell,
+            "heading": self.heading,
+            "goal": self.goal,
+            "stack": self.stack,
+        }
+        if self.observed is not None:
+            out["observed"] = dict(self.observed)
+        return out
 
 
 @dataclass(frozen=True)
@@ -235,7 +252,7 @@ def world_record(scenario: Scenario) -> dict[str, Any]:
         "".join("#" if g.cell(r, c) in g.walls else "." for c in range(g.cols))
         for r in range(g.rows)
     ]
-    return {
+    record: dict[str, Any] = {
         "grid": {"rows": g.rows, "cols": g.cols, "map": rows, "cell_size": g.cell_size},
         "obstacle_types": {
             t.name: {"action": t.action, "resolve_at": t.resolve_at.value, "cells": list(t.cells)}
@@ -253,10 +270,45 @@ def world_record(scenario: Scenario) -> dict[str, Any]:
                 "heading": a.heading.value if a.heading else None,
                 "objective": a.objective.to_json(),
                 "others": a.others,
+                # per-teammate models only where the scenario gives them (older traces
+                # stay as they were)
+                **({"teammates": _teammates_record(a)} if a.teammates else {}),
             }
             for a in scenario.agents
         ],
     }
+    if scenario.collisions:
+        record["collisions"] = [
+            {"agents": sorted(r.agents), "collide": r.collide} for r in scenario.collisions
+        ]
+    return record
+
+
+def _teammates_record(agent: Agent) -> dict[str, Any]:
+    """How `agent` models each teammate it lists: the sight, and for belief the radius and
+    the regions (the pictures draw them; the reader checks an `observed` region's name)."""
+    out: dict[str, Any] = {}
+    for name, model in agent.teammates:
+        entry: dict[str, Any] = {"sight": model.sight.value}
+        if model.sight is Sight.BELIEF:
+            entry["radius"] = model.radius
+            entry["regions"] = {r.name: list(r.cells) for r in model.regions}
+        out[name] = entry
+    return out
+
+
+def _teammates_from(record: Mapping[str, Any]) -> tuple[tuple[str, TeammateModel], ...]:
+    return tuple(
+        (
+            name,
+            TeammateModel(
+                Sight(m["sight"]),
+                float(m.get("radius", 0.0)),
+                tuple(BeliefRegion(r, tuple(cells)) for r, cells in m.get("regions", {}).items()),
+            ),
+        )
+        for name, m in record.items()
+    )
 
 
 def scenario_from_header(header: Mapping[str, Any], source: str = "<trace>") -> Scenario:
@@ -285,12 +337,18 @@ def scenario_from_header(header: Mapping[str, Any], source: str = "<trace>") -> 
                 Heading(a["heading"]) if a["heading"] else None,
                 Objective.from_json(a["objective"]),
                 a.get("others", "ignore"),
+                teammates=_teammates_from(a.get("teammates", {})),
             )
             for a in w["agents"]
+        )
+        collisions = tuple(
+            CollisionRule(frozenset(r["agents"]), bool(r["collide"]))
+            for r in w.get("collisions", [])
         )
     except (KeyError, TypeError, ValueError) as e:
         raise TraceError(
             f"the header has no usable world record ({type(e).__name__}: {e})",
             Location(source, 1),
         ) from None
-    return Scenario(str(header.get("scenario", "?")), grid, types, hidden, agents, source)
+    name = str(header.get("scenario", "?"))
+    return Scenario(name, grid, types, hidden, agents, source, collisions)
