@@ -90,6 +90,10 @@ CASES: tuple[ScenarioCase, ...] = (
     ScenarioCase("chain", _completes(RESYNTHESIS)),
     ScenarioCase("door-flipped", _completes(RESYNTHESIS)),
     ScenarioCase("door-even", _completes(RESYNTHESIS)),
+    # the case studies with Digit modelling the quadcopter through belief (issue 11)
+    ScenarioCase("door-belief", _completes(RESYNTHESIS)),
+    ScenarioCase("scouting-belief", _completes(RESYNTHESIS)),
+    ScenarioCase("chain-belief", _completes(RESYNTHESIS)),
 )
 #: teammates that avoid each other (issue 11): deadlock resolution, and a true deadlock
 TEST_CASES: tuple[ScenarioCase, ...] = (
@@ -98,6 +102,10 @@ TEST_CASES: tuple[ScenarioCase, ...] = (
     ScenarioCase("doorway", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("doorway_three", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("corridor", {RESYNTHESIS: Outcome.DEADLOCK}, folder=TEST_SCENARIOS),
+    # through belief: a walker and a low flier crossing at a doorway; two walkers believing
+    # each other, a flier, a door and an uncertain region
+    ScenarioCase("doorway_belief", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    ScenarioCase("three_belief", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
 )
 RUNS: tuple[ScenarioRun, ...] = tuple(run for case in CASES + TEST_CASES for run in case.runs())
 
