@@ -3,7 +3,8 @@ obstacles changing as the team learns of them (hidden ones dashed until discover
 closed or unknown, then open, sensed free or sensed wall), and the tick's events as a caption.
 
 The grid and legend are drawn once; each frame only moves the agents, recolours the
-obstacles and rewrites the caption, then the canvas is read back as an image. GIF frames go
+obstacles, draws what agents modelling a teammate through belief see and believe at the tick
+(view/sight.py) and rewrites the caption, then the canvas is read back as an image. GIF frames go
 to Pillow; MP4 needs ffmpeg on PATH, fed the frames as PNG files from a temporary folder.
 Either way the file is written whole or not at all, by teamsynth.io.write_atomically.
 """
@@ -32,8 +33,10 @@ from teamsynth.view.drawing import (
     STYLE,
     PictureError,
     agent_offsets,
+    belief_hatches,
     centre,
     draw_grid,
+    draw_sightings,
     draw_targets,
     legend_handles,
     load_run,
@@ -46,6 +49,7 @@ from teamsynth.view.fitting import legend_layout, legend_options, wrap
 from teamsynth.view.live import agent_letters
 from teamsynth.view.palette import agent_colours
 from teamsynth.view.scale import cell_px
+from teamsynth.view.sight import sightings
 from teamsynth.view.terminal import LOG_QUIET, event_words
 
 FORMATS = ("gif", "mp4")
@@ -162,6 +166,7 @@ class Frames:
             **legend_options(legend, LEGEND_PT, LINE_PX * 72 / DPI),
         )
         c = cell / DPI  # inches per cell, for the marks' sizes below
+        self.colours, self.hatches = colours, belief_hatches(names)
         self.offsets = agent_offsets(names, radius=0.17)
         self.letters = letters = agent_letters(names)
         self.trails, self.bodies, self.labels = {}, {}, {}
@@ -252,6 +257,12 @@ class Frames:
                 canvas.draw()
                 background = canvas.copy_from_bbox(self.figure.bbox)
             canvas.restore_region(background)
+            # drawn under the moving marks, made anew each tick (they change most ticks)
+            sight = draw_sightings(
+                self.ax, grid, sightings(run, tick.tick), self.colours, self.hatches, True
+            )
+            for artist in sight:
+                self.figure.draw_artist(artist)
             self.title.set_text(f"{run.scenario.name} · tick {tick.tick} / {end}")
             for n in run.agents:
                 snap = tick.agents[n]  # the replay checked every agent is in every tick
@@ -270,6 +281,8 @@ class Frames:
                 text.set_color(colour)
             for artist in self.moving:
                 self.figure.draw_artist(artist)
+            for artist in sight:
+                artist.remove()
             yield Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3].copy())
 
 

@@ -11,17 +11,23 @@ each agent's path runs at its own offset from the centre, so overlapping paths s
 
 A hidden obstacle is drawn as a free cell with a dashed outline until it is discovered: the
 team does not know it yet, the viewer is shown where it is.
+
+An agent that models a teammate through belief (view/sight.py) has its visible region tinted
+lightly in its own colour and, while the teammate is out of sight, the belief region it holds
+hatched and outlined in the teammate's colour, over the cells' fill and under their numbers.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection, PatchCollection
+from matplotlib.colors import to_rgba
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 from matplotlib.typing import LineStyleType, RcKeyType
@@ -31,6 +37,7 @@ from teamsynth.runtime.replay import Replay, read_replay
 from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Grid, Scenario
 from teamsynth.view.palette import (
+    BELIEF_HATCHES,
     DOOR_CLOSED,
     DOOR_OPEN,
     FREE,
@@ -40,12 +47,18 @@ from teamsynth.view.palette import (
     NUMBER,
     SENSED_FREE,
     SENSED_WALL,
+    SIGHT_ALPHA,
     UNKNOWN,
     WALL,
     is_door_like,
     look,
 )
 from teamsynth.view.scale import RULER_PX, number_px, numbers_readable, ruler_step, ruler_ticks
+from teamsynth.view.sight import Sighting, visible_by_agent, watchers
+
+#: the layers of a cell, bottom to top: grid lines 1, walls and obstacles 2, then an agent's
+#: visible region and a believed region, then the cell numbers 3
+SIGHT_Z, BELIEF_Z = 2.4, 2.6
 
 #: matplotlib settings every picture is drawn and saved under: the bundled font, no
 #: random ids in SVG, so the same trace gives the same bytes
@@ -222,6 +235,78 @@ def paint_obstacles(patches: Mapping[int, Rectangle], world: World) -> None:
         patch.set_linewidth(1.6 if style == "--" else 0.6)
 
 
+def draw_sightings(
+    ax: Axes,
+    grid: Grid,
+    found: Sequence[Sighting],
+    colours: Mapping[str, str],
+    hatches: Mapping[str, str],
+    animated: bool = False,
+) -> list[Artist]:
+    """Each looking agent's visible region tinted in its colour, and each believed region
+    hatched and outlined in the believed teammate's colour (`hatches` by the looking
+    agent); the artists, named by `gid` ("visible:digit", "believed:digit:quad")."""
+    artists: list[Artist] = []
+    for agent, cells in visible_by_agent(tuple(found)).items():
+        tint = PatchCollection(
+            _squares(grid, cells),
+            facecolor=to_rgba(colours[agent], SIGHT_ALPHA),
+            edgecolor="none",
+            zorder=SIGHT_Z,
+        )
+        tint.set_gid(f"visible:{agent}")
+        artists.append(tint)
+    for s in found:
+        if s.believed is None:
+            continue
+        colour = colours[s.teammate]
+        hatch = PatchCollection(
+            _squares(grid, s.believed.cells),
+            facecolor="none",
+            edgecolor=colour,
+            linewidth=0,
+            hatch=hatches[s.agent],
+            zorder=BELIEF_Z,
+        )
+        hatch.set_gid(f"believed:{s.agent}:{s.teammate}")
+        edge = LineCollection(
+            _outline(grid, s.believed.cells), colors=colour, linewidths=1.4, zorder=BELIEF_Z
+        )
+        edge.set_gid(f"believed-edge:{s.agent}:{s.teammate}")
+        artists += [hatch, edge]
+    for artist in artists:
+        artist.set_animated(animated)
+        ax.add_artist(artist)
+    return artists
+
+
+def belief_hatches(names: Sequence[str]) -> dict[str, str]:
+    """Each agent's hatch for the regions it believes teammates in (palette.BELIEF_HATCHES)."""
+    return {n: BELIEF_HATCHES[i % len(BELIEF_HATCHES)] for i, n in enumerate(names)}
+
+
+def _squares(grid: Grid, cells: Iterable[int]) -> list[Rectangle]:
+    return [Rectangle((c, r), 1, 1) for cell in sorted(cells) for r, c in [grid.row_col(cell)]]
+
+
+def _outline(grid: Grid, cells: Iterable[int]) -> list[list[tuple[int, int]]]:
+    """The edges between the cells and the cells outside them: a region's outline."""
+    inside = set(cells)
+    edges = []
+    for cell in sorted(inside):
+        r, c = grid.row_col(cell)
+        sides = {
+            (r - 1, c): [(c, r), (c + 1, r)],
+            (r + 1, c): [(c, r + 1), (c + 1, r + 1)],
+            (r, c - 1): [(c, r), (c, r + 1)],
+            (r, c + 1): [(c + 1, r), (c + 1, r + 1)],
+        }
+        for (nr, nc), edge in sides.items():
+            if not (grid.inside(nr, nc) and grid.cell(nr, nc) in inside):
+                edges.append(edge)
+    return edges
+
+
 def draw_targets(ax: Axes, scenario: Scenario, colours: Mapping[str, str], cell_pt: float) -> None:
     """Each agent's objective cells as stars in its colour in a bottom corner of the cell
     (the first agent's left, the second's right, more inwards), clear of every path."""
@@ -286,6 +371,22 @@ def legend_handles(run: Replay, colours: Mapping[str, str], paths: bool = True) 
                 label=f"{agent.name} ({agent.motion.value}; {caps})",
             )
         )
+    hatches = belief_hatches(run.agents)
+    for agent, teammate in watchers(run):
+        radius = run.scenario.agent(agent).model_of(teammate).radius
+        handles += [
+            Patch(
+                facecolor=to_rgba(colours[agent], SIGHT_ALPHA),
+                edgecolor=colours[agent],
+                label=f"{agent} sees (radius {radius:g})",
+            ),
+            Patch(
+                facecolor="none",
+                edgecolor=colours[teammate],
+                hatch=hatches[agent],
+                label=f"{agent} believes {teammate} here (not seen)",
+            ),
+        ]
     if paths:
         handles += [
             Line2D(

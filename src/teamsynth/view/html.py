@@ -8,7 +8,10 @@ without a browser, and opens the page at tick 0 even with scripts off.
 
 What the page shows of an obstacle is what the team knew at that tick, as the one replay of a
 trace (runtime/replay.py) has it: hidden (drawn faintly), then a closed door or an unknown
-region, then an open door, a free region, or a wall.
+region, then an open door, a free region, or a wall. An agent that models a teammate through
+belief has, per tick, its visible region tinted in its colour and the belief region it holds
+the teammate in hatched in the teammate's (view/sight.py, as the pictures draw them), each
+agent's shown or hidden by its legend entry; a trace without belief gets none of it.
 """
 
 from __future__ import annotations
@@ -28,8 +31,9 @@ from teamsynth.runtime.replay import Replay, replay
 from teamsynth.runtime.trace import Trace, read_trace
 from teamsynth.scenario.model import Grid, Scenario
 from teamsynth.view.live import agent_letters
-from teamsynth.view.palette import agent_colours, css_variables, look
+from teamsynth.view.palette import SIGHT_ALPHA, agent_colours, css_variables, look
 from teamsynth.view.scale import cell_px, number_px, numbers_readable, ruler_step, ruler_ticks
+from teamsynth.view.sight import sightings, watchers
 from teamsynth.view.terminal import event_words
 
 TEMPLATE = "replay.html"
@@ -77,9 +81,61 @@ def obstacle_tracks(run: Replay) -> tuple[ObstacleTrack, ...]:
     )
 
 
+@dataclass(frozen=True)
+class SightTrack:
+    """One agent that models teammates through belief, and what the page draws of it at
+    each tick (index = tick): the cells it sees, and per teammate the name of the belief
+    region it holds it in (None while seen); `regions` the cells of each region named."""
+
+    agent: str
+    visible: tuple[tuple[int, ...], ...]
+    believed: tuple[Mapping[str, str | None], ...]
+    regions: Mapping[str, Mapping[str, tuple[int, ...]]]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "agent": self.agent,
+            "visible": [list(cells) for cells in self.visible],
+            "believed": [dict(b) for b in self.believed],
+            "regions": {o: {n: list(c) for n, c in r.items()} for o, r in self.regions.items()},
+        }
+
+
+def sight_tracks(run: Replay) -> tuple[SightTrack, ...]:
+    """Each watching agent's sight and beliefs at each tick (view/sight.py), in scenario
+    order; none for a trace without `observed` records."""
+    per_tick = [sightings(run, t.tick) for t in run.trace.ticks]
+    out = []
+    for agent, teammates in _watched(run).items():
+        model = run.scenario.agent(agent).model_of
+        mine = [[s for s in found if s.agent == agent] for found in per_tick]
+        held = [{s.teammate: s.believed.name if s.believed else None for s in m} for m in mine]
+        out.append(
+            SightTrack(
+                agent,
+                tuple(tuple(sorted(frozenset().union(*(s.visible for s in m)))) for m in mine),
+                tuple(held),
+                {
+                    o: {r.name: r.cells for r in model(o).partition(run.scenario.grid)}
+                    for o in teammates
+                },
+            )
+        )
+    return tuple(out)
+
+
+def _watched(run: Replay) -> dict[str, list[str]]:
+    """The teammates each watching agent has sightings of, in scenario order."""
+    out: dict[str, list[str]] = {}
+    for agent, teammate in watchers(run):
+        out.setdefault(agent, []).append(teammate)
+    return out
+
+
 def replay_data(run: Replay) -> dict[str, Any]:
-    """What the page embeds: the trace's lines as they are, plus the obstacles' looks."""
-    return {
+    """What the page embeds: the trace's lines as they are, plus the obstacles' looks and,
+    for a run with belief, each watching agent's sight per tick."""
+    data = {
         "format": "teamsynth-replay",
         "version": 1,
         "cell": CELL,
@@ -87,6 +143,10 @@ def replay_data(run: Replay) -> dict[str, Any]:
         "obstacles": [t.to_json() for t in obstacle_tracks(run)],
         "trace": run.trace.lines(),
     }
+    tracks = sight_tracks(run)
+    if tracks:
+        data["sight"] = [t.to_json() for t in tracks]
+    return data
 
 
 def _json_in_script(value: Any) -> str:
@@ -120,6 +180,7 @@ def _svg(
     scenario: Scenario,
     trace: Trace,
     tracks: tuple[ObstacleTrack, ...],
+    sight: tuple[SightTrack, ...],
     colours: Mapping[str, str],
     letters: Mapping[str, str],
 ) -> str:
@@ -175,7 +236,10 @@ def _svg(
             f'<text class="glyph"{_attrs(x=x0 + CELL / 2, y=y0 + CELL / 2)}>?</text>'
             f"<title>{html.escape(t.type)} at {t.cell}: {t.looks[0]}</title></g>"
         )
-    out.append('</g><g id="trails">')
+    out.append("</g>")
+    if sight:
+        out.append(_sight_layer(scenario.grid, sight, colours))
+    out.append('<g id="trails">')
     for a in scenario.agents:
         out.append(
             f"<polyline{_attrs(id=f'trail-{a.name}', class_='trail', data_trail=a.name)}"
@@ -203,6 +267,71 @@ def _svg(
 
 
 _ROTATE = {"N": 0, "E": 90, "S": 180, "W": 270}
+
+
+def _sight_layer(grid: Grid, sight: tuple[SightTrack, ...], colours: Mapping[str, str]) -> str:
+    """Per watching agent a group (`sight-NAME`, which its legend entry shows or hides): its
+    visible region, and a hatched region per teammate, drawn as at tick 0 (the page's
+    script redraws them per tick, in the same path form as `cells_path`)."""
+    out = ["<defs>"]
+    for t in sight:
+        for other in t.regions:
+            out.append(
+                f"<pattern{_attrs(id=f'hatch-{t.agent}-{other}', patternUnits='userSpaceOnUse')}"
+                f"{_attrs(width=CELL / 4, height=CELL / 4, patternTransform='rotate(45)')}>"
+                f"<path{_attrs(d=f'M0 0V{CELL / 4}', stroke=colours[other], stroke_width=2)}/>"
+                "</pattern>"
+            )
+    out.append('</defs><g id="sight">')
+    for t in sight:
+        out.append(f"<g{_attrs(id=f'sight-{t.agent}', class_='sight', data_sight=t.agent)}>")
+        out.append(
+            f"<path{_attrs(id=f'visible-{t.agent}', class_='visible', fill=colours[t.agent])}"
+            f"{_attrs(fill_opacity=SIGHT_ALPHA, d=cells_path(grid, t.visible[0]))}/>"
+        )
+        for other, regions in t.regions.items():
+            held = t.believed[0].get(other)
+            cells = regions[held] if held else ()
+            out.append(
+                f"<path{_attrs(id=f'believed-{t.agent}-{other}', class_='believed')}"
+                f"{_attrs(data_teammate=other, fill=f'url(#hatch-{t.agent}-{other})')}"
+                f"{_attrs(d=cells_path(grid, cells))}/>"
+            )
+        out.append("</g>")
+    out.append("</g>")
+    return "".join(out)
+
+
+def cells_path(grid: Grid, cells: tuple[int, ...] | list[int]) -> str:
+    """An SVG path of the cells' squares (the page's script writes the same form)."""
+    out = []
+    for cell in cells:
+        row, col = grid.row_col(cell)
+        out.append(f"M{col * CELL} {row * CELL}h{CELL}v{CELL}h{-CELL}z")
+    return "".join(out)
+
+
+def _sight_legend(run: Replay, colours: Mapping[str, str]) -> str:
+    """A legend entry per watching agent, whose checkbox shows or hides its sight."""
+    out = []
+    for agent, teammates in _watched(run).items():
+        radius = max(run.scenario.agent(agent).model_of(o).radius for o in teammates)
+        swatch = (
+            f'<svg viewBox="0 0 14 14"><rect width="14" height="14"'
+            f"{_attrs(fill=colours[agent], fill_opacity=SIGHT_ALPHA, stroke=colours[agent])}/>"
+            "</svg>"
+        ) + "".join(
+            f'<svg viewBox="0 0 14 14"><rect width="14" height="14"'
+            f"{_attrs(fill=f'url(#hatch-{agent}-{o})', stroke=colours[o])}/></svg>"
+            for o in teammates
+        )
+        out.append(
+            f"<li>{swatch}<label><input{_attrs(type='checkbox', class_='show-sight')}"
+            f"{_attrs(data_agent=agent)} checked> {html.escape(agent)} sees (radius "
+            f"{radius:g}); hatched: where it believes {html.escape(', '.join(teammates))} "
+            "(not seen)</label></li>"
+        )
+    return "\n".join(out)
 
 
 def page_cell_px(grid: Grid) -> float:
@@ -292,6 +421,7 @@ def replay_html(trace: Trace, source: str = "<trace>") -> str:
     data = replay_data(run)
     scenario = run.scenario
     tracks = obstacle_tracks(run)
+    sight = sight_tracks(run)
     names = list(run.agents)
     colours = agent_colours(names)
     outcome = str(trace.end.get("outcome", "?"))
@@ -310,7 +440,8 @@ def replay_html(trace: Trace, source: str = "<trace>") -> str:
         "message": html.escape(message),
         "facts": html.escape(", ".join(facts)),
         "last": str(len(trace.ticks) - 1),
-        "svg": _svg(scenario, trace, tracks, colours, agent_letters(names)),
+        "svg": _svg(scenario, trace, tracks, sight, colours, agent_letters(names)),
+        "sight_legend": _sight_legend(run, colours),
         "agents": _agents_table(scenario, trace, colours),
         "events": _event_items(trace),
         "data_id": _DATA_ID,

@@ -34,6 +34,12 @@ AGENT_COLOURS = (
     "#6b8e23",
     "#555555",
 )
+#: an agent's visible region: its colour at this opacity over the cells, light enough that
+#: what each cell is still shows through
+SIGHT_ALPHA = 0.2
+#: a believed region is hatched in the believed teammate's colour, one direction per
+#: agent that believes (in scenario order), so two agents' beliefs stay apart
+BELIEF_HATCHES = ("//", "\\\\", "||", "--")
 
 #: an obstacle's look by (is it door-like, i.e. has no `traversable` truth; its status)
 LOOKS = {

@@ -15,6 +15,9 @@ Panel 3, *after resolution*, draws ticks p..end with the obstacles as at the end
 events after p. A run whose obstacle is never resolved (operator needed, step limit) has a
 panel 2 that runs to the end and a panel 3 with the final configuration only. A run without
 such a discovery has no panels to split into: `PictureError`, plot it whole instead.
+
+Each grid (a panel's, or the whole run's) shows what the agents that model a teammate through
+belief saw and believed at its last tick, where their paths end (view/sight.py).
 """
 
 from __future__ import annotations
@@ -48,8 +51,10 @@ from teamsynth.view.drawing import (
     STYLE,
     PictureError,
     agent_offsets,
+    belief_hatches,
     centre,
     draw_grid,
+    draw_sightings,
     draw_targets,
     legend_handles,
     load_run,
@@ -59,6 +64,7 @@ from teamsynth.view.drawing import (
 )
 from teamsynth.view.fitting import LegendLayout, legend_layout, legend_options, shorten
 from teamsynth.view.palette import agent_colours
+from teamsynth.view.sight import sightings
 
 FORMATS = ("png", "svg", "pdf")
 DPI = 150
@@ -536,7 +542,11 @@ def _legend_layout(fig: Figure, handles: Sequence[Any], width: float, most: int)
 def _draw_span(ax: Axes, run: Replay, span: Span, numbered, colours, cell_pt: float) -> None:
     offsets = agent_offsets(run.agents)
     dpi = ax.figure.dpi
+    grid = run.scenario.grid
     draw_grid(ax, run.scenario, run.world_after(span.known_at), cell_pt, dpi)
+    # what each agent saw and believed at the span's last tick, where its path ends
+    found = sightings(run, span.last)
+    draw_sightings(ax, grid, found, colours, belief_hatches(run.agents))
     draw_targets(ax, run.scenario, colours, cell_pt)
     draw_paths(ax, run, span, colours, offsets, cell_pt)
     draw_badges(ax, run.scenario.grid, numbered, cell_pt)
