@@ -89,6 +89,11 @@ RESYNTH_64 = (
 )
 STUDY = (Target("resynthesis_median_s", 0.02, "median resynthesis < 20 ms"),)
 STUDY_ASSIGNABLE = (Target("synthesis_max_s", 1.0, "synthesis < 1 s"),)
+#: issue 11, point 6: with belief (and collision avoidance where agents can collide)
+STUDY_BELIEF = (
+    Target("first_max_s", 2.0, "synthesis < 2 s per agent"),
+    Target("resynthesis_median_s", 0.5, "median resynthesis < 0.5 s"),
+)
 
 CASES: tuple[ScaleCase, ...] = (
     *(
@@ -104,6 +109,12 @@ CASES: tuple[ScaleCase, ...] = (
             targets=STUDY_ASSIGNABLE,
             quick=s == "door",
         )  # fmt: skip
+        for s in ("door", "scouting", "chain")
+    ),
+    *(
+        ScaleCase(
+            f"{s} through belief", path=_study(f"{s}-belief"), limit_s=300, targets=STUDY_BELIEF
+        )
         for s in ("door", "scouting", "chain")
     ),
     ScaleCase("15x15 4 agents", _generated(15, 4), limit_s=180, size=15),
