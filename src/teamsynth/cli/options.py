@@ -11,7 +11,7 @@ import click
 
 from teamsynth import budget
 from teamsynth.errors import TeamsynthError
-from teamsynth.synth.result import Semantics
+from teamsynth.synth.result import Semantics, SynthOptions
 
 
 class FiniteFloatRange(click.FloatRange):
@@ -28,6 +28,12 @@ def at_least(option: str, value: int | None, minimum: int) -> None:
     """Range checks in the command, not in click, so a bad value is one `error:` line."""
     if value is not None and value < minimum:
         raise TeamsynthError(f"{option} must be at least {minimum}, got {value}")
+
+
+def path_option(*names: str, help: str) -> Callable[..., Any]:
+    """An option naming a file: click only takes the text, since check_outputs (or the
+    reader) says what is wrong with it in one `error:` line."""
+    return click.option(*names, type=click.Path(), help=help)
 
 
 def output_options(
@@ -58,6 +64,33 @@ def chosen_semantics(robotics_semantics: bool) -> Semantics:
 
 
 def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The engine's options, handed to the command as `backend` (its name) and `synth`
+    (SynthOptions with --robotics-semantics, --timeout, --slugs and the switches), so each
+    command adds only what is its own (dataclasses.replace)."""
+
+    @functools.wraps(command)
+    def gathered(
+        *args: Any,
+        slugs_path: str | None,
+        timeout: float | None,
+        recycle: bool,
+        reorder: bool,
+        static_order: bool,
+        graph: bool,
+        robotics_semantics: bool,
+        **kwargs: Any,
+    ) -> Any:
+        synth = SynthOptions(
+            semantics=chosen_semantics(robotics_semantics),
+            recycle=recycle,
+            reorder=reorder,
+            static_order=static_order,
+            graph=graph,
+            timeout=timeout,
+            slugs_path=slugs_path,
+        )
+        return command(*args, synth=synth, **kwargs)
+
     for option in reversed(
         [
             click.option(
@@ -109,8 +142,8 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
             ),
         ]
     ):
-        command = option(command)
-    return semantics_option(command)
+        gathered = option(gathered)
+    return semantics_option(gathered)
 
 
 #: what --memory-limit's help adds about this machine (help_pages leaves it out)

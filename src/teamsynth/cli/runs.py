@@ -20,9 +20,9 @@ from teamsynth.cli.options import (
     FiniteFloatRange,
     at_least,
     backend_options,
-    chosen_semantics,
     memory_option,
     output_options,
+    path_option,
 )
 from teamsynth.io import check_outputs, write_all_atomically
 from teamsynth.synth.result import SynthOptions
@@ -82,22 +82,19 @@ if TYPE_CHECKING:
     help="End a run that has not ended by itself after N ticks (default 10,000): a tick "
     "limit, which is not a success (exit 1).",
 )
-@click.option(
+@path_option(
     "--trace",
     "trace_path",
-    type=click.Path(),
     help="Write the run's trace (JSON Lines) here, completely or not at all.",
 )
-@click.option(
+@path_option(
     "--waypoints",
     "waypoints_path",
-    type=click.Path(),
     help="Write each agent's cell centre in metres per tick (CSV) here.",
 )
-@click.option(
+@path_option(
     "--html",
     "html_path",
-    type=click.Path(),
     help="Write a self-contained HTML replay of the run here (as `teamsynth replay`).",
 )
 @click.option(
@@ -132,13 +129,7 @@ def simulate(
     delay: float,
     as_json: bool,
     backend: str,
-    slugs_path: str | None,
-    timeout: float | None,
-    recycle: bool,
-    reorder: bool,
-    static_order: bool,
-    graph: bool,
-    robotics_semantics: bool,
+    synth: SynthOptions,
     memory_limit: int | None,
     quiet: bool,
     no_color: bool,
@@ -157,20 +148,7 @@ def simulate(
     from teamsynth.view.terminal import render_run_summary, run_summary
 
     options = _run_options(
-        cycles,
-        steps,
-        sensing_range,
-        assign,
-        coordination,
-        deadlock_ticks,
-        backend,
-        slugs_path,
-        timeout,
-        recycle,
-        reorder,
-        static_order,
-        graph,
-        robotics_semantics,
+        cycles, steps, sensing_range, assign, coordination, deadlock_ticks, backend, synth
     )
     if max_ticks is not None:
         at_least("--max-ticks", max_ticks, 1)
@@ -208,13 +186,7 @@ def _run_options(
     coordination: str,
     deadlock_ticks: int,
     backend: str,
-    slugs_path: str | None,
-    timeout: float | None,
-    recycle: bool,
-    reorder: bool,
-    static_order: bool,
-    graph: bool,
-    robotics_semantics: bool,
+    synth: SynthOptions,
 ) -> RunOptions:
     from teamsynth.runtime.executor import RunOptions
 
@@ -225,15 +197,6 @@ def _run_options(
         ("--deadlock-ticks", deadlock_ticks, 1),
     ):
         at_least(option, value, minimum)
-    synth = SynthOptions(
-        semantics=chosen_semantics(robotics_semantics),
-        recycle=recycle,
-        reorder=reorder,
-        static_order=static_order,
-        graph=graph,
-        timeout=timeout,
-        slugs_path=slugs_path,
-    )
     return RunOptions(
         cycles=cycles,
         steps=steps,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -16,9 +17,9 @@ from teamsynth.cli.exits import reports_errors
 from teamsynth.cli.options import (
     at_least,
     backend_options,
-    chosen_semantics,
     memory_option,
     output_options,
+    path_option,
     semantics_option,
 )
 from teamsynth.errors import Location
@@ -30,10 +31,9 @@ from teamsynth.view.terminal import consoles, progress, render_result, render_te
 
 @click.command()
 @click.argument("spec", type=click.Path())
-@click.option(
+@path_option(
     "-o",
     "--output",
-    type=click.Path(),
     help="Write slugsin here (for a scenario: a folder, one structured-slugs file per agent).",
 )
 @reports_errors
@@ -86,10 +86,9 @@ def check(scenario: str) -> None:
 
 @click.command()
 @click.argument("spec", type=click.Path())
-@click.option("-o", "--output", type=click.Path(), help="Write the strategy (JSON) here.")
-@click.option(
+@path_option("-o", "--output", help="Write the strategy (JSON) here.")
+@path_option(
     "--counterstrategy",
-    type=click.Path(),
     help="If unrealizable, write the environment's winning strategy (JSON) here.",
 )
 @click.option(
@@ -110,13 +109,7 @@ def synthesize(
     check_only: bool,
     as_json: bool,
     backend: str,
-    slugs_path: str | None,
-    timeout: float | None,
-    recycle: bool,
-    reorder: bool,
-    static_order: bool,
-    graph: bool,
-    robotics_semantics: bool,
+    synth: SynthOptions,
     memory_limit: int | None,
     quiet: bool,
     no_color: bool,
@@ -135,16 +128,8 @@ def synthesize(
         raise click.UsageError("--counterstrategy takes a single spec, not a scenario")
     at_least("--memory-limit", memory_limit, 1)
     out, err = consoles(no_color, quiet or as_json)
-    options = SynthOptions(
-        semantics=chosen_semantics(robotics_semantics),
-        explicit=not check_only,
-        counterstrategy=counterstrategy is not None,
-        recycle=recycle,
-        reorder=reorder,
-        static_order=static_order,
-        graph=graph,
-        timeout=timeout,
-        slugs_path=slugs_path,
+    options = dataclasses.replace(
+        synth, explicit=not check_only, counterstrategy=counterstrategy is not None
     )
     with budget.memory_limit(memory_limit):
         if is_scenario_path(spec):

@@ -8,17 +8,27 @@ from pathlib import Path
 import click
 
 from teamsynth.cli.exits import reports_errors
-from teamsynth.cli.options import FiniteFloatRange, output_options
+from teamsynth.cli.options import FiniteFloatRange, output_options, path_option
 from teamsynth.io import check_outputs
 from teamsynth.view.terminal import consoles
+
+#: every command here prints one line at most, so quiet silences it
+silent_option = output_options(quiet="Print nothing; the exit status tells.")
+
+
+def _target(trace_path: str, output: str | None, suffix: str) -> Path:
+    """Where the command writes: -o, else TRACE with the format's suffix; checked before
+    any work, as every output path is."""
+    target = Path(output) if output else Path(trace_path).with_suffix(suffix)
+    check_outputs({"-o": target}, [trace_path])
+    return target
 
 
 @click.command()
 @click.argument("trace_path", metavar="TRACE", type=click.Path())
-@click.option(
+@path_option(
     "-o",
     "--output",
-    type=click.Path(),
     help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).",
 )
 @click.option(
@@ -27,7 +37,7 @@ from teamsynth.view.terminal import consoles
     help="The paper's three panels, split at the coordination events: before the "
     "violation, while resolving, after resolution.",
 )
-@output_options(quiet="Print nothing; the exit status tells.")
+@silent_option
 @reports_errors
 def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_color: bool) -> None:
     """Draw TRACE as a picture: the grid with walls and obstacles as known at the end, each
@@ -44,8 +54,7 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
     """
     from teamsynth.view.plot import write_plot
 
-    target = Path(output) if output else Path(trace_path).with_suffix(".png")
-    check_outputs({"-o": target}, [trace_path])
+    target = _target(trace_path, output, ".png")
     picture = write_plot(trace_path, target, panels)
     if not quiet:
         click.echo(f"{target}: {len(picture.grids)} panel{'s' * (len(picture.grids) > 1)}")
@@ -53,10 +62,9 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
 
 @click.command()
 @click.argument("trace_path", metavar="TRACE", type=click.Path())
-@click.option(
+@path_option(
     "-o",
     "--output",
-    type=click.Path(),
     help="The animation to write, .gif, or .mp4 with ffmpeg on PATH (default: TRACE as .gif).",
 )
 @click.option(
@@ -66,7 +74,7 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
     show_default=True,
     help="Frames (ticks) per second.",
 )
-@output_options(quiet="Print nothing; the exit status tells.")
+@silent_option
 @reports_errors
 def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_color: bool) -> None:
     """Animate TRACE, one frame per tick: the agents moving, the obstacles as the team
@@ -82,8 +90,7 @@ def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_col
     """
     from teamsynth.view.animate import write_animation
 
-    target = Path(output) if output else Path(trace_path).with_suffix(".gif")
-    check_outputs({"-o": target}, [trace_path])
+    target = _target(trace_path, output, ".gif")
     count = write_animation(trace_path, target, fps)
     if not quiet:
         click.echo(f"{target}: {count} frames at {fps:g} per second")
@@ -91,13 +98,12 @@ def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_col
 
 @click.command()
 @click.argument("trace_path", metavar="TRACE", type=click.Path())
-@click.option(
+@path_option(
     "-o",
     "--output",
-    type=click.Path(),
     help="The HTML file to write (default: TRACE with the suffix .html).",
 )
-@output_options(quiet="Print nothing; the exit status tells.")
+@silent_option
 @reports_errors
 def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> None:
     """Write one self-contained HTML page that replays TRACE in a browser, offline: the
@@ -114,8 +120,7 @@ def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> 
     """
     from teamsynth.view.html import replay_file
 
-    target = Path(output) if output else Path(trace_path).with_suffix(".html")
-    check_outputs({"-o": target}, [trace_path])
+    target = _target(trace_path, output, ".html")
     trace = replay_file(trace_path, target)
     if not quiet:
         click.echo(
@@ -135,7 +140,7 @@ def trace() -> None:
 @trace.command("diff")
 @click.argument("a", type=click.Path())
 @click.argument("b", type=click.Path())
-@output_options(quiet="Print nothing; the exit status tells.")
+@silent_option
 @reports_errors
 def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
     """Compare traces A and B, ignoring timing fields (names ending in _s) and the
