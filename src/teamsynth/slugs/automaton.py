@@ -218,7 +218,33 @@ def _states_cells(codes: np.ndarray, width: int) -> np.ndarray:
     return chars[:, : 3 * width - 2]
 
 
-class ColumnNodes(Sequence[AutomatonNode]):
+class NodeSequence(Sequence[AutomatonNode]):
+    """Nodes made into AutomatonNodes only when asked for: indexing (negative indices and
+    slices as for a tuple) here, what one node is in `_at`."""
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return tuple(self[j] for j in range(*i.indices(len(self))))
+        if i < 0:
+            i += len(self)
+        if not 0 <= i < len(self):
+            raise IndexError(i)
+        return self._at(i)
+
+    def _at(self, i: int) -> AutomatonNode:
+        """Node i, for 0 <= i < len(self)."""
+        raise NotImplementedError
+
+    # equal to any sequence of the same nodes, a tuple included, as a tuple would be
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Sequence) or len(other) != len(self):
+            return False
+        return all(a == b for a, b in zip(self, other, strict=True))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+class ColumnNodes(NodeSequence):
     """Nodes held as the reader fills them, in arrays (see automaton_reader.NodeArrays:
     `bits` one row per variable, successors as offsets and targets); an AutomatonNode is
     made when one is asked for, so a large strategy costs a few bytes a node, not a few
@@ -233,13 +259,7 @@ class ColumnNodes(Sequence[AutomatonNode]):
     def __len__(self) -> int:
         return len(self.ranks)
 
-    def __getitem__(self, i):
-        if isinstance(i, slice):
-            return tuple(self[j] for j in range(*i.indices(len(self))))
-        if i < 0:
-            i += len(self)
-        if not 0 <= i < len(self):
-            raise IndexError(i)
+    def _at(self, i: int) -> AutomatonNode:
         succ = self.targets[self.offsets[i] : self.offsets[i + 1]]
         return AutomatonNode(
             int(self.ranks[i]), tuple(self.bits[:, i].tolist()), tuple(succ.tolist())
@@ -254,13 +274,6 @@ class ColumnNodes(Sequence[AutomatonNode]):
             bounds = (self.offsets[begin : end + 1] - first).tolist()
             for k, rank in enumerate(self.ranks[begin:end].tolist()):
                 yield AutomatonNode(rank, tuple(states[k]), tuple(succ[bounds[k] : bounds[k + 1]]))
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Sequence) or len(other) != len(self):
-            return False
-        return all(a == b for a, b in zip(self, other, strict=True))
-
-    __hash__ = None  # type: ignore[assignment]
 
 
 def automaton_from_json(text: str, source: str = "<automaton>") -> Automaton:

@@ -22,7 +22,7 @@ from collections.abc import Callable, Iterator, Sequence
 import numpy as np
 
 from teamsynth.errors import check
-from teamsynth.slugs.automaton import AutomatonNode
+from teamsynth.slugs.automaton import AutomatonNode, NodeSequence
 from teamsynth.synth.choice import decode
 from teamsynth.synth.successors import TRUE, BddArrays, Levels, holds, successors
 
@@ -208,7 +208,7 @@ class _TransStore:
             return np.frombuffer(self.file.read(4 * (end - begin)), dtype=np.int32)
 
 
-class StrategyNodes(Sequence[AutomatonNode]):
+class StrategyNodes(NodeSequence):
     """An explored strategy's nodes, made into `AutomatonNode`s when asked for.
 
     Iterating reads the transitions in large blocks; indexing reads one node's.
@@ -228,13 +228,7 @@ class StrategyNodes(Sequence[AutomatonNode]):
     def __len__(self) -> int:
         return len(self.keys)
 
-    def __getitem__(self, i):
-        if isinstance(i, slice):
-            return tuple(self[j] for j in range(*i.indices(len(self))))
-        if i < 0:
-            i += len(self)
-        if not 0 <= i < len(self):
-            raise IndexError(i)
+    def _at(self, i: int) -> AutomatonNode:
         trans = self._store.read(int(self.offsets[i]), int(self.offsets[i + 1]))
         return self._node(int(self.keys[i]), trans.tolist())
 
@@ -261,13 +255,6 @@ class StrategyNodes(Sequence[AutomatonNode]):
     def _node(self, key: int, trans: list[int]) -> AutomatonNode:
         state, rank = divmod(key, self.goals)
         return AutomatonNode(rank, decode(state, self.width), tuple(trans))
-
-    def __eq__(self, other: object) -> bool:
-        if not isinstance(other, Sequence) or len(other) != len(self):
-            return False
-        return all(a == b for a, b in zip(self, other, strict=True))
-
-    __hash__ = None  # type: ignore[assignment]
 
     def __reduce__(self):
         # pickled (to another process) as the plain tuple it stands for
