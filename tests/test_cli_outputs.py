@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from support.cli_run import assert_one_error_line, run
+from support.failing_writes import disk_full_for
 from teamsynth import io
 from teamsynth.errors import TeamsynthError
 from teamsynth.runtime import executor
@@ -128,14 +129,7 @@ def test_a_scenario_folder_that_is_a_file_is_refused(tmp_path, no_work):
 
 
 def test_a_run_whose_last_file_fails_leaves_none_of_its_files(tmp_path, monkeypatch):
-    real_stage = io._stage
-
-    def second_fails(path, text):
-        if path.suffix == ".csv":
-            raise TeamsynthError("cannot write file: disk full")
-        return real_stage(path, text)
-
-    monkeypatch.setattr(io, "_stage", second_fails)
+    disk_full_for(monkeypatch, lambda path: path.suffix == ".csv")
     trace, waypoints = tmp_path / "t.jsonl", tmp_path / "w.csv"
     result = run("simulate", DOOR, "-q", "--steps", "2", "--trace", trace, "--waypoints", waypoints)
     assert result.exit_code == 2, result.output
@@ -153,14 +147,7 @@ def test_write_all_atomically_writes_every_file_or_none(tmp_path):
 
 
 def test_compile_of_a_scenario_that_fails_midway_writes_no_agent(tmp_path, monkeypatch):
-    real_stage = io._stage
-
-    def digit_fails(path, text):
-        if path.name == "digit.structuredslugs":
-            raise TeamsynthError("cannot write file: disk full")
-        return real_stage(path, text)
-
-    monkeypatch.setattr(io, "_stage", digit_fails)
+    disk_full_for(monkeypatch, lambda path: path.name == "digit.structuredslugs")
     result = run("compile", DOOR, "-o", tmp_path / "door")
     assert result.exit_code == 2
     assert not (tmp_path / "door" / "quad.structuredslugs").exists()

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from support.builders import scenario_from_yaml
 from support.cli_run import assert_one_error_line, run
 from support.trace_checks import check_trace, events
 from teamsynth.errors import SynthesisTimeout
@@ -36,21 +37,7 @@ OPEN_ROOM = "    #######\n    #.....#\n    #.....#\n    #.....#\n    #.....#\n  
 
 
 def scenario(agents: str, hidden: str = "", map_: str = OPEN_ROOM, name: str = "t"):
-    return parse_scenario(
-        f"""\
-name: {name}
-grid:
-  map: |
-{map_}
-obstacle_types:
-  door:      {{action: push,  resolve_at: self}}
-  uncertain: {{action: sense, resolve_at: neighbours}}
-hidden: {hidden or "[]"}
-agents:
-{agents}
-""",
-        f"{name}.yaml",
-    )
+    return scenario_from_yaml(map_, agents, hidden, name)
 
 
 LONE_QUAD = "  quad: {capabilities: [fly, sense], motion: omni, start: 17, patrol: [8, 33]}\n"

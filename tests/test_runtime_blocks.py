@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from support.builders import scenario_from_yaml
 from support.trace_checks import check_trace, events
 from teamsynth.runtime import environment_characterization as ec
 from teamsynth.runtime.automaton_controller import AutomatonController
@@ -13,7 +14,6 @@ from teamsynth.runtime.safe_action_replanning import reachable_cells, resting, s
 from teamsynth.runtime.task_replanning import Frame, ObjectiveStack
 from teamsynth.runtime.violation_resolution import assign
 from teamsynth.runtime.world import Status, World
-from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import Heading, Objective, Patrol, Reach, Stay, Visit, Wait
 from teamsynth.scenario.motion import Pose
 
@@ -29,20 +29,7 @@ SCOUTING_MAP = """\
 
 
 def scenario(agents: str, hidden: str = "", map_: str = SCOUTING_MAP, name: str = "t"):
-    text = f"""\
-name: {name}
-grid:
-  map: |
-{map_}
-obstacle_types:
-  door:      {{action: push,  resolve_at: self}}
-  uncertain: {{action: sense, resolve_at: neighbours}}
-hidden:
-{hidden or "  []"}
-agents:
-{agents}
-"""
-    return parse_scenario(text.replace("hidden:\n  []", "hidden: []"), f"{name}.yaml")
+    return scenario_from_yaml(map_, agents, hidden, name)
 
 
 DOOR_MAP = """\

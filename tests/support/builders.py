@@ -1,10 +1,12 @@
-"""Small scenarios built in code for the compiler and motion tests: a grid drawn as rows of
-text, the paper's two agents and its two obstacle types."""
+"""Small scenarios built in code for the compiler, motion and runtime tests: a grid drawn as
+rows of text, the paper's two agents and its two obstacle types, or a scenario file's text."""
 
 from __future__ import annotations
 
+import textwrap
 from typing import Any
 
+from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import (
     Agent,
     Grid,
@@ -13,6 +15,7 @@ from teamsynth.scenario.model import (
     Objective,
     ObstacleType,
     ResolveAt,
+    Scenario,
 )
 
 #: the paper's: a door Digit pushes open from inside it, a region the quadcopter senses from
@@ -41,3 +44,25 @@ def digit(start: int, heading: Heading, objective: Objective, **kw: Any) -> Agen
     """Digit: walks forward or turns (never reverses), pushes doors and grabs."""
     caps = frozenset({"push", "grab"})
     return Agent("digit", caps, Motion.HEADING, start, heading, objective, **kw)
+
+
+def scenario_from_yaml(map_: str, agents: str, hidden: str = "", name: str = "t") -> Scenario:
+    """A scenario as its file would say it, with the paper's two obstacle types: `map_` the
+    map's rows (indented four), `agents` the agents' lines (indented two), `hidden` the
+    hidden list's YAML, a flow list or `- ` lines (none by default)."""
+    return parse_scenario(
+        f"""\
+name: {name}
+grid:
+  map: |
+{map_}
+obstacle_types:
+  door:      {{action: push,  resolve_at: self}}
+  uncertain: {{action: sense, resolve_at: neighbours}}
+hidden:
+{textwrap.indent(hidden or "[]", "  ")}
+agents:
+{agents}
+""",
+        f"{name}.yaml",
+    )
