@@ -372,19 +372,19 @@ def legend_handles(run: Replay, colours: Mapping[str, str], paths: bool = True) 
             )
         )
     hatches = belief_hatches(run.agents)
-    for agent, teammate in watchers(run):
-        radius = run.scenario.agent(agent).model_of(teammate).radius
+    for watcher, teammate in watchers(run):
+        radius = run.scenario.agent(watcher).model_of(teammate).radius
         handles += [
             Patch(
-                facecolor=to_rgba(colours[agent], SIGHT_ALPHA),
-                edgecolor=colours[agent],
-                label=f"{agent} sees (radius {radius:g})",
+                facecolor=to_rgba(colours[watcher], SIGHT_ALPHA),
+                edgecolor=colours[watcher],
+                label=f"{watcher} sees (radius {radius:g})",
             ),
             Patch(
                 facecolor="none",
                 edgecolor=colours[teammate],
-                hatch=hatches[agent],
-                label=f"{agent} believes {teammate} here (not seen)",
+                hatch=hatches[watcher],
+                label=f"{watcher} believes {teammate} here (not seen)",
             ),
         ]
     if paths:
