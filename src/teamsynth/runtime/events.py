@@ -168,25 +168,29 @@ class HelperAssigned(Event):
 
 
 @dataclass(frozen=True, eq=False)
-class ObjectivesPushed(Event):
-    kind = "objectives_pushed"
-    #: the stack's depth after the push
+class _StackChange(Event):
+    """A push or a pop of the objective stack: its depth after the change and the
+    objectives the team then has."""
+
+    #: what happened to the stack, in the description
+    change: ClassVar[str]
     depth: int
     objectives: Mapping[str, str]
 
     def describe(self) -> str:
-        return f"objectives pushed, stack depth {self.depth}: {_objectives(self.objectives)}"
+        return f"objectives {self.change}, stack depth {self.depth}: {_objectives(self.objectives)}"
 
 
 @dataclass(frozen=True, eq=False)
-class ObjectivesPopped(Event):
-    kind = "objectives_popped"
-    #: the stack's depth after the pop
-    depth: int
-    objectives: Mapping[str, str]
+class ObjectivesPushed(_StackChange):
+    kind = "objectives_pushed"
+    change = "pushed"
 
-    def describe(self) -> str:
-        return f"objectives popped, stack depth {self.depth}: {_objectives(self.objectives)}"
+
+@dataclass(frozen=True, eq=False)
+class ObjectivesPopped(_StackChange):
+    kind = "objectives_popped"
+    change = "popped"
 
 
 @dataclass(frozen=True, eq=False)
