@@ -31,7 +31,7 @@ from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario, Sight
 from teamsynth.scenario.motion import State, cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
-from teamsynth.synth.builtin import SymbolicStrategy
+from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
 
 
@@ -95,9 +95,14 @@ def synthesize(
         others=others,
         other_objectives=other_objectives,
     )
+    stepped = compiled.encoding.other_cells and isinstance(backend, BuiltinBackend)
+    if stepped:
+        # stepped on its BDDs (`_progressing`): an explicit automaton would be built only to
+        # be thrown away, and on a belief spec it costs as much as the solve
+        options = dataclasses.replace(options, explicit=False)
     result = solve_agent(compiled, backend, options)
     controller: Controller | None = None
-    if result.verdict is Verdict.REALIZABLE and compiled.encoding.other_cells:
+    if result.verdict is Verdict.REALIZABLE and stepped:
         controller = _progressing(compiled, objective, result)
     if controller is None and result.verdict is Verdict.REALIZABLE and result.strategy:
         controller = AutomatonController(
