@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -13,7 +15,17 @@ from teamsynth.io import check_outputs
 from teamsynth.view.terminal import consoles
 
 #: every command here prints one line at most, so quiet silences it
-silent_option = output_options(quiet="Print nothing; the exit status tells.")
+_silent_option = output_options(quiet="Print nothing; the exit status tells.")
+
+
+def _trace_to_file(output_help: str) -> Callable[..., Any]:
+    """TRACE, and -o for the file made from it (`output_help` says what file)."""
+
+    def decorate(command: Callable[..., Any]) -> Callable[..., Any]:
+        command = path_option("-o", "--output", help=output_help)(command)
+        return click.argument("trace_path", metavar="TRACE", type=click.Path())(command)
+
+    return decorate
 
 
 def _target(trace_path: str, output: str | None, suffix: str) -> Path:
@@ -25,19 +37,14 @@ def _target(trace_path: str, output: str | None, suffix: str) -> Path:
 
 
 @click.command()
-@click.argument("trace_path", metavar="TRACE", type=click.Path())
-@path_option(
-    "-o",
-    "--output",
-    help="The picture to write, .png, .svg or .pdf (default: TRACE as .png).",
-)
+@_trace_to_file("The picture to write, .png, .svg or .pdf (default: TRACE as .png).")
 @click.option(
     "--panels",
     is_flag=True,
     help="The paper's three panels, split at the coordination events: before the "
     "violation, while resolving, after resolution.",
 )
-@silent_option
+@_silent_option
 @reports_errors
 def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_color: bool) -> None:
     """Draw TRACE as a picture: the grid with walls and obstacles as known at the end, each
@@ -61,11 +68,8 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
 
 
 @click.command()
-@click.argument("trace_path", metavar="TRACE", type=click.Path())
-@path_option(
-    "-o",
-    "--output",
-    help="The animation to write, .gif, or .mp4 with ffmpeg on PATH (default: TRACE as .gif).",
+@_trace_to_file(
+    "The animation to write, .gif, or .mp4 with ffmpeg on PATH (default: TRACE as .gif)."
 )
 @click.option(
     "--fps",
@@ -74,7 +78,7 @@ def plot(trace_path: str, output: str | None, panels: bool, quiet: bool, no_colo
     show_default=True,
     help="Frames (ticks) per second.",
 )
-@silent_option
+@_silent_option
 @reports_errors
 def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_color: bool) -> None:
     """Animate TRACE, one frame per tick: the agents moving, the obstacles as the team
@@ -97,13 +101,8 @@ def animate(trace_path: str, output: str | None, fps: float, quiet: bool, no_col
 
 
 @click.command()
-@click.argument("trace_path", metavar="TRACE", type=click.Path())
-@path_option(
-    "-o",
-    "--output",
-    help="The HTML file to write (default: TRACE with the suffix .html).",
-)
-@silent_option
+@_trace_to_file("The HTML file to write (default: TRACE with the suffix .html).")
+@_silent_option
 @reports_errors
 def replay(trace_path: str, output: str | None, quiet: bool, no_color: bool) -> None:
     """Write one self-contained HTML page that replays TRACE in a browser, offline: the
@@ -140,7 +139,7 @@ def trace() -> None:
 @trace.command("diff")
 @click.argument("a", type=click.Path())
 @click.argument("b", type=click.Path())
-@silent_option
+@_silent_option
 @reports_errors
 def trace_diff(a: str, b: str, quiet: bool, no_color: bool) -> None:
     """Compare traces A and B, ignoring timing fields (names ending in _s) and the
