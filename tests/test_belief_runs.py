@@ -13,6 +13,8 @@ from support.cli_run import assert_one_error_line, run
 from support.scenario_cases import RUNS, ScenarioRun, scenario_run
 from support.trace_checks import cells_of, events
 from teamsynth.compiler.compile import compile_agent
+from teamsynth.runtime import resynthesis
+from teamsynth.runtime.executor import simulate
 from teamsynth.runtime.replay import replay
 from teamsynth.runtime.trace import TraceError, parse_trace, read_trace, scenario_from_header
 from teamsynth.scenario.load import load_scenario
@@ -183,3 +185,30 @@ def test_every_belief_scenario_strategy_passes_verification(path, agent):
     assert result.verdict is Verdict.REALIZABLE
     report = verify(compiled.spec(), result.strategy, options.semantics)
     assert report.ok, report
+
+
+# scouting- and chain-belief too would add a minute (Digit's five specs each)
+@pytest.mark.parametrize("name", ["doorway_belief", "three_belief", "door-belief"])
+def test_every_spec_a_belief_run_synthesizes_has_a_strategy_that_passes_verification(
+    name, monkeypatch
+):
+    """Not only the start: each spec the run compiles (resyntheses from where the agents
+    stand, with the teammates' cells seen or believed from there), solved with an explicit
+    automaton and checked by the verifier."""
+    compiled = []
+
+    def recording(*args, **kwargs):
+        compiled.append(compile_agent(*args, **kwargs))
+        return compiled[-1]
+
+    monkeypatch.setattr(resynthesis, "compile_agent", recording)
+    case = scenario_run(name)
+    simulate(case.case.scenario(), case.options)
+    believing = [c for c in compiled if c.encoding.beliefs]
+    assert believing, "the run synthesizes for a believing agent"
+    options = SynthOptions()
+    for c in believing:
+        result = solve_agent(c, BuiltinBackend(), options)
+        assert result.verdict is Verdict.REALIZABLE, c.source
+        report = verify(c.spec(), result.strategy, options.semantics)
+        assert report.ok, (c.source, report)
