@@ -13,7 +13,7 @@ from support.cli_run import assert_one_error_line, run
 from support.scenario_cases import RUNS, ScenarioRun, scenario_run
 from support.trace_checks import cells_of, events
 from teamsynth.compiler.compile import compile_agent
-from teamsynth.runtime import resynthesis
+from teamsynth.runtime import executor, resynthesis
 from teamsynth.runtime.executor import simulate
 from teamsynth.runtime.replay import replay
 from teamsynth.runtime.trace import TraceError, parse_trace, read_trace, scenario_from_header
@@ -212,3 +212,37 @@ def test_every_spec_a_belief_run_synthesizes_has_a_strategy_that_passes_verifica
         assert result.verdict is Verdict.REALIZABLE, c.source
         report = verify(c.spec(), result.strategy, options.semantics)
         assert report.ok, (c.source, report)
+
+
+def test_the_run_feeds_a_believing_controller_what_its_agent_sees_before_its_move(monkeypatch):
+    """Before each move the walker's controller gets the flier's cell where the walker, from
+    the cell it stands on, sees it, else the value of the belief region holding it (the
+    values after the cells, in the regions' order)."""
+    fed = []
+    inputs = executor._Run.inputs
+
+    def recording(run, agent):
+        got = inputs(run, agent)
+        fed.append((agent.name, dict(run.team.states), got))
+        return got
+
+    monkeypatch.setattr(executor._Run, "inputs", recording)
+    case = scenario_run("doorway_belief")
+    scenario = case.case.scenario()
+    simulate(scenario, case.options)
+    grid, model = scenario.grid, scenario.agent("walker").model_of("flier")
+    first = max(grid.free_cells) + 1
+    regions = model.partition(grid)
+    forms = set()
+    for name, states, got in fed:
+        if name != "walker":
+            assert "cell_walker" in got and got["cell_walker"] == states["walker"]  # observed
+            continue
+        here, there = states["walker"], states["flier"]
+        if visible(grid, here, there, model.radius):
+            expected = there
+        else:
+            (expected,) = [first + k for k, r in enumerate(regions) if there in r.cells]
+        assert got["cell_flier"] == expected, (here, there, got)
+        forms.add(expected >= first)
+    assert forms == {True, False}
