@@ -7,6 +7,7 @@ import time
 import pytest
 
 from support.builders import TYPES, digit, grid_of, quad
+from support.explicit_gr1 import reachable_nodes
 from support.verified import solve_verified
 from teamsynth.compiler.compile import (
     CompiledAgent,
@@ -72,21 +73,10 @@ def cells_of(compiled: CompiledAgent, automaton) -> list[int]:
     return [int(v[name]) for v in automaton_values(automaton)]
 
 
-def reachable(automaton) -> set[int]:
-    todo = list(range(automaton.initial or 1))
-    seen = set(todo)
-    while todo:
-        for j in automaton.nodes[todo.pop()].trans:
-            if j not in seen:
-                seen.add(j)
-                todo.append(j)
-    return seen
-
-
 def has_cycle_avoiding(automaton, cells: list[int], target: int) -> bool:
     """Whether some reachable cycle of the automaton never passes `target` (Kahn's algorithm
     on the reachable nodes away from the target: a cycle is what cannot be peeled off)."""
-    keep = {i for i in reachable(automaton) if cells[i] != target}
+    keep = {i for i in reachable_nodes(automaton) if cells[i] != target}
     indeg = {i: 0 for i in keep}
     for i in keep:
         for j in automaton.nodes[i].trans:
@@ -352,7 +342,7 @@ def test_avoiding_agent_answers_every_move_of_the_other_and_never_enters_its_cel
     values = automaton_values(automaton)
     mine, theirs = enc.cell.name, "cell_bot"
     assert automaton.initial == 1 and values[0][theirs] == 8
-    for n in reachable(automaton):
+    for n in reachable_nodes(automaton):
         now = values[n]
         assert now[mine] != now[theirs]
         nexts = [values[j] for j in automaton.nodes[n].trans]
