@@ -11,7 +11,7 @@ import pytest
 
 from support.cli_run import assert_one_error_line, run
 from support.scenario_cases import RUNS, ScenarioRun, scenario_run
-from support.trace_checks import cells_of, events
+from support.trace_checks import cells_of, check_observed, events
 from teamsynth.compiler.compile import compile_agent
 from teamsynth.runtime import executor, resynthesis
 from teamsynth.runtime.executor import simulate
@@ -67,34 +67,9 @@ def test_case_study_through_belief_makes_the_same_discoveries_helpers_and_resolu
 def test_each_believing_agent_records_the_teammate_where_it_sees_it_and_its_region_elsewhere(
     case: ScenarioRun,
 ):
-    """The line-of-sight rule applied here to the true cells, tick by tick: in sight, the
-    teammate's cell; out of sight, the name of the belief region holding it. Agents that
-    model no one through belief record nothing."""
-    scenario, trace = case.case.scenario(), case.run().trace
-    forms = set()
-    for tick in trace.ticks:
-        for agent in scenario.agents:
-            snap = tick.agents[agent.name]
-            believed = {
-                o.name: agent.model_of(o.name)
-                for o in scenario.agents
-                if o is not agent and agent.model_of(o.name).sight is Sight.BELIEF
-            }
-            if not believed:
-                assert snap.observed is None, (tick.tick, agent.name)
-                continue
-            assert set(snap.observed) == set(believed), (tick.tick, agent.name)
-            for other, model in believed.items():
-                there = tick.agents[other].cell
-                if visible(scenario.grid, snap.cell, there, model.radius):
-                    expected: int | str = there
-                else:
-                    (expected,) = [
-                        r.name for r in model.partition(scenario.grid) if there in r.cells
-                    ]
-                assert snap.observed[other] == expected, (tick.tick, agent.name, other)
-                forms.add(type(expected))
-    assert forms == {int, str}, "every belief run both sees its teammate and loses sight of it"
+    """check_trace's rule (support/trace_checks.py, run on every trace), and here both forms
+    met: every belief run both sees its teammate and loses sight of it."""
+    assert check_observed(case.case.scenario(), case.run().trace) == {int, str}
 
 
 def test_the_trace_header_keeps_the_belief_models_so_a_replay_knows_the_regions():

@@ -1,8 +1,10 @@
 """Checks every run's trace must pass, whatever the scenario: replayed against the actual
 world, no agent ever stands in a cell it cannot occupy, every step obeys the agent's
-motion model (no teleport, Digit never reverses), and two agents that can collide never
-share a cell nor swap cells through each other in one tick. And what a trace tells, read from its
-events, for tests to derive their expectations from instead of copying tick numbers."""
+motion model (no teleport, Digit never reverses), two agents that can collide never
+share a cell nor swap cells through each other in one tick, and what a believing agent
+records it saw is what the line-of-sight rule says of the true cells. And what a trace
+tells, read from its events, for tests to derive their expectations from instead of copying
+tick numbers."""
 
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from typing import Any
 from teamsynth.runtime.trace import Trace
 from teamsynth.runtime.world import World
 from teamsynth.scenario.model import Agent, Heading, Motion, Scenario, Sight
+from teamsynth.scenario.visibility import visible
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E"}
 
@@ -56,8 +59,46 @@ def check_no_collisions(scenario: Scenario, trace: Trace) -> None:
             )
 
 
+def check_observed(scenario: Scenario, trace: Trace) -> set[type]:
+    """Each tick, an agent that models teammates through belief records each such teammate's
+    cell where it sees it from its own cell (scenario/visibility.py's rule, applied here to
+    the true cells), else the name of the belief region holding it; other agents record
+    nothing. Returns the forms met: int (seen), str (believed)."""
+    forms: set[type] = set()
+    for tick in trace.ticks:
+        for agent in scenario.agents:
+            snap = tick.agents[agent.name]
+            believed = {
+                o.name: agent.model_of(o.name)
+                for o in scenario.agents
+                if o is not agent and agent.model_of(o.name).sight is Sight.BELIEF
+            }
+            if not believed:
+                assert snap.observed is None, f"tick {tick.tick}: {agent.name} observed"
+                continue
+            assert snap.observed is not None and set(snap.observed) == set(believed), (
+                f"tick {tick.tick}: {agent.name} observed {snap.observed}"
+            )
+            for other, model in believed.items():
+                there = tick.agents[other].cell
+                expected: int | str
+                if visible(scenario.grid, snap.cell, there, model.radius):
+                    expected = there
+                else:
+                    (expected,) = [
+                        r.name for r in model.partition(scenario.grid) if there in r.cells
+                    ]
+                assert snap.observed[other] == expected, (
+                    f"tick {tick.tick}: {agent.name} at {snap.cell} observed {other} at "
+                    f"{there} as {snap.observed[other]!r}, not {expected!r}"
+                )
+                forms.add(type(expected))
+    return forms
+
+
 def check_trace(scenario: Scenario, trace: Trace) -> None:
     check_no_collisions(scenario, trace)
+    check_observed(scenario, trace)
     grid = scenario.grid
     worlds = world_per_tick(scenario, trace)
     for prev, tick, world in zip((None, *trace.ticks[:-1]), trace.ticks, worlds, strict=True):
