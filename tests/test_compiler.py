@@ -486,7 +486,7 @@ def test_three_agents_assume_the_other_two_never_meet_and_their_objectives_live(
     assert compiled.encoding.inputs == (Var("cell_v", 6, 18), Var("cell_s", 6, 18))
     assert "cell_v' != cell_s'" in formulas_of(text, "ENV_TRANS")
     # a visit ends at its last target, a stay at its cell; no cut cells in an open room
-    assert formulas_of(text, "ENV_LIVENESS") == [
+    assert formulas_of(text, "ENV_LIVENESS")[:2] == [
         "cell_v = 8 | cell_quad = 8",
         "cell_s = 16 | cell_quad = 16",
     ]
@@ -494,7 +494,9 @@ def test_three_agents_assume_the_other_two_never_meet_and_their_objectives_live(
     now = compile_agent(sc, "quad", other_objectives={"v": Reach((7, 11))})
     assert formulas_of(now.structured, "ENV_LIVENESS")[0] == "cell_v = 7 | cell_v = 11"
     # Two others can hold a cell for ever by taking turns (one leaves it as the other steps
-    # in), running their errands in between: the patrol is unrealizable.
+    # in), running their errands in between; the assumption that they leave the quadcopter's
+    # side infinitely often spares the cells next to where they rest (8, 16), which is every
+    # way through this room: the patrol is unrealizable.
     assert synthesize(compiled).verdict is Verdict.UNREALIZABLE
 
 

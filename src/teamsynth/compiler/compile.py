@@ -45,9 +45,12 @@ The formulation is the paper's, with the smallest encoding that carries it:
   while o avoids too (an `ignore` agent may break them). Resynthesis passes the others'
   current cells and objectives (`others`, `other_objectives`; by default their scenario starts
   and objectives).
-  Consequences: the environment may hold o in a one-cell-wide passage for ever (when o is to
-  stay there) or whenever this agent needs it, and two other agents can hold any cell for ever
-  by taking turns; such specs are unrealizable, a verdict, not an error. A strategy may wait
+  With two or more such agents that can collide with this one, ENV_LIVENESS also says that
+  infinitely often none of them is next to it once they moved (`_apart_lines`); without it
+  two of them could hold any cell for ever by taking turns. Consequences: the environment
+  may hold o in a one-cell-wide passage for ever (when o is to stay there) or whenever this
+  agent needs it, and next to a teammate's resting cell two others may still take turns;
+  such specs are unrealizable, a verdict, not an error. A strategy may wait
   for as long as o keeps away from its targets, so two `avoid` agents may wait for each other.
   Both sides can always stay (the compiler refuses two agents on one cell, or an agent on an
   obstacle it avoids), so no play is decided by a player left without a move.
@@ -590,7 +593,53 @@ def _avoid_lines(
             # two belief values may be equal: both out of sight is no meeting
             unequal = f"{unequal} | {va.name}' > {enc.cell.bounds[1]}"
         trans.append(Line(unequal))
+    keepers = [
+        (modelled[o.agent.name], o)
+        for o in crowd
+        if o.agent.name in modelled and scenario.collide(agent, o.agent)
+    ]
+    live += _apart_lines(grid, enc, keepers)
     return _Env(tuple(init), tuple(trans), tuple(live), tuple(sys_trans))
+
+
+def _apart_lines(grid: Grid, enc: AgentEncoding, keepers: list[tuple[Var, _Other]]) -> list[Line]:
+    """With two or more teammates this agent keeps clear of: infinitely often, after they
+    have moved, none of them is on a cell next to this agent's. Without it two teammates
+    could take turns in the agent's way for ever (one in a doorway until the other steps in
+    as it leaves), each still meeting its own assumptions, and every such spec would be
+    unrealizable. The runtime's right of way makes it true (README, deadlock resolution):
+    teammates that stand next to each other and wait are parted by one giving way or going
+    first. Cells next to a teammate's resting cell (a stay's, a visit's last, a wait's) are
+    exempt: a teammate may rightly stay there for good. A belief value is no cell, so a
+    teammate out of sight counts as apart (a neighbour is always in sight)."""
+    if len(keepers) < 2:
+        return []
+    resting = {r for _, o in keepers if (r := _resting_cell(o.objective, o.cell)) is not None}
+    parts = []
+    for m in grid.free_cells:
+        near = grid.neighbours(m)
+        if near and not resting & {m, *near}:
+            apart = " & ".join(f"{var.name}' != {n}" for var, _ in keepers for n in near)
+            parts.append(f"({_is(enc.cell, m)} -> ({apart}))")
+    if not parts:
+        return []
+    names = ", ".join(o.agent.name for _, o in keepers)
+    return [
+        comment(f"infinitely often none of {names} is next to {enc.agent} once they moved"),
+        Line(" & ".join(parts)),
+    ]
+
+
+def _resting_cell(objective: Objective, cell: int) -> int | None:
+    """Where an agent with `objective`, now at `cell`, may end up staying for good."""
+    match objective:
+        case Visit(targets=targets) if targets:
+            return targets[-1]
+        case Stay(cell=there):
+            return there
+        case Wait():
+            return cell
+    return None
 
 
 def _live_targets(objective: Objective, cell: int) -> list[tuple[int, ...]]:
