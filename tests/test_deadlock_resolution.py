@@ -11,6 +11,8 @@ import pytest
 
 from support.scenario_cases import scenario_run
 from support.trace_checks import check_no_collisions, check_trace, events
+from support.verified import solve_verified
+from teamsynth.compiler.compile import compile_agent
 from teamsynth.compiler.encoding import encode
 from teamsynth.runtime.deadlock_resolution import Crossing
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
@@ -20,10 +22,12 @@ from teamsynth.runtime.symbolic_controller import SymbolicController
 from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace
 from teamsynth.runtime.world import World
 from teamsynth.scenario.load import parse_scenario
-from teamsynth.scenario.model import Heading, Motion
+from teamsynth.scenario.model import Heading, Motion, Stay
 from teamsynth.scenario.motion import Pose
+from teamsynth.slugs.slugsin import parse_slugsin
+from teamsynth.slugs.structured import compile_structured
 from teamsynth.synth.backend import get_backend
-from teamsynth.synth.result import SynthOptions
+from teamsynth.synth.result import SynthOptions, Verdict
 
 BAY = parse_scenario(
     """\
@@ -187,6 +191,72 @@ def test_a_corridor_with_no_bay_is_a_true_deadlock_at_once_not_an_operator_call(
     ((tick, deadlock),) = events(result.trace, "deadlock")
     assert tick == 0 and "keeping clear of east" in deadlock["reason"]
     assert "could alone" in result.message
+
+
+@pytest.mark.parametrize("name", ["three_walkers", "three_fliers"])
+def test_three_agents_that_all_avoid_each_other_complete(name):
+    """Issue 11: three avoiding agents were unrealizable at tick 0 (two teammates taking
+    turns in an agent's way); the walkers now give way to each other at the doorway."""
+    run = scenario_run(name)
+    result = run.run()
+    assert result.outcome is Outcome.COMPLETED, result.message
+    check_trace(run.case.scenario(), result.trace)
+    if name == "three_walkers":
+        assert {e["agent"] for _, e in events(result.trace, "gave_way")} == {
+            "west",
+            "east",
+            "north",
+        }
+
+
+def env_liveness(text: str) -> list[str]:
+    """The ENV_LIVENESS formulas of a structured slugs spec."""
+    lines = text.split("[ENV_LIVENESS]", 1)[1].split("\n[", 1)[0].splitlines()
+    return [line for line in lines if line.strip() and not line.startswith("#")]
+
+
+def apart_conditions(line: str) -> dict[int, set[tuple[str, int]]]:
+    """The apart assumption read back: for each cell of the agent, the (teammate variable,
+    cell) pairs it says are not taken once the teammates moved."""
+    out: dict[int, set[tuple[str, int]]] = {}
+    for part in line.split(") & (cell_"):
+        here, clear = part.strip("()").removeprefix("cell_").split(" -> ")
+        cell = int(here.split(" = ")[1])
+        pairs = [c.strip("() ").split("' != ") for c in clear.split(" & ")]
+        out[cell] = {(var, int(n)) for var, n in pairs}
+    return out
+
+
+def test_an_agent_with_two_teammates_to_keep_clear_of_assumes_they_leave_its_side():
+    scenario = scenario_run("three_walkers").case.scenario()
+    grid = scenario.grid
+    compiled = compile_agent(scenario, "west")
+    *targets, apart = env_liveness(compiled.structured)
+    assert len(targets) == 4  # east's and north's patrol cells, as with one teammate
+    expected = {
+        m: {(v, n) for v in ("cell_east", "cell_north") for n in grid.neighbours(m)}
+        for m in grid.free_cells
+    }
+    assert apart_conditions(apart) == expected
+    # that assumption is what makes the patrol realizable: two teammates taking turns in
+    # the doorway for ever meet every other assumption
+    assert solve_verified(compiled.spec()).verdict is Verdict.REALIZABLE
+    without = compiled.structured.replace(apart, "TRUE")
+    assert solve_verified(parse_slugsin(compile_structured(without))).verdict is (
+        Verdict.UNREALIZABLE
+    )
+
+
+def test_no_apart_assumption_with_one_teammate_and_none_next_to_a_resting_teammate():
+    doorway = scenario_run("doorway").case.scenario()
+    assert len(env_liveness(compile_agent(doorway, "west").structured)) == 2
+    scenario = scenario_run("three_walkers").case.scenario()
+    # north is to stay at 10 for good: the cells at or next to 10 (10, 11, 19) are exempt
+    *_, apart = env_liveness(
+        compile_agent(scenario, "west", other_objectives={"north": Stay(10)}).structured
+    )
+    free = set(scenario.grid.free_cells)
+    assert set(apart_conditions(apart)) == free - {10, 11, 19}
 
 
 def test_the_same_corridor_without_avoiding_is_not_a_deadlock():

@@ -102,6 +102,9 @@ TEST_CASES: tuple[ScenarioCase, ...] = (
     ScenarioCase("doorway", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("doorway_three", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("corridor", {RESYNTHESIS: Outcome.DEADLOCK}, folder=TEST_SCENARIOS),
+    # three agents that all avoid each other: walkers at a doorway, fliers in an open room
+    ScenarioCase("three_walkers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    ScenarioCase("three_fliers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     # through belief: a walker and a low flier crossing at a doorway; two walkers believing
     # each other, a flier, a door and an uncertain region
     ScenarioCase("doorway_belief", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
