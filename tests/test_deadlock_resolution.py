@@ -14,7 +14,7 @@ from support.trace_checks import check_no_collisions, check_trace, events
 from support.verified import solve_verified
 from teamsynth.compiler.compile import compile_agent
 from teamsynth.compiler.encoding import encode
-from teamsynth.runtime.deadlock_resolution import Crossing
+from teamsynth.runtime.deadlock_resolution import Crossing, standing
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.runtime.progress_choice import ProgressChoice, distances
 from teamsynth.runtime.resynthesis import synthesize
@@ -94,6 +94,31 @@ def test_a_pocket_is_one_the_agents_motion_model_reaches():
         motions={"west": Motion.HEADING, "east": Motion.OMNI},
     )
     assert digit.pocket("west", "east") is None  # a Digit facing east never backs out
+
+
+def test_a_digit_may_not_step_to_face_a_digit_nose_to_nose():
+    targets = {"west": {25}, "east": {19}}
+    east = Pose(22, Heading.W, False)
+    c = replace(
+        crossing({"west": 20, "east": 22}, targets),
+        states={"west": Pose(20, Heading.E, True), "east": east},
+        motions={"west": Motion.HEADING, "east": Motion.HEADING},
+    )
+    assert c.head_on("west", Pose(21, Heading.E, True))  # 22 ahead, east facing back
+    assert c.head_on("west", Pose(21, Heading.E, False))
+    assert not c.head_on("west", Pose(20, Heading.E, False))  # a cell short
+    assert not c.head_on("west", Pose(12, Heading.N, True))  # turned off
+    turned = replace(c, states={**c.states, "east": Pose(22, Heading.E, False)})
+    assert not turned.head_on("west", Pose(21, Heading.E, True))  # east faces away
+    blind = replace(c, avoids={"west": frozenset(), "east": frozenset()})
+    assert not blind.head_on("west", Pose(21, Heading.E, True))
+    assert not crossing({"west": 20, "east": 22}, targets).head_on("west", 21)  # omni
+
+
+def test_holding_still_is_a_stop_for_a_digit():
+    assert standing(Pose(21, Heading.E, True)) == Pose(21, Heading.E, False)
+    assert standing(Pose(21, Heading.E, False)) == Pose(21, Heading.E, False)
+    assert standing(21) == 21
 
 
 def test_no_one_gives_way_to_an_agent_that_moved_or_that_does_not_keep_clear_of_it():
@@ -183,6 +208,27 @@ def test_walkers_crossing_at_a_doorway_complete_one_going_first(name):
     assert result.outcome is Outcome.COMPLETED, result.message
     assert events(result.trace, "pressed_on")
     check_trace(scenario_run(name).case.scenario(), result.trace)
+
+
+def test_two_digits_at_a_doorway_both_cross_one_turning_off_the_others_way():
+    run = scenario_run("doorway_digits")
+    result = run.run()
+    assert result.outcome is Outcome.COMPLETED, result.message
+    check_trace(run.case.scenario(), result.trace)
+    gave = [e for _, e in events(result.trace, "gave_way")]
+    assert gave and all(e["agent"] == "east" for e in gave)
+    # never stuck nose to nose: east passes by facing west only on its way to turning off
+    grid = run.case.scenario().grid
+
+    def nose_to_nose(tick) -> bool:
+        w, e = tick.agents["west"], tick.agents["east"]
+        return (
+            grid.neighbour(w.cell, Heading(w.heading)) == e.cell
+            and grid.neighbour(e.cell, Heading(e.heading)) == w.cell
+        )
+
+    facing = [t.tick for t in result.trace.ticks if nose_to_nose(t)]
+    assert all(b - a > 1 for a, b in zip(facing, facing[1:], strict=False)), facing
 
 
 def test_a_corridor_with_no_bay_is_a_true_deadlock_at_once_not_an_operator_call():

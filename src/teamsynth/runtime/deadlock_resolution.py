@@ -11,7 +11,12 @@ rules, for an agent that stood still in the last tick and would again:
   in the scenario, unless the later one has no pocket (a corridor whose only bay is behind
   the earlier agent): then the earlier one gives way;
 - *go first*: the earliest of the agents that stood still, not holding a pocket, steps
-  nearer its target while it can (agents that each wait for the other to pass first).
+  nearer its target while it can (agents that each wait for the other to pass first);
+- *not nose to nose*: a heading agent does not step, by its plan or going first, to face a
+  heading teammate in the next cell; it stops where it is instead. Two stopped Digits
+  facing each other restart only straight ahead, into each other, and each spec allows it
+  because it takes the teammate's motion for omni (it could back off); stopped one cell
+  short, they leave room for one to give way by turning off the other's way.
 
 Every step taken is one the agent's controller accepts (its winning set, its liveness goal
 kept), and each detour from its strategy is finite, so its objective stays guaranteed; an
@@ -29,7 +34,7 @@ from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.events import GaveWay, PressedOn
 from teamsynth.runtime.progress_choice import distances, next_states
 from teamsynth.scenario.model import Grid, Motion
-from teamsynth.scenario.motion import State, cell_of
+from teamsynth.scenario.motion import Pose, State, cell_of, right_of
 
 
 @dataclass(frozen=True)
@@ -99,6 +104,20 @@ class Crossing:
         if other is None or self.cells[other] in self.targets[other]:
             return False
         return cell in self.way(other) or cell == self.cells[other]
+
+    def head_on(self, name: str, planned: State) -> bool:
+        """Whether `planned` would leave heading agent `name` facing a heading teammate it
+        keeps clear of, nose to nose in the next cell: two stopped Digits facing each other
+        restart only straight ahead, into each other, so neither could ever move again."""
+        if not isinstance(planned, Pose):
+            return False
+        ahead = self.grid.neighbour(planned.cell, planned.heading)
+        facing = right_of(right_of(planned.heading))
+        return any(
+            isinstance(s, Pose) and s.cell == ahead and s.heading == facing
+            for o, s in self.states.items()
+            if o != name and o in self.avoids[name]
+        )
 
     def gives_way_to(self, name: str) -> tuple[str, tuple[int, State]] | None:
         """The teammate `name` gives way to, the pocket it heads for and its first step
@@ -219,16 +238,23 @@ def _routes(
         layer = nxt
 
 
+def standing(state: State) -> State:
+    """`state` stood still in: a heading agent's pose stopped."""
+    return Pose(state.cell, state.heading, False) if isinstance(state, Pose) else state
+
+
 def hold(
     state: State, planned: State, controller: Controller, inputs: Mapping[str, int | bool]
 ) -> tuple[State, Controller] | None:
-    """Staying at `state` instead of the `planned` move, for an agent holding a pocket (see
-    `Crossing.keeps_waiting`); None where it plans to stay anyway, or its winning set does
-    not accept staying (then it follows its strategy)."""
-    if planned == state:
+    """Staying at `state` (a Digit stops there) instead of the `planned` move, for an agent
+    holding a pocket (see `Crossing.keeps_waiting`) or about to face a teammate nose to nose
+    (`Crossing.head_on`); None where it plans to stay anyway, or its winning set does not
+    accept staying (then it follows its strategy)."""
+    stay = standing(state)
+    if planned == stay:
         return None
-    stayed = controller.accepts(state, inputs)
-    return None if stayed is None or stayed.state != state else (state, stayed)
+    stayed = controller.accepts(stay, inputs)
+    return None if stayed is None or stayed.state != stay else (stay, stayed)
 
 
 def _nearer(
@@ -250,6 +276,8 @@ def _nearer(
     for move in next_states(controller.encoding.motion, crossing.grid, state):
         cell = cell_of(move)
         if cell in taken or dist.get(cell, len(dist)) >= dist.get(here, len(dist)):
+            continue
+        if crossing.head_on(name, move):
             continue
         moved = controller.accepts(move, inputs)
         if moved is None or moved.state != move:

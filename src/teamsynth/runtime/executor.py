@@ -397,8 +397,8 @@ class _Run:
         """Deadlock resolution (runtime/deadlock_resolution.py): an agent giving way goes on
         to its pocket, then stays there while its plan would step back onto the way of the
         teammate it gives way to; one that stood still and would again gives way, or goes
-        first; any other follows its plan. One going first keeps on towards its target while
-        it can."""
+        first; any other follows its plan, unless that plan faces a teammate nose to nose.
+        One going first keeps on towards its target while it can."""
         team, name = self.team, agent.name
         state, controller, inputs = team.states[name], team.controllers[name], self.inputs(agent)
         crossing = self.crossing()
@@ -415,11 +415,14 @@ class _Run:
             if step is not None:
                 return step
             self.going_first.discard(name)
-        if planned != state or name not in self.still:
-            return planned, moved
+        plan = (planned, moved)
+        if crossing.head_on(name, planned):  # a Digit stops short of facing one
+            plan = hold(state, planned, controller, inputs) or plan
+        if plan[0] != state or name not in self.still:
+            return plan
         given = deadlock_resolution(crossing, name, state, controller, inputs)
         if given is None:
-            return planned, moved
+            return plan
         if isinstance(given, Yield):
             self.holding[name] = (given.event.to, given.event.pocket)
         else:
