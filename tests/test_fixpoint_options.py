@@ -19,7 +19,14 @@ from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.synth import fixpoint
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.fixpoint import realizable, winning_set
-from teamsynth.synth.order import adopt_if_smaller, entanglement, static_order
+from teamsynth.synth.order import (
+    adopt_if_smaller,
+    current_order,
+    entanglement,
+    following,
+    merged,
+    static_order,
+)
 from teamsynth.synth.result import Semantics, SynthOptions
 from teamsynth.synth.symbolic import build
 
@@ -147,3 +154,34 @@ def test_the_static_order_is_adopted_only_where_the_relations_stay_small() -> No
     assert adopt_if_smaller(sym, paired)
     assert levels(sym) == paired
     assert not sym.mgr.configure()["reordering"]
+
+
+@pytest.mark.parametrize("semantics", tuple(Semantics))
+@pytest.mark.parametrize(("name", "spec"), SPECS[:40], ids=[n for n, _ in SPECS[:40]])
+def test_a_start_order_changes_neither_verdict_nor_strategy(name, spec, semantics) -> None:
+    # the order an earlier solve settled on, here the declaration order upside down (with a
+    # name the spec lacks, as a spec for another objective would leave), is taken as it is
+    hint = ("gone", *reversed(following((), spec)))
+    on = BuiltinBackend().solve(spec, SynthOptions(semantics=semantics, graph=False))
+    given = SynthOptions(semantics=semantics, graph=False, start_order=hint)
+    hinted = BuiltinBackend().solve(spec, given)
+    assert hinted.verdict is on.verdict, f"{name}:\n{spec.text}"
+    if on.strategy is not None:
+        assert hinted.strategy is not None
+        assert automaton_to_json(hinted.strategy) == automaton_to_json(on.strategy), name
+    if hinted.symbolic is not None and spec.inputs + spec.outputs:
+        mgr = hinted.symbolic.spec.mgr
+        assert current_order(mgr) == hint[1:]
+        assert not mgr.configure()["reordering"]
+
+
+def test_a_start_order_keeps_its_names_on_top_and_adds_the_spec_s_others() -> None:
+    spec = parse_slugsin("[INPUT]\na\n[OUTPUT]\nx\ny\n")
+    assert following(("y'", "gone", "a", "y"), spec) == ["y'", "a", "y", "a'", "x", "x'"]
+
+
+def test_a_learned_order_keeps_the_place_of_variables_its_spec_lacked() -> None:
+    before = ("s", "a", "b", "t", "c")
+    # a spec without s and t settled on c above a above b: s stays on top, t below b
+    assert merged(("c", "a", "b"), before) == ("s", "c", "a", "b", "t")
+    assert merged(("c",), ()) == ("c",)

@@ -32,6 +32,7 @@ from teamsynth.scenario.motion import State, cell_of
 from teamsynth.synth.agent import solve_agent
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
+from teamsynth.synth.order import current_order, merged
 from teamsynth.synth.result import SynthOptions, SynthResult, Verdict
 
 
@@ -228,6 +229,28 @@ class ResynthesisCoordination:
         self.scenario = scenario
         self.backend = backend
         self.options = options
+        #: per agent, the variable order its last solve on BDDs settled on (`reuse_order`):
+        #: a cache of the engine's, not run state; it changes no verdict and no move
+        self._orders: dict[str, tuple[str, ...]] = {}
+
+    def _synthesize(self, world: World, name: str, team: Team, keep: bool = True) -> Synthesis:
+        """The agent's synthesis for its current objective from where it stands in `world`;
+        `keep`: its order is the one the agent's next solve starts from (not so for a check
+        in another world, whose spec may model fewer teammates)."""
+        others, other_objectives = team.others(name)
+        objective = team.objectives[name]
+        scout = team.progress[name].scout if isinstance(objective, Patrol) else False
+        options = self.options
+        if options.reuse_order and name in self._orders:
+            options = dataclasses.replace(options, start_order=self._orders[name])
+        s = synthesize(
+            world, name, objective, team.states[name], scout, self.backend, options,
+            others=others, other_objectives=other_objectives,
+        )  # fmt: skip
+        if keep and isinstance(s.result.symbolic, SymbolicStrategy):
+            learned = current_order(s.result.symbolic.spec.mgr)
+            self._orders[name] = merged(learned, self._orders.get(name, ()))
+        return s
 
     def start(self, team: Team) -> Update:
         return self.refresh(team)
@@ -261,20 +284,8 @@ class ResynthesisCoordination:
                 and tuple(sorted(current.avoided)) == team.world.avoided(agent)
             ):
                 continue
-            scout = team.progress[name].scout if isinstance(objective, Patrol) else False
-            others, other_objectives = team.others(name)
             try:
-                s = synthesize(
-                    team.world,
-                    name,
-                    objective,
-                    team.states[name],
-                    scout,
-                    self.backend,
-                    self.options,
-                    others=others,
-                    other_objectives=other_objectives,
-                )
+                s = self._synthesize(team.world, name, team)
             except SpecCompileError as e:
                 # e.g. an agent that ignores others has walked onto one that avoids them
                 return update(team.operator_needed(name, f"cannot respecify {name}: {e.message}"))
@@ -311,13 +322,6 @@ class ResynthesisCoordination:
     def realizable(self, team: Team, agent: Agent, world: World) -> bool:
         """Whether the agent's objective is realizable from where it stands in `world` (a
         check, not one of the run's syntheses)."""
-        others, other_objectives = team.others(agent.name)
-        name = agent.name
-        objective = team.objectives[name]
-        scout = team.progress[name].scout if isinstance(objective, Patrol) else False
-        s = synthesize(
-            world, name, objective, team.states[name], scout, self.backend, self.options,
-            others=others, other_objectives=other_objectives,
-        )  # fmt: skip
+        s = self._synthesize(world, agent.name, team, keep=False)
         undecided(s)
         return s.controller is not None

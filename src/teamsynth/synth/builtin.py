@@ -16,7 +16,7 @@ from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd
 from teamsynth.synth.backend import Capabilities, CheckedBackend
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
-from teamsynth.synth.order import adopt_if_smaller, static_order
+from teamsynth.synth.order import adopt_if_smaller, following, static_order
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.strategy import extract
 from teamsynth.synth.symbolic import SymbolicSpec, build, memory_guard
@@ -55,11 +55,16 @@ class BuiltinBackend(CheckedBackend):
     def _solve(
         self, spec: Spec, options: SynthOptions, sizes: Sizes, start: float, deadline: Budget
     ) -> SynthResult:
-        order = static_order(spec) if options.static_order else None
-        # with reordering on, the static order must first prove itself (order.KEEP)
-        sym = build(spec, reorder=options.reorder, order=None if options.reorder else order)
-        if order is not None and options.reorder:
-            adopt_if_smaller(sym, order)
+        if options.start_order is not None:
+            # the order an earlier solve settled on, kept: reordering again from it can cost
+            # more than the solve (Digit's belief spec 13 s instead of 1.6 s)
+            sym = build(spec, reorder=False, order=following(options.start_order, spec))
+        else:
+            order = static_order(spec) if options.static_order else None
+            # with reordering on, the static order must first prove itself (order.KEEP)
+            sym = build(spec, reorder=options.reorder, order=None if options.reorder else order)
+            if order is not None and options.reorder:
+                adopt_if_smaller(sym, order)
         with memory_guard(sym.mgr):
             return self._decide(sym, spec, options, sizes, start, deadline)
 

@@ -142,3 +142,33 @@ def adopt_if_smaller(sym: SymbolicSpec, order: list[str]) -> bool:
     cudd.set_reordering(sym.mgr, False)
     cudd.set_order(sym.mgr, order)
     return True
+
+
+def current_order(mgr: cudd.BDD) -> tuple[str, ...]:
+    """Every variable of `mgr`, top first: the order its reorderings have settled on."""
+    return tuple(sorted(mgr.vars, key=mgr.level_of_var))
+
+
+def following(hint: tuple[str, ...], spec: Spec) -> list[str]:
+    """An order for `spec`'s variables (primed copies included) that keeps those `hint`
+    names in its order on top, then the others in declaration order, each before its primed
+    copy: a spec that names a variable differently (another range) still gets all of them."""
+    names = [w for v in spec.inputs + spec.outputs for w in (v, v + "'")]
+    known = set(names)
+    kept = [v for v in hint if v in known]
+    placed = set(kept)
+    return kept + [v for v in names if v not in placed]
+
+
+def merged(learned: tuple[str, ...], before: tuple[str, ...]) -> tuple[str, ...]:
+    """`learned`, with each variable only `before` names put back right below the one it
+    followed there: a solve whose spec lacked some variables (a reach objective has no scout
+    bit) keeps their place for the next spec that has them."""
+    order = list(learned)
+    present = set(order)
+    for i, v in enumerate(before):
+        if v not in present:
+            above = before[i - 1] if i else None
+            order.insert(order.index(above) + 1 if above in present else 0, v)
+            present.add(v)
+    return tuple(order)

@@ -57,6 +57,13 @@ class SynthOptions:
     #: use the variable order read off the formulas (integers compared with each other
     #: interleaved, see synth/order.py), without dynamic reordering, where it proves smaller
     static_order: bool = True
+    #: build the BDDs in this variable order (top first) instead of the static or CUDD's
+    #: own, reordering on as `reorder` says: resynthesis passes the order the agent's last
+    #: solve ended with (see `reuse_order`); names the spec lacks are ignored
+    start_order: tuple[str, ...] | None = None
+    #: resynthesis starts each agent's solve from the variable order its previous solve
+    #: settled on (same verdict; CUDD's reorderings are not found again)
+    reuse_order: bool = True
     timeout: float | None = None
     slugs_path: str | None = None
     #: called now and then with a short note of what the backend is doing (for progress bars)
