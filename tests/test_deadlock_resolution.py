@@ -6,6 +6,7 @@ and the maps, not from copied tick numbers."""
 from __future__ import annotations
 
 from dataclasses import replace
+from types import SimpleNamespace
 
 import pytest
 
@@ -14,7 +15,7 @@ from support.trace_checks import check_no_collisions, check_trace, events
 from support.verified import solve_verified
 from teamsynth.compiler.compile import compile_agent
 from teamsynth.compiler.encoding import encode
-from teamsynth.runtime.deadlock_resolution import Crossing, standing
+from teamsynth.runtime.deadlock_resolution import Crossing, press_on, standing
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
 from teamsynth.runtime.progress_choice import ProgressChoice, distances
 from teamsynth.runtime.resynthesis import synthesize
@@ -113,6 +114,32 @@ def test_a_digit_may_not_step_to_face_a_digit_nose_to_nose():
     blind = replace(c, avoids={"west": frozenset(), "east": frozenset()})
     assert not blind.head_on("west", Pose(21, Heading.E, True))
     assert not crossing({"west": 20, "east": 22}, targets).head_on("west", 21)  # omni
+
+
+class Accepting:
+    """A controller whose winning set accepts every move (what `press_on` picks among)."""
+
+    def __init__(self, motion: Motion):
+        self.encoding = SimpleNamespace(motion=motion)
+
+    def accepts(self, state, inputs):
+        return SimpleNamespace(state=state)
+
+
+def test_a_digit_facing_away_from_its_target_goes_first_by_setting_off_to_turn_round():
+    grid = scenario_run("doorway").case.scenario().grid
+    digit = Pose(20, Heading.W, False)  # 25 lies east; a stopped Digit restarts straight on
+    c = replace(
+        crossing({"west": 20, "east": 34}, {"west": {25}, "east": {16}}, grid=grid),
+        states={"west": digit, "east": 34},
+        motions={"west": Motion.HEADING, "east": Motion.OMNI},
+    )
+    step = press_on(c, "west", digit, Accepting(Motion.HEADING), {})
+    # 19 is farther by cells, nearer by moves: from there it turns up into the room and round
+    assert step is not None and step[0] == Pose(19, Heading.W, True)
+    # an omni agent takes the nearer cell, as before
+    omni = crossing({"west": 20, "east": 34}, {"west": {25}, "east": {16}}, grid=grid)
+    assert press_on(omni, "west", 20, Accepting(Motion.OMNI), {})[0] == 21
 
 
 def test_holding_still_is_a_stop_for_a_digit():

@@ -105,13 +105,8 @@ TEST_CASES: tuple[ScenarioCase, ...] = (
     # three agents that all avoid each other: walkers at a doorway, fliers in an open room
     ScenarioCase("three_walkers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("three_fliers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
-    # two Digits at a doorway, one crossing each (a second ends in a livelock)
-    ScenarioCase(
-        "doorway_digits",
-        _completes(RESYNTHESIS),
-        options=RunOptions(cycles=1),
-        folder=TEST_SCENARIOS,
-    ),
+    # two Digits (heading motion) crossing at a doorway
+    ScenarioCase("doorway_digits", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     # through belief: a walker and a low flier crossing at a doorway; two walkers believing
     # each other, a flier, a door and an uncertain region
     ScenarioCase("doorway_belief", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),

@@ -266,22 +266,48 @@ def _nearer(
     goal: frozenset[int],
 ) -> tuple[State, Controller] | None:
     """The move nearest `goal`, and strictly nearer than here, that the controller accepts
-    (its winning set), onto no teammate's cell; None if there is none. Distances go through
-    the teammates: pressing on never takes a detour round one, which would only meet it
-    again."""
+    (its winning set), onto no teammate's cell; None if there is none. Distances are steps
+    of the agent's motion model (a Digit facing away from its target is nearer once it has
+    started moving, though its cell is farther), and go through the teammates: pressing on
+    never takes a detour round one, which would only meet it again."""
     taken = {c for n, c in crossing.cells.items() if n != name}
-    dist = distances(crossing.grid, goal, crossing.avoided[name])
-    here = cell_of(state)
+    motion, avoided = controller.encoding.motion, crossing.avoided[name]
+    far = len(crossing.grid.free_cells) * 8 + 1
+
+    def steps(s: State) -> int:
+        return _steps(crossing.grid, motion, s, goal, avoided, far)
+
+    here = steps(state)
     best: tuple[int, State, Controller] | None = None
-    for move in next_states(controller.encoding.motion, crossing.grid, state):
-        cell = cell_of(move)
-        if cell in taken or dist.get(cell, len(dist)) >= dist.get(here, len(dist)):
-            continue
-        if crossing.head_on(name, move):
+    for move in next_states(motion, crossing.grid, state):
+        if cell_of(move) in taken or steps(move) >= here or crossing.head_on(name, move):
             continue
         moved = controller.accepts(move, inputs)
         if moved is None or moved.state != move:
             continue
-        if best is None or dist[cell] < best[0]:
-            best = (dist[cell], move, moved)
+        if best is None or steps(move) < best[0]:
+            best = (steps(move), move, moved)
     return None if best is None else best[1:]
+
+
+def _steps(
+    grid: Grid, motion: Motion, state: State, goal: frozenset[int], avoided, far: int
+) -> int:
+    """The fewest moves of `motion` from `state` to a cell of `goal` through cells not
+    `avoided`; `far` where there is no way."""
+    if cell_of(state) in goal:
+        return 0
+    layer, seen, n = [state], {state}, 0
+    while layer:
+        n += 1
+        nxt = []
+        for s in layer:
+            for m in next_states(motion, grid, s):
+                if m in seen or cell_of(m) in avoided:
+                    continue
+                if cell_of(m) in goal:
+                    return n
+                seen.add(m)
+                nxt.append(m)
+        layer = nxt
+    return far
