@@ -12,6 +12,7 @@ rules, for an agent that stood still in the last tick and would again:
   the earlier agent): then the earlier one gives way;
 - *go first*: the earliest of the agents that stood still, not holding a pocket, steps
   nearer its target while it can (agents that each wait for the other to pass first);
+  nearer by its motion model's moves, so a Digit facing away sets off to turn round;
 - *not nose to nose*: a heading agent does not step, by its plan or going first, to face a
   heading teammate in the next cell; it stops where it is instead. Two stopped Digits
   facing each other restart only straight ahead, into each other, and each spec allows it
