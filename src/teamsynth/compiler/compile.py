@@ -611,7 +611,7 @@ def _apart_lines(grid: Grid, enc: AgentEncoding, keepers: list[tuple[Var, _Other
     teammates that stand next to each other and wait are parted by one giving way or going
     first. Cells next to a teammate's resting cell (a stay's, a visit's last, a wait's) are
     exempt: a teammate may rightly stay there for good. A belief value is no cell, so a
-    teammate out of sight counts as apart (a neighbour is always in sight)."""
+    teammate out of sight counts as apart (a weaker assumption, so still sound)."""
     if len(keepers) < 2:
         return []
     resting = {r for _, o in keepers if (r := _resting_cell(o.objective, o.cell)) is not None}
