@@ -30,6 +30,7 @@ from teamsynth.scenario.model import (
     Patrol,
     Reach,
     Scenario,
+    Sight,
     Stay,
     Visit,
     Wait,
@@ -80,14 +81,24 @@ def random_scenario(seed: int) -> Scenario:
     return Scenario(f"random{seed}", grid, TYPES, hidden, (agent,))
 
 
+def input_free(scenario: Scenario, agent: Agent) -> bool:
+    """Whether the agent's spec has no inputs, the only kind graph search solves: it models
+    no teammate (a belief scenario's Digit has the quadcopter as an input)."""
+    return all(
+        agent.model_of(other.name).sight is Sight.IGNORE
+        for other in scenario.agents
+        if other.name != agent.name
+    )
+
+
 def cases():
-    """(scenario, agent, objective, known obstacles): every case study agent under its own,
-    a stay, a reach and a visit objective, with and without the hidden obstacles known;
-    and random small scenarios."""
+    """(scenario, agent, objective, known obstacles): every input-free case-study agent under
+    its own, a stay, a reach and a visit objective, with and without the hidden obstacles
+    known; and random small scenarios."""
     for path in SCENARIOS:
         scenario = load_scenario(str(path))
         cells = [h.cell for h in scenario.hidden] or [scenario.agents[0].start]
-        for agent in scenario.agents:
+        for agent in filter(lambda a: input_free(scenario, a), scenario.agents):
             for objective in (
                 None,
                 Wait(),
@@ -141,7 +152,7 @@ def test_a_safe_action_is_admitted_exactly_when_the_symbolic_check_admits_it(pat
     """The check safe action replanning makes (the move obeys SYS_TRANS and lands in the
     winning set), on every node of every agent's strategy and every move of its model."""
     scenario = load_scenario(str(path))
-    for agent in scenario.agents:
+    for agent in filter(lambda a: input_free(scenario, a), scenario.agents):
         compiled = compile_agent(scenario, agent.name, known_obstacles=scenario.hidden[:1])
         graph = solve_graph(graph_game(compiled), SynthOptions())
         symbolic = BuiltinBackend().solve(compiled.spec(), SynthOptions())
