@@ -43,8 +43,8 @@ class AssignableCoordination:
         controllers: dict[str, SymbolicController] = {}
         made: list[Synthesis] = []
         for agent in self.scenario.agents:
-            # the synthesis time is all the run waits for: compiling, parsing, solving, and
-            # the strategy's move relations (which the first step would otherwise build)
+            # the synthesis time is all the run waits for: compiling, parsing and solving
+            # (a step needs no more: it cofactors the strategy's layers)
             began = time.monotonic()
             spec = compile_assignable(self.scenario, agent.name)
             result = self.backend.solve(spec.compiled.spec(), self.options)
@@ -98,11 +98,9 @@ class AssignableCoordination:
 
 
 def _stepper(result: SynthResult) -> Stepper | None:
-    """The strategy's move relations, built now (inside the synthesis time: the first step
-    would otherwise build them), or None without a strategy. A strategy in memory is a BDD
-    one, never a graph's: an assignable spec has inputs."""
+    """The strategy's stepper, or None without a strategy. A strategy in memory is a BDD
+    one, never a graph's: an assignable spec has inputs. Its move relations are not built:
+    a step cofactors the strategy's layers instead (`Stepper.moves_from`)."""
     if not isinstance(result.symbolic, SymbolicStrategy):
         return None
-    stepper = Stepper(result.symbolic)
-    stepper.moves  # noqa: B018 - built now
-    return stepper
+    return Stepper(result.symbolic)

@@ -33,7 +33,8 @@ class Stepper:
     Not narrowed to the least outputs as extraction's are (`strategy.least_outputs`, which
     takes longer than the solve on an assignable spec): a step cofactors the relation on the
     state and the inputs and then takes the least outputs left (`least_valuation`), which is
-    the same choice."""
+    the same choice. A step needs only the cofactor (`moves_from`), so the relations are
+    built only when asked for."""
 
     strategy: SymbolicStrategy
 
@@ -41,6 +42,25 @@ class Stepper:
     def moves(self) -> tuple[cudd.Function, ...]:
         sym = self.strategy.spec
         return tuple(s & sym.env_trans for s in positional_strategies(sym, self.strategy.iterates))
+
+    def moves_from(self, rank: int, here: Mapping[str, bool]) -> cudd.Function:
+        """`moves[rank]` at `here` (every unprimed bit and the primed inputs): the first of
+        the rank's layers that has a move from here, conjoined with SYS_TRANS. The same
+        function as cofactoring `moves`, without building the whole relations, which on a
+        25x25 Digit's assignable spec took longer than the solve (20 s against 16 s): a step
+        cofactors each layer it tries instead."""
+        sym = self.strategy.spec
+        mgr = sym.mgr
+        if "moves" in self.__dict__:  # built already: one cofactor
+            return mgr.let(dict(here), self.moves[rank])
+        if mgr.let(dict(here), sym.env_trans) == mgr.false:
+            return mgr.false
+        sys_trans = mgr.let(dict(here), sym.sys_trans)
+        for target in self.strategy.iterates.layers[rank]:
+            moves = mgr.let(dict(here), target) & sys_trans
+            if moves != mgr.false:
+                return moves
+        return mgr.false
 
     def holds(self, u: cudd.Function, bits: Mapping[str, bool]) -> bool:
         return self.strategy.spec.mgr.let(dict(bits), u) == self.strategy.spec.mgr.true
@@ -74,7 +94,7 @@ class SymbolicController:
     def propose(self, inputs: Mapping[str, int | bool]) -> tuple[State, SymbolicController]:
         sym = self.stepper.strategy.spec
         primed = encode(sym.inputs, {**self.values(), **inputs}, primed=True)
-        moves = sym.mgr.let({**self.bits, **primed}, self.stepper.moves[self.rank])
+        moves = self.stepper.moves_from(self.rank, {**self.bits, **primed})
         if moves == sym.mgr.false:
             raise ControllerError(
                 f"{self.agent}'s strategy has no move for inputs {dict(inputs)} from {self.state}"
