@@ -229,9 +229,16 @@ class ResynthesisCoordination:
         self.scenario = scenario
         self.backend = backend
         self.options = options
-        #: per agent, the variable order its last solve on BDDs settled on (`reuse_order`):
-        #: a cache of the engine's, not run state; it changes no verdict and no move
-        self._orders: dict[str, tuple[str, ...]] = {}
+        #: per agent and kind of objective, the variable order its last solve on BDDs for
+        #: such an objective settled on (`reuse_order`): a cache of the engine's, not run
+        #: state; it changes no verdict and no move. By kind, since a wait's order slows the
+        #: patrol after it (scouting through belief: 3.3 s instead of 4.3 s)
+        self._orders: dict[tuple[str, type[Objective]], tuple[str, ...]] = {}
+        #: per agent, the order its last solve settled on, for a kind it has not pursued yet
+        self._latest: dict[str, tuple[str, ...]] = {}
+
+    def _start_order(self, name: str, objective: Objective) -> tuple[str, ...] | None:
+        return self._orders.get((name, type(objective)), self._latest.get(name))
 
     def _synthesize(self, world: World, name: str, team: Team, keep: bool = True) -> Synthesis:
         """The agent's synthesis for its current objective from where it stands in `world`;
@@ -241,15 +248,16 @@ class ResynthesisCoordination:
         objective = team.objectives[name]
         scout = team.progress[name].scout if isinstance(objective, Patrol) else False
         options = self.options
-        if options.reuse_order and name in self._orders:
-            options = dataclasses.replace(options, start_order=self._orders[name])
+        before = self._start_order(name, objective)
+        if options.reuse_order and before is not None:
+            options = dataclasses.replace(options, start_order=before)
         s = synthesize(
             world, name, objective, team.states[name], scout, self.backend, options,
             others=others, other_objectives=other_objectives,
         )  # fmt: skip
         if keep and isinstance(s.result.symbolic, SymbolicStrategy):
-            learned = current_order(s.result.symbolic.spec.mgr)
-            self._orders[name] = merged(learned, self._orders.get(name, ()))
+            learned = merged(current_order(s.result.symbolic.spec.mgr), before or ())
+            self._orders[(name, type(objective))] = self._latest[name] = learned
         return s
 
     def start(self, team: Team) -> Update:
