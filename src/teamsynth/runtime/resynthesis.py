@@ -231,8 +231,8 @@ class ResynthesisCoordination:
         self.options = options
         #: per agent and kind of objective, the variable order its last solve on BDDs for
         #: such an objective settled on (`reuse_order`): a cache of the engine's, not run
-        #: state; it changes no verdict and no move. By kind, since a wait's order slows the
-        #: patrol after it (scouting through belief: 3.3 s instead of 4.3 s)
+        #: state; it changes no verdict and no move. By kind: a wait's order is a poor start
+        #: for the patrol after it (bench/README.md has the figures)
         self._orders: dict[tuple[str, type[Objective]], tuple[str, ...]] = {}
         #: per agent, the order its last solve settled on, for a kind it has not pursued yet
         self._latest: dict[str, tuple[str, ...]] = {}
