@@ -449,15 +449,7 @@ def _draw_whole(run: Replay) -> Picture:
     bottom = max(legend.rows, _note_lines(len(numbered_notes))) * LINE + 0.15
     h = MARGIN + 0.4 + ruler + gh + 0.2 + bottom + MARGIN
     fig.set_size_inches(w, h)
-    fig.text(
-        0.5,
-        1 - (MARGIN + 0.15) / h,
-        _title(run),
-        ha="center",
-        va="center",
-        fontsize=11,
-        fontweight="bold",
-    )
+    _put_title(fig, run, h)
     top = MARGIN + 0.4 + ruler
     left = (w - gw) / 2 + ruler / 2
     ax = fig.add_axes((left / w, 1 - (top + gh) / h, gw / w, gh / h))
@@ -471,6 +463,19 @@ def _draw_whole(run: Replay) -> Picture:
     )
     draw_note_list(fig, w * 0.5, below, numbered_notes, (w, h), w * 0.5 - MARGIN)
     return Picture(fig, (ax,), grid, DPI)
+
+
+def _put_title(fig: Figure, run: Replay, h: float) -> None:
+    """The run's title, centred in the figure's top margin (`h`: its height in inches)."""
+    fig.text(
+        0.5,
+        1 - (MARGIN + 0.15) / h,
+        _title(run),
+        ha="center",
+        va="center",
+        fontsize=11,
+        fontweight="bold",
+    )
 
 
 def _draw_panels(run: Replay) -> Picture:
@@ -498,15 +503,7 @@ def _draw_panels(run: Replay) -> Picture:
     h = MARGIN + 0.4 + 0.3 + ruler + gh + 0.15 + note_rows * LINE + 0.2
     h += legend.rows * LINE + MARGIN
     fig.set_size_inches(w, h)
-    fig.text(
-        0.5,
-        1 - (MARGIN + 0.15) / h,
-        _title(run),
-        ha="center",
-        va="center",
-        fontsize=11,
-        fontweight="bold",
-    )
+    _put_title(fig, run, h)
     top = MARGIN + 0.4 + 0.3 + ruler
     axes = []
     for i, (span, group) in enumerate(zip(spans, numbered_notes, strict=True)):
