@@ -15,7 +15,7 @@ Limits (the README says them too): the spec never learns obstacles. A door is no
 the agents that can open it and the others are held by `wait` until it is open; but a region
 sensed not traversable stays unknown to a spec synthesized before it: the runtime's safe
 action replanning turns the agent away each time its strategy heads there, which is enough
-on the scouting map and not on the chain map (the run ends in a deadlock).
+on the scouting map and not on the chain map (the run ends in a livelock).
 """
 
 from __future__ import annotations
