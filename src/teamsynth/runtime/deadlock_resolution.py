@@ -28,12 +28,17 @@ deadlock. The decisions are plain values; the executor applies them.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
+from teamsynth.graphs import distances, reverse
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.events import GaveWay, PressedOn
-from teamsynth.runtime.progress_choice import distances, next_states
+from teamsynth.runtime.progress_choice import distances as cell_distances
+from teamsynth.runtime.progress_choice import next_states
+from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import Grid, Motion
 from teamsynth.scenario.motion import Pose, State, cell_of, right_of
 
@@ -63,11 +68,11 @@ class Crossing:
     def way(self, name: str) -> frozenset[int]:
         """The cells on some shortest way of `name` to its targets (others not counted)."""
         targets, avoided = self.targets[name], self.avoided[name]
-        to_target = distances(self.grid, targets, avoided)
+        to_target = cell_distances(self.grid, targets, avoided)
         here = self.cells[name]
         if here not in to_target:
             return frozenset()
-        from_here = distances(self.grid, {here}, avoided)
+        from_here = cell_distances(self.grid, {here}, avoided)
         total = to_target[here]
         return frozenset(c for c, d in from_here.items() if d + to_target.get(c, total) == total)
 
@@ -272,43 +277,41 @@ def _nearer(
     started moving, though its cell is farther), and go through the teammates: pressing on
     never takes a detour round one, which would only meet it again."""
     taken = {c for n, c in crossing.cells.items() if n != name}
-    motion, avoided = controller.encoding.motion, crossing.avoided[name]
-    far = len(crossing.grid.free_cells) * 8 + 1
-
-    def steps(s: State) -> int:
-        return _steps(crossing.grid, motion, s, goal, avoided, far)
-
+    motion = controller.encoding.motion
+    steps = _steps_to(crossing.grid, motion, goal, crossing.avoided[name])
     here = steps(state)
     best: tuple[int, State, Controller] | None = None
     for move in next_states(motion, crossing.grid, state):
-        if cell_of(move) in taken or steps(move) >= here or crossing.head_on(name, move):
+        to_go = steps(move)
+        if cell_of(move) in taken or to_go >= here or crossing.head_on(name, move):
             continue
         moved = controller.accepts(move, inputs)
         if moved is None or moved.state != move:
             continue
-        if best is None or steps(move) < best[0]:
-            best = (steps(move), move, moved)
+        if best is None or to_go < best[0]:
+            best = (to_go, move, moved)
     return None if best is None else best[1:]
 
 
-def _steps(
-    grid: Grid, motion: Motion, state: State, goal: frozenset[int], avoided, far: int
-) -> int:
-    """The fewest moves of `motion` from `state` to a cell of `goal` through cells not
-    `avoided`; `far` where there is no way."""
-    if cell_of(state) in goal:
-        return 0
-    layer, seen, n = [state], {state}, 0
-    while layer:
-        n += 1
-        nxt = []
-        for s in layer:
-            for m in next_states(motion, grid, s):
-                if m in seen or cell_of(m) in avoided:
-                    continue
-                if cell_of(m) in goal:
-                    return n
-                seen.add(m)
-                nxt.append(m)
-        layer = nxt
-    return far
+def _steps_to(
+    grid: Grid, motion: Motion, goal: frozenset[int], avoided: Iterable[int]
+) -> Callable[[State], int]:
+    """The fewest moves of `motion` from a state to a cell of `goal` (0 from inside it),
+    never entering a cell `avoided`; more moves than the map has states where there is no
+    way. One backward search on the motion graph serves every state asked about."""
+    g = mm.motion_graph(grid, motion)
+    allowed = ~np.isin(g.cell, list(avoided))
+    back_ptr, back = reverse(g.ptr, g.succ)
+    # from each allowed state: moves to an allowed goal state through allowed states
+    level = distances(back_ptr, back, np.isin(g.cell, list(goal)) & allowed, allowed=allowed)
+    far = g.size + 1
+
+    def steps(state: State) -> int:
+        if cell_of(state) in goal:
+            return 0
+        i = g.index(state)
+        ahead = level[g.succ[g.ptr[i] : g.ptr[i + 1]]]
+        ahead = ahead[ahead >= 0]
+        return int(ahead.min()) + 1 if ahead.size else far
+
+    return steps

@@ -16,7 +16,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
+import numpy as np
+
 from teamsynth.compiler.compile import AgentEncoding
+from teamsynth.graphs import distances as graph_distances
 from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import Grid, Motion, Objective, Patrol, Reach, Stay, Visit
 from teamsynth.scenario.motion import State, cell_of
@@ -54,19 +57,15 @@ def next_states(motion: Motion, grid: Grid, state: State) -> list[State]:
 
 
 def distances(grid: Grid, targets: Iterable[int], avoided: Iterable[int]) -> dict[int, int]:
-    """Steps from every cell connected to `targets` (N/E/S/W through free cells not avoided)."""
-    blocked = set(avoided)
-    dist = {t: 0 for t in targets if t not in blocked}
-    layer = list(dist)
-    while layer:
-        nxt = []
-        for c in layer:
-            for n in grid.neighbours(c):
-                if n not in dist and n not in blocked:
-                    dist[n] = dist[c] + 1
-                    nxt.append(n)
-        layer = nxt
-    return dist
+    """Steps from every cell connected to `targets` (N/E/S/W through free cells not avoided):
+    the breadth-first search on the map's omni motion graph, whose moves are symmetric."""
+    g = mm.motion_graph(grid, Motion.OMNI)
+    blocked = np.isin(g.cell, list(avoided))
+    level = graph_distances(
+        g.ptr, g.succ, np.isin(g.cell, list(targets)) & ~blocked, allowed=~blocked
+    )
+    reached = np.flatnonzero(level >= 0)
+    return dict(zip(g.cell[reached].tolist(), level[reached].tolist(), strict=True))
 
 
 @dataclass(frozen=True)
