@@ -62,12 +62,12 @@ value carried over).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 from teamsynth.compiler.belief import BeliefInput, belief_lines
 from teamsynth.compiler.encoding import decode
-from teamsynth.compiler.gr1 import GR1Spec, Line, Var, comment
+from teamsynth.compiler.gr1 import GR1Spec, Line, Origin, Var, comment
 from teamsynth.errors import InvariantViolation, TeamsynthError
 from teamsynth.scenario import motion as mm
 from teamsynth.scenario.model import (
@@ -214,6 +214,11 @@ class CompiledAgent:
         return f"{self.scenario}/{self.agent}.structuredslugs"
 
 
+def _tagged(lines: Iterable[Line], origin: Origin) -> list[Line]:
+    """`lines` with `origin` on each formula (comments stay as they are)."""
+    return [line if line.comment else replace(line, origin=origin) for line in lines]
+
+
 def _is(var: Var, value: int | bool, primed: bool = False) -> str:
     name = var.name + ("'" if primed else "")
     if var.low is None:
@@ -226,12 +231,12 @@ def _eq(values: Mapping[Var, int | bool], primed: bool = False) -> str:
 
 
 def _motion_lines(enc: AgentEncoding, scenario: Scenario) -> list[Line]:
-    grid = scenario.grid
+    grid, me = scenario.grid, enc.agent
     lines = [comment(f"motion model '{enc.motion.value}': each state's successors")]
     if enc.motion is Motion.OMNI:
         for c in grid.free_cells:
             nexts = " | ".join(_is(enc.cell, n, True) for n in sorted(mm.omni(grid, c)))
-            lines.append(Line(f"{_is(enc.cell, c)} -> ({nexts})"))
+            lines.append(Line(f"{_is(enc.cell, c)} -> ({nexts})", origin=Origin("motion", me, c)))
         return lines
     heading, moving = enc.pose
     lines.append(comment("per cell and heading: stop; forward; only while moving, turn left/right"))
@@ -245,7 +250,8 @@ def _motion_lines(enc: AgentEncoding, scenario: Scenario) -> list[Line]:
                 step = f"({_eq(_pose(enc, p), primed=True)})"
                 options.append(step if p in standing else f"({moving.name} & {step[1:]}")
             here = f"{_is(enc.cell, c)} & {_is(heading, HEADINGS.index(h))}"
-            lines.append(Line(f"{here} -> {' | '.join(options)}"))
+            origin = Origin("motion", me, c, h.value)
+            lines.append(Line(f"{here} -> {' | '.join(options)}", origin=origin))
     return lines
 
 
@@ -446,18 +452,33 @@ def compile_agent(
     # (one per cell and heading) are worth putting off
     env = _avoid_lines(scenario, enc, here, crowd, known) if enc.other_cells else _Env()
     init_v = {v.name: v for v in enc.outputs}
-    init = [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()]
+    heading = begin.heading.value if isinstance(begin, Pose) else None
+    init = _tagged(
+        [Line(_is(init_v[name], x)) for name, x in enc.values(begin).items()],
+        Origin("start", agent.name, here, heading),
+    )
+    aim = Origin("objective", agent.name, targets=objective.cells, detail=objective.kind)
     if enc.scout is not None:
-        init.append(Line(_is(enc.scout, scout)))
+        init.append(Line(_is(enc.scout, scout), origin=aim))
+    memory = Origin("memory", agent.name, here)
     if enc.prev is not None:
-        init.append(Line(_is(enc.prev, here)))
-    o_init, o_trans, o_live = _objective_lines(enc, objective, begin, settle)
-    rest = notes + [Line(f"!({_is(enc.cell, c, True)})") for c in avoided]
+        init.append(Line(_is(enc.prev, here), origin=memory))
+    o_init, o_trans, o_live = (
+        _tagged(lines, aim) for lines in _objective_lines(enc, objective, begin, settle)
+    )
+    kinds = {k.cell: k.type for k in known if isinstance(k, HiddenObstacle)}
+    rest = notes + [
+        Line(
+            f"!({_is(enc.cell, c, True)})",
+            origin=Origin("obstacle", agent.name, c, detail=kinds.get(c, "obstacle")),
+        )
+        for c in avoided
+    ]
     rest += list(env.sys_trans) + o_trans
     if enc.prev is not None:
         rest += [
             comment("where the agent stood one step ago"),
-            Line(f"{enc.prev.name}' = {enc.cell.name}"),
+            Line(f"{enc.prev.name}' = {enc.cell.name}", origin=memory),
         ]
 
     def make_gr1() -> GR1Spec:
@@ -553,29 +574,39 @@ def _avoid_lines(
         if cell in avoided:
             raise SpecCompileError(f"agent '{o.name}' is at {cell}, on an obstacle it avoids")
         seen = cell if belief is None else belief.observe(cell, here)
-        init.append(Line(_is(var, seen)))
+        init.append(Line(_is(var, seen), origin=Origin("teammate start", me, cell, other=o.name)))
         if belief is None:
             how = "exact" if o.motion is Motion.OMNI else "over-approximating its heading model"
             trans.append(comment(f"{o.name} stays or moves N/E/S/W (the omni rule, {how})"))
             for c in grid.free_cells:
                 nexts = " | ".join(_is(var, n, True) for n in sorted(mm.omni(grid, c)))
-                trans.append(Line(f"{_is(var, c)} -> ({nexts})"))
+                moves = Origin("teammate motion", me, c, other=o.name)
+                trans.append(Line(f"{_is(var, c)} -> ({nexts})", origin=moves))
         else:
             if enc.prev is None:
                 raise InvariantViolation("a belief input comes with the previous own cell")
             positions = frozenset(grid.free_cells) - set(avoided)
-            trans += belief_lines(grid, enc.cell, enc.prev, belief, positions)
+            believed = Origin("teammate motion", me, other=o.name, detail="belief")
+            trans += _tagged(belief_lines(grid, enc.cell, enc.prev, belief, positions), believed)
         if avoided:
             trans.append(comment(f"{o.name} never enters the known obstacles it avoids"))
-            trans += [Line(f"!({_is(var, c, True)})") for c in avoided]
+            trans += [
+                Line(
+                    f"!({_is(var, c, True)})",
+                    origin=Origin("teammate obstacle", me, c, other=o.name),
+                )
+                for c in avoided
+            ]
         if collide:
             trans.append(comment(f"{o.name} never moves onto {me}"))
-            trans.append(Line(f"{var.name}' != {enc.cell.name}"))
+            onto = Origin("teammate collision", me, other=o.name)
+            trans.append(Line(f"{var.name}' != {enc.cell.name}", origin=onto))
         live += _liveness_lines(grid, enc, o, other.objective, cell, var, avoided, belief)
         if collide:
             if not sys_trans:
                 sys_trans.append(comment("collision avoidance: never where another agent moves to"))
-            sys_trans.append(Line(f"{enc.cell.name}' != {var.name}'"))
+            apart = Origin("collision", me, other=o.name)
+            sys_trans.append(Line(f"{enc.cell.name}' != {var.name}'", origin=apart))
     pairs = [
         (a, b)
         for i, a in enumerate(crowd)
@@ -592,7 +623,8 @@ def _avoid_lines(
         if enc.belief_of(a.agent.name) or enc.belief_of(b.agent.name):
             # two belief values may be equal: both out of sight is no meeting
             unequal = f"{unequal} | {va.name}' > {enc.cell.bounds[1]}"
-        trans.append(Line(unequal))
+        both = Origin("teammate collision", me, other=a.agent.name, detail=b.agent.name)
+        trans.append(Line(unequal, origin=both))
     keepers = [
         (modelled[o.agent.name], o)
         for o in crowd
@@ -626,7 +658,7 @@ def _apart_lines(grid: Grid, enc: AgentEncoding, keepers: list[tuple[Var, _Other
     names = ", ".join(o.agent.name for _, o in keepers)
     return [
         comment(f"infinitely often none of {names} is next to {enc.agent} once they moved"),
-        Line(" & ".join(parts)),
+        Line(" & ".join(parts), origin=Origin("apart", enc.agent, detail=names)),
     ]
 
 
@@ -696,7 +728,8 @@ def _liveness_lines(
                 "or in the only way there"
             )
         )
-        lines.append(Line(" | ".join(options)))
+        aim = Origin("teammate target", enc.agent, other=other.name, targets=tuple(targets))
+        lines.append(Line(" | ".join(options), origin=aim))
     return lines
 
 

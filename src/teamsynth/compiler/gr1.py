@@ -7,8 +7,8 @@ that a comment can sit above the formulas it explains, which keeps generated spe
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-from dataclasses import dataclass
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
 
 from teamsynth.errors import InvariantViolation
 
@@ -35,11 +35,32 @@ class Var:
 
 
 @dataclass(frozen=True)
+class Origin:
+    """What a formula line was made from, as data (for `teamsynth explain`): the part of the
+    scenario it encodes (`kind`: start, motion, obstacle, objective, collision, memory, or a
+    teammate's: teammate start, teammate motion, teammate obstacle, teammate collision,
+    teammate target, apart), the agent whose spec it is, and where it applies."""
+
+    kind: str
+    agent: str
+    cell: int | None = None
+    heading: str | None = None
+    #: the teammate the line is about (teammate kinds and collision)
+    other: str | None = None
+    targets: tuple[int, ...] = ()
+    #: e.g. the obstacle's type, or the objective's kind
+    detail: str = ""
+
+
+@dataclass(frozen=True)
 class Line:
     """One formula, or a whole-line comment when `comment` is set (then `formula` is empty)."""
 
     formula: str = ""
     comment: str = ""
+    #: where the formula came from; not part of the spec (two lines differing only here are
+    #: the same formula)
+    origin: Origin | None = field(default=None, compare=False)
 
     def render(self) -> str:
         return f"# {self.comment}" if self.comment else self.formula
@@ -73,13 +94,23 @@ class GR1Spec:
 
     def to_structured(self) -> str:
         """Structured-slugs text; empty formula sections are left out, [INPUT] never is."""
+        return "\n".join(text for text, _ in self._rendered())
+
+    def numbered(self) -> dict[int, Line]:
+        """Each formula line of `to_structured`'s text by its line number (from 1)."""
+        return {n: line for n, (_, line) in enumerate(self._rendered(), 1) if line is not None}
+
+    def _rendered(self) -> Iterator[tuple[str, Line | None]]:
+        """The text's lines in order, each with its formula Line (None for the others)."""
         out = [f"# {h}" if h else "#" for h in self.header]
         if out:
             out.append("")
         out += ["[INPUT]", *(v.declaration() for v in self.inputs), ""]
         out += ["[OUTPUT]", *(v.declaration() for v in self.outputs), ""]
+        yield from ((text, None) for text in out)
         for name in SECTIONS:
             lines = self.section(name)
             if any(not line.comment for line in lines):
-                out += [f"[{name}]", *(line.render() for line in lines), ""]
-        return "\n".join(out)
+                yield f"[{name}]", None
+                yield from ((line.render(), None if line.comment else line) for line in lines)
+                yield "", None

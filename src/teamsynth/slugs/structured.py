@@ -22,7 +22,7 @@ SLUGS itself does when it reads the result; and every error names file:line:col.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from teamsynth import budget
@@ -170,6 +170,8 @@ class _Compiled:
     declared: dict[str, list[str]]  # declaration section → output lines (bits, comments)
     formulas: dict[str, list[str]]  # formula section → output lines
     passthrough: list[tuple[str, _Line]]  # lines copied as slugsin, checked afterwards
+    #: formula section → the user's line number of each formula line (None: a range limit)
+    numbers: dict[str, list[int | None]] = field(default_factory=dict)
 
 
 def _declare_all(
@@ -212,6 +214,7 @@ def _compile(text: str, source: str) -> _Compiled:
     variables, declared = _declare_all(lines, source)
     booleans = {b for v in variables.values() for b in v.bits}
     formulas: dict[str, list[str]] = {s: [] for s in FORMULAS}
+    numbers: dict[str, list[int | None]] = {s: [] for s in FORMULAS}
     passthrough: list[tuple[str, _Line]] = []
     checks = budget.current()
     checks.counting(sum(len(lines[s]) for s in FORMULAS), "line")
@@ -225,13 +228,15 @@ def _compile(text: str, source: str) -> _Compiled:
             if done is None:
                 passthrough.append((section, line))
             formulas[section].append(line.text.strip() if done is None else done)
+            numbers[section].append(line.number)
     for var in variables.values():
         for primed, where in ((False, "INIT"), (True, "TRANS")):
             limit = integers.limit_formula(var, primed) if var.is_integer else None
             if limit is not None:
                 owner = "ENV" if var.kind == "input" else "SYS"
                 formulas[f"{owner}_{where}"] += [integers.limit_comment(var, primed), limit]
-    return _Compiled(declared, formulas, passthrough)
+                numbers[f"{owner}_{where}"].append(None)
+    return _Compiled(declared, formulas, passthrough, numbers)
 
 
 def _check_passthrough(compiled: _Compiled, source: str) -> None:
@@ -256,6 +261,15 @@ def _check_passthrough(compiled: _Compiled, source: str) -> None:
 
 def compile_structured(text: str, source: str = "<spec>") -> str:
     """The slugsin text of a structured-slugs text; SpecSyntaxError (file:line:col) if bad."""
+    return compile_structured_numbered(text, source)[0]
+
+
+def compile_structured_numbered(
+    text: str, source: str = "<spec>"
+) -> tuple[str, dict[str, tuple[int | None, ...]]]:
+    """`compile_structured`'s slugsin, and per formula section the structured-slugs line
+    number of each of its formulas in order (None for a range limit the compiler added):
+    the n-th formula of a section in the slugsin came from that line."""
     with budget.current().running("compiling the structured slugs"), cyclic_gc_paused():
         compiled = _compile(text, source)
         _check_passthrough(compiled, source)
@@ -267,7 +281,8 @@ def compile_structured(text: str, source: str = "<spec>") -> str:
     for section in FORMULAS:
         if compiled.formulas[section]:
             out += [f"[{section}]", *compiled.formulas[section], ""]
-    return "\n".join(out) + "\n"
+    numbers = {s: tuple(n) for s, n in compiled.numbers.items()}
+    return "\n".join(out) + "\n", numbers
 
 
 def read_structured(path: str | Path) -> str:
