@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 from collections import deque
 from pathlib import Path
 
@@ -10,6 +11,7 @@ import pytest
 from support.bench_modules import bench_module
 from support.cli_run import run
 from teamsynth.runtime.executor import Outcome, RunOptions, simulate
+from teamsynth.scenario.generate import room_walls
 from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import Motion, ResolveAt
 
@@ -74,7 +76,7 @@ def test_no_room_is_cut_off_even_when_every_uncertain_cell_is_a_wall(seed: int) 
     closed = lay.walls | {h.cell for h in lay.hidden if h.traversable is False}
     free = {(r, c) for r in range(25) for c in range(25)} - closed
     assert _component(free, lay.agents[0].start) == free
-    for arm in scalegen._arms(25, 25)[2]:
+    for arm in room_walls(25, 25, (2, 2)):
         gaps = [g for g in lay.gaps if g in arm]
         assert len(gaps) >= 2, "several gaps per wall"
         assert any(g not in closed for g in gaps)
@@ -85,6 +87,25 @@ def test_a_small_generated_scenario_runs_to_completion() -> None:
     result = simulate(s, RunOptions(cycles=1))
     assert result.outcome is Outcome.COMPLETED, result.message
     assert len(result.trace.events("resolved")) >= 1, "the run meets the hidden world"
+
+
+#: sha256 (first 16 hex digits) of the bench's files as bench/scalegen.py wrote them before its
+#: generator moved into the library (teamsynth.scenario.generate): the move kept every byte
+BYTES_BEFORE_THE_MOVE = {
+    (7, 13, 4, 0, False): "b5b606b48b793adf",
+    (15, 15, 4, 1, False): "e03f0141e2cc1dd0",
+    (25, 25, 4, 3, False): "29923d6e54fad756",
+    (40, 40, 5, 2, False): "6b503a679726a43b",
+    (31, 31, 2, 0, True): "93df9cccea7b3d71",
+    (25, 25, 1, 7, False): "42d14c1d00853f30",
+    (15, 15, 6, 5, False): "763de782c3051602",
+}
+
+
+@pytest.mark.parametrize("args", sorted(BYTES_BEFORE_THE_MOVE))
+def test_the_bench_writes_the_same_bytes_as_before_its_generator_moved(args: tuple) -> None:
+    digest = hashlib.sha256(scalegen.scenario(*args).encode()).hexdigest()[:16]
+    assert digest == BYTES_BEFORE_THE_MOVE[args]
 
 
 def test_too_small_a_grid_is_refused() -> None:

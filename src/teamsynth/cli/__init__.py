@@ -7,6 +7,7 @@ import click
 
 from teamsynth import __version__
 from teamsynth.cli.exits import Group
+from teamsynth.cli.generate import generate
 from teamsynth.cli.runs import simulate
 from teamsynth.cli.synthesis import check, compile, synthesize, verify
 from teamsynth.cli.traces import animate, plot, replay, trace
@@ -31,3 +32,4 @@ def main(debug: bool) -> None:
 
 for command in (compile, check, synthesize, verify, simulate, plot, animate, trace, replay):
     main.add_command(command)
+main.add_command(generate)
