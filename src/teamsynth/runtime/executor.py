@@ -24,7 +24,7 @@ livelock, or at the tick limit.
 from __future__ import annotations
 
 import enum
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
@@ -199,6 +199,10 @@ class _Run:
         self.going_first: set[str] = set()
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
+        #: ticks in a row in which no agent moved and nothing was resolved
+        self.quiet = 0
+        #: the configurations met since the last progress, and the tick each was met
+        self.seen: dict[Hashable, int] = {}
         mode = AssignableCoordination if options.coordination == "assignable" else None
         self.coordination: Coordination = (mode or ResynthesisCoordination)(
             scenario, self.backend, options.synth
@@ -213,59 +217,87 @@ class _Run:
         else:
             outcome = Outcome.TICK_LIMIT
             message = f"tick limit: the run did not end within {limit} ticks (--max-ticks)"
-        quiet = 0
-        #: the configurations met since the last progress, and the tick each was met
-        seen: dict[Hashable, int] = {}
         try:
-            self.apply(self.coordination.start(self.team))
-            self.record(0)
-            seen[self.configuration()] = 0
+            self.begin()
             for t in range(1, limit + 1):
-                before, syntheses = self.team, len(self.syntheses)
-                for agent in self.scenario.agents:
-                    self.turn(agent)
-                self.still = frozenset(
-                    n for n, s in self.team.states.items() if s == before.states[n]
+                at_limit = t == limit and outcome is Outcome.TICK_LIMIT
+                ended = self.tick(
+                    t, self.scenario.agents, last=TickLimit(limit) if at_limit else None
                 )
-                moved = (self.team.states, self.team.world.obstacles) != (
-                    before.states,
-                    before.world.obstacles,
-                )
-                quiet = 0 if moved else quiet + 1
-                if self.progressed(before) or len(self.syntheses) != syntheses:
-                    seen.clear()
-                again = seen.setdefault(self.configuration(), t)
-                if self.completed():
-                    self.record(t)
-                    outcome, message = Outcome.COMPLETED, self.completion_message()
+                if ended is not None:
+                    outcome, message = ended
                     break
-                if quiet >= self.options.deadlock_ticks:
-                    self.note(Deadlock(quiet))
-                    self.record(t)
-                    outcome = Outcome.DEADLOCK
-                    message = f"deadlock: no agent moved and nothing was resolved for {quiet} ticks"
-                    break
-                if again != t and quiet < t - again:
-                    self.note(Livelock(again))
-                    self.record(t)
-                    outcome = Outcome.LIVELOCK
-                    message = (
-                        f"livelock: the team is where it was at tick {again}, with no goal "
-                        "reached, nothing discovered or resolved and no objective changed since, "
-                        "so it would go round forever"
-                    )
-                    break
-                if t == limit and outcome is Outcome.TICK_LIMIT:
-                    self.note(TickLimit(limit))
-                self.record(t)
-        except _Deadlocked as stuck:
-            self.note(Deadlock(quiet, stuck.reason))
+        except (_Deadlocked, _Stop) as stop:
+            outcome, message = self.stopped(stop)
+        return self.result(outcome, message)
+
+    # ---- the step API: `run` above, and the live service (teamsynth.live) -----------
+    def begin(self) -> None:
+        """Tick 0: the first controllers, and the configuration the run starts from."""
+        self.apply(self.coordination.start(self.team))
+        self.record(0)
+        self.seen[self.configuration()] = 0
+
+    def tick(
+        self,
+        t: int,
+        agents: Sequence[Agent],
+        moving: frozenset[str] = frozenset(),
+        last: Event | None = None,
+    ) -> tuple[Outcome, str] | None:
+        """Tick `t`: the turns of `agents`, in that order, then the tick recorded; the run's
+        outcome and message if the tick ends it. `moving` are agents that take no turn but
+        are under way (a live robot on its way to a waypoint): they count as moving, not as
+        standing still. `last` is noted when the tick ends nothing (the tick limit)."""
+        before, syntheses = self.team, len(self.syntheses)
+        for agent in agents:
+            self.turn(agent)
+        self.still = frozenset(
+            n for n, s in self.team.states.items() if s == before.states[n] and n not in moving
+        )
+        moved = bool(moving) or (self.team.states, self.team.world.obstacles) != (
+            before.states,
+            before.world.obstacles,
+        )
+        self.quiet = 0 if moved else self.quiet + 1
+        if self.progressed(before) or len(self.syntheses) != syntheses:
+            self.seen.clear()
+        again = self.seen.setdefault(self.configuration(), t)
+        ended: tuple[Outcome, str] | None = None
+        if self.completed():
+            ended = Outcome.COMPLETED, self.completion_message()
+        elif self.quiet >= self.options.deadlock_ticks:
+            self.note(Deadlock(self.quiet))
+            message = f"deadlock: no agent moved and nothing was resolved for {self.quiet} ticks"
+            ended = Outcome.DEADLOCK, message
+        elif again != t and self.quiet < t - again:
+            self.note(Livelock(again))
+            ended = (
+                Outcome.LIVELOCK,
+                (
+                    f"livelock: the team is where it was at tick {again}, with no goal "
+                    "reached, nothing discovered or resolved and no objective changed since, "
+                    "so it would go round forever"
+                ),
+            )
+        elif last is not None:
+            self.note(last)
+        self.record(t)
+        return ended
+
+    def stopped(self, stop: Exception) -> tuple[Outcome, str]:
+        """The end a block raised (`_Deadlocked`, `_Stop`), noted and recorded."""
+        if isinstance(stop, _Deadlocked):
+            self.note(Deadlock(self.quiet, stop.reason))
             self.record(len(self.ticks))
-            outcome, message = Outcome.DEADLOCK, f"deadlock: {stuck.reason}"
-        except _Stop as stop:
+            return Outcome.DEADLOCK, f"deadlock: {stop.reason}"
+        if isinstance(stop, _Stop):
             self.note(stop.decision)
             self.record(len(self.ticks))
-            outcome, message = Outcome.OPERATOR_NEEDED, f"operator needed: {stop.decision.reason}"
+            return Outcome.OPERATOR_NEEDED, f"operator needed: {stop.decision.reason}"
+        raise stop
+
+    def result(self, outcome: Outcome, message: str) -> RunResult:
         return RunResult(outcome, message, self.trace(outcome, message), tuple(self.syntheses))
 
     def configuration(self) -> Hashable:
