@@ -143,7 +143,11 @@ class RunResult:
     syntheses: tuple[SynthesisRecord, ...]
 
 
-class _Deadlocked(Exception):
+class RunEnded(Exception):
+    """A block's decision that ends the run, from within a tick (`_Run.stopped` records it)."""
+
+
+class _Deadlocked(RunEnded):
     """Ends the run where the coordination mode found agents that cannot pass each other."""
 
     def __init__(self, reason: str):
@@ -151,7 +155,7 @@ class _Deadlocked(Exception):
         self.reason = reason
 
 
-class _Stop(Exception):
+class _Stop(RunEnded):
     """Ends the run from wherever a block decided that an operator is needed."""
 
     def __init__(self, decision: OperatorNeeded):
