@@ -24,6 +24,8 @@ RANKS = {
     "scenario": 2,
     "compiler": 3,
     "synth": 4,
+    # explanations reuse the engine (synth); the run's operator-needed outcome carries one
+    "explain": 4.5,
     "runtime": 5,
     "view": 6,
     "cli": 7,

@@ -7,6 +7,7 @@ import click
 
 from teamsynth import __version__
 from teamsynth.cli.exits import Group
+from teamsynth.cli.explain import explain_command
 from teamsynth.cli.generate import generate
 from teamsynth.cli.runs import simulate
 from teamsynth.cli.synthesis import check, compile, synthesize, verify
@@ -32,4 +33,5 @@ def main(debug: bool) -> None:
 
 for command in (compile, check, synthesize, verify, simulate, plot, animate, trace, replay):
     main.add_command(command)
+main.add_command(explain_command, "explain")
 main.add_command(generate)

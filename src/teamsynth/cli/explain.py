@@ -1,0 +1,197 @@
+"""`teamsynth explain`: why a spec, or a scenario agent's spec, is unrealizable."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from teamsynth import __version__
+from teamsynth.budget import Budget
+from teamsynth.cli.exits import reports_errors
+from teamsynth.cli.options import output_options, path_option, semantics_option
+from teamsynth.errors import TeamsynthError
+from teamsynth.explain.explanation import ExplainOptions, Explanation, explain, explain_agent
+from teamsynth.io import check_outputs
+from teamsynth.scenario.model import HiddenObstacle, Scenario
+from teamsynth.scenario.paths import is_scenario_path
+from teamsynth.view.terminal import consoles, progress
+
+
+@click.command()
+@click.argument("spec", type=click.Path())
+@click.option("--agent", help="For a scenario: explain this agent only (default: every agent).")
+@click.option(
+    "--known",
+    "known",
+    multiple=True,
+    metavar="CELL[:TYPE]",
+    help="For a scenario: explain as if an obstacle at CELL were known (of the scenario's "
+    "obstacle TYPE, else a plain obstacle); repeatable.",
+)
+@click.option("--checks", is_flag=True, help="Also check well-separation and vacuity.")
+@click.option(
+    "--all-assumptions",
+    is_flag=True,
+    help="List every assumption with the core instead of the ones it needs (faster).",
+)
+@click.option("--no-play", is_flag=True, help="Skip the environment's winning play.")
+@path_option(
+    "--trace",
+    help="For a scenario: write the environment's winning play as a trace (JSON Lines) "
+    "that replay, plot and animate read.",
+)
+@click.option("--timeout", type=float, help="Give up after this many seconds (exit 2).")
+@click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
+@semantics_option
+@output_options
+@reports_errors
+def explain_command(
+    spec: str,
+    agent: str | None,
+    known: tuple[str, ...],
+    checks: bool,
+    all_assumptions: bool,
+    no_play: bool,
+    trace: str | None,
+    timeout: float | None,
+    as_json: bool,
+    robotics_semantics: bool,
+    quiet: bool,
+    no_color: bool,
+) -> None:
+    """Explain why SPEC (structured slugs or slugsin) or a SCENARIO's agents are
+    unrealizable: a locally minimal core of guarantees and the assumptions it needs, each
+    at its line (for a scenario, with what it came from), a sentence in the map's terms,
+    and the environment's winning play.
+
+    Exit status: 0 realizable (nothing to explain), 1 explained (unrealizable), 2 bad input.
+
+    Example: teamsynth explain tests/scenarios/corridor.yaml --agent west
+    """
+    scenario_input = is_scenario_path(spec)
+    if not scenario_input and (agent or known or trace):
+        raise click.UsageError("--agent, --known and --trace take a scenario (.yaml)")
+    check_outputs({"--trace": trace}, [spec])
+    options = ExplainOptions(robotics_semantics, not all_assumptions, not no_play, checks)
+    out, err = consoles(no_color, quiet or as_json)
+    with (
+        progress(err, f"explaining {Path(spec).name}") as bar,
+        Budget(timeout, bar.update).active(),
+    ):
+        if scenario_input:
+            scenario, explanations = _explain_scenario(spec, agent, known, options)
+        else:
+            from teamsynth.explain.sources import spec_subject
+
+            scenario, explanations = None, [explain(spec_subject(spec), options)]
+    if trace is not None:
+        _write_play(Path(trace), scenario, explanations)
+    if as_json:
+        data: dict[str, Any] = {"explanations": [e.to_json() for e in explanations]}
+        if scenario is not None:
+            data = {"scenario": scenario.name, **data}
+        click.echo(json.dumps(data))
+    else:
+        from teamsynth.view.explanation import render_explanation
+
+        for e in explanations:
+            render_explanation(out, e)
+    sys.exit(1 if any(not e.realizable for e in explanations) else 0)
+
+
+def _explain_scenario(
+    path: str, agent: str | None, known: tuple[str, ...], options: ExplainOptions
+) -> tuple[Scenario, list[Explanation]]:
+    from teamsynth.scenario.load import load_scenario
+
+    scenario = load_scenario(path)
+    names = [a.name for a in scenario.agents]
+    if agent is not None and agent not in names:
+        raise TeamsynthError(f"unknown agent '{agent}'; agents are: {', '.join(names)}")
+    obstacles = [_known(scenario, k) for k in known]
+    chosen = [agent] if agent is not None else names
+    return scenario, [
+        explain_agent(scenario, name, known=obstacles, options=options) for name in chosen
+    ]
+
+
+def _known(scenario: Scenario, text: str) -> int | HiddenObstacle:
+    """A --known value: CELL or CELL:TYPE, the cell free and the type the scenario's."""
+    cell_text, _, kind = text.partition(":")
+    try:
+        cell = int(cell_text)
+    except ValueError:
+        raise TeamsynthError(f"--known {text}: expected CELL or CELL:TYPE, e.g. 47:door") from None
+    if not scenario.grid.free(cell):
+        raise TeamsynthError(f"--known {text}: cell {cell} is not a free cell of the map")
+    if not kind:
+        return cell
+    types = [t.name for t in scenario.obstacle_types]
+    if kind not in types:
+        valid = ", ".join(types) or "none"
+        raise TeamsynthError(f"--known {text}: unknown obstacle type '{kind}'; types are: {valid}")
+    return HiddenObstacle(cell, kind)
+
+
+def _write_play(path: Path, scenario: Scenario | None, explanations: list[Explanation]) -> None:
+    from teamsynth.runtime.trace import write_trace
+
+    played = [e for e in explanations if e.play is not None and e.subject.compiled is not None]
+    if scenario is None or not played:
+        raise TeamsynthError("--trace: no unrealizable agent with a play to write")
+    write_trace(path, play_trace(scenario, played[0]))
+
+
+def play_trace(scenario: Scenario, e: Explanation):  # -> runtime.trace.Trace
+    """The environment's winning play as a run's trace: the explained agent moves as the
+    system, the teammates its spec models as the environment (goal "environment"); agents
+    it does not model stand at their starts. The end record holds the explanation."""
+    from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, world_record
+    from teamsynth.scenario.motion import Pose
+
+    compiled, play = e.subject.compiled, e.play
+    if compiled is None or play is None:
+        raise TeamsynthError("no play to write")
+    enc = compiled.encoding
+    top = enc.cell.bounds[1]
+    ticks = []
+    where = {a.name: a.start for a in scenario.agents}
+    for t, (env, system) in enumerate(zip(play.inputs, play.outputs, strict=True)):
+        agents = {}
+        for a in scenario.agents:
+            if a.name == compiled.agent:
+                state = enc.state(system)
+                heading = state.heading.value if isinstance(state, Pose) else None
+                cell = state.cell if isinstance(state, Pose) else state
+                agents[a.name] = AgentSnapshot(cell, heading, compiled.objective.describe(), 0)
+                continue
+            var = dict(enc.other_cells).get(a.name)
+            value = None if var is None else env.get(var.name)
+            if isinstance(value, int) and not isinstance(value, bool) and value <= top:
+                where[a.name] = value  # else out of sight (a belief value): where last seen
+            role = "environment" if var is not None else "not modelled"
+            heading = a.heading.value if a.heading is not None else None
+            agents[a.name] = AgentSnapshot(where[a.name], heading, role, 0)
+        ticks.append(Tick(t, agents))
+    header = {
+        "type": "header",
+        "scenario": scenario.name,
+        "teamsynth": __version__,
+        "backend": "builtin",
+        "agents": [a.name for a in scenario.agents],
+        "options": {"explain": compiled.agent},
+        "world": world_record(scenario),
+    }
+    end = {
+        "type": "end",
+        "outcome": "unrealizable",
+        "message": e.sentence or "",
+        "ticks": len(ticks) - 1,
+        "loop_from": play.loop_from,
+        "explanation": e.to_json(),
+    }
+    return Trace(header, tuple(ticks), end)
