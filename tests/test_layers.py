@@ -27,6 +27,8 @@ RANKS = {
     # explanations reuse the engine (synth); the run's operator-needed outcome carries one
     "explain": 4.5,
     "runtime": 5,
+    # campaigns run scenarios (a worker simulates) and hand plain results up to view and cli
+    "campaign": 5.5,
     "view": 6,
     "cli": 7,
 }

@@ -6,6 +6,7 @@ from __future__ import annotations
 import click
 
 from teamsynth import __version__
+from teamsynth.cli.campaign import campaign
 from teamsynth.cli.exits import Group
 from teamsynth.cli.explain import explain_command
 from teamsynth.cli.generate import generate
@@ -35,3 +36,4 @@ for command in (compile, check, synthesize, verify, simulate, plot, animate, tra
     main.add_command(command)
 main.add_command(explain_command, "explain")
 main.add_command(generate)
+main.add_command(campaign)
