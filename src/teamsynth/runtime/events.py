@@ -258,6 +258,9 @@ class OperatorNeeded(Event):
     obstacle: str | None
     objective: str
     reason: str
+    #: why the blocked objective is unrealizable and no teammate can resolve it, as
+    #: `teamsynth explain --json` says it (runtime/explained.py), where there is one
+    explanation: Mapping[str, object] | None = _optional()
 
     def describe(self) -> str:
         return f"operator needed: {self.reason}"

@@ -351,6 +351,9 @@ class _Run:
             "syntheses": len(self.syntheses),
             "synthesis_s": round(sum(s.seconds for s in self.syntheses), 6),
         }
+        needed = [e for t in self.ticks for e in t.events if isinstance(e, OperatorNeeded)]
+        if needed and needed[-1].explanation is not None:
+            end["explanation"] = dict(needed[-1].explanation)  # why, as data (issue 12)
         return Trace(header, tuple(self.ticks), end)
 
     def record(self, t: int) -> None:
@@ -524,11 +527,11 @@ class _Run:
                 self.replanned(wait_with_others(team.objectives, team.stack, obstacle.cell, name))
             case Help(action=action, assignment=None):
                 self.help_requested(name, obstacle, action)
-                reason = (
-                    f"{decision.why_not(team.world)}; it blocks {name}'s objective "
-                    f"{team.objectives[name].describe()}"
-                )
-                raise _Stop(team.operator_needed(name, reason, obstacle))
+                why_not = decision.why_not(team.world)
+                objective = team.objectives[name].describe()
+                reason = f"{why_not}; it blocks {name}'s objective {objective}"
+                why = team.explained(name, why_not)
+                raise _Stop(team.operator_needed(name, reason, obstacle, why))
             case Help(action=action, assignment=Assignment() as chosen):
                 self.help_requested(name, obstacle, action)
                 self.note(

@@ -317,12 +317,16 @@ class ResynthesisCoordination:
                     f"from cell {cell_of(team.states[name])} while keeping clear of {kept}, "
                     "though it could alone: its spec lets them stand in its way for ever"
                 )
+            why = None
+            if s.result.verdict is Verdict.UNREALIZABLE:
+                why = team.explained(name, "no known obstacle a teammate could resolve blocks it")
             return update(
                 team.operator_needed(
                     name,
                     f"{name}'s objective {objective.describe()} is {s.result.verdict.value} "
                     f"from cell {cell_of(team.states[name])} with what is known now"
                     f"{_kept_out(team.world, agent)}",
+                    explanation=why,
                 )
             )
         return update()

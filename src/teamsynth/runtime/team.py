@@ -11,6 +11,7 @@ from typing import Any
 
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.events import OperatorNeeded
+from teamsynth.runtime.explained import blocked_explanation
 from teamsynth.runtime.progress import Progress
 from teamsynth.runtime.task_replanning import ObjectiveStack
 from teamsynth.runtime.world import Obstacle, World
@@ -44,13 +45,27 @@ class Team:
         return states, {n: o for n, o in self.objectives.items() if n != name}
 
     def operator_needed(
-        self, name: str, reason: str, obstacle: Obstacle | None = None
+        self,
+        name: str,
+        reason: str,
+        obstacle: Obstacle | None = None,
+        explanation: Mapping[str, object] | None = None,
     ) -> OperatorNeeded:
-        """The end of the run, naming the agent, the obstacle (if any) and the objective."""
+        """The end of the run, naming the agent, the obstacle (if any) and the objective,
+        with the explanation of why the objective is blocked where there is one."""
         return OperatorNeeded(
             name,
             cell_of(self.states[name]) if obstacle is None else obstacle.cell,
             None if obstacle is None else obstacle.type,
             self.objectives[name].describe(),
             reason,
+            explanation,
         )
+
+    def explained(self, name: str, why_no_teammate: str) -> Mapping[str, object] | None:
+        """Why `name`'s objective is unrealizable with what is known now (explained.py)."""
+        others, objectives = self.others(name)
+        return blocked_explanation(
+            self.world, name, self.objectives[name], self.states[name],
+            self.progress[name].scout, others, objectives, why_no_teammate,
+        )  # fmt: skip
