@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
@@ -13,8 +14,9 @@ import duckdb
 import pytest
 
 from support.cli_run import assert_one_error_line, run
-from teamsynth.campaign.child import run_child
+from teamsynth.campaign.child import fork_child, run_child
 from teamsynth.campaign.execute import FAILED, LocalEngine, run_task
+from teamsynth.campaign.forkserver import ForkServer
 from teamsynth.campaign.run import pending, run_campaign
 from teamsynth.campaign.spec import parse_campaign
 from teamsynth.campaign.store import NAMES, TIMING, Store
@@ -86,6 +88,36 @@ def test_a_child_past_its_cpu_time_is_stopped_by_the_kernel() -> None:
     child = run_child([sys.executable, "-c", "while True: pass"], 30, cpu_limit_s=1)
     assert child.out_of_cpu and not child.killed
     assert 0.9 < child.cpu_s < 3
+
+
+def _spin() -> None:
+    while True:
+        pass
+
+
+def test_a_fork_is_limited_and_measured_as_a_fresh_process_is() -> None:
+    spun = fork_child(_spin, 30, cpu_limit_s=1)
+    assert spun.out_of_cpu and 0.9 < spun.cpu_s < 3
+    slept = fork_child(lambda: time.sleep(30), 0.3)
+    assert slept.killed and slept.wall_s < 5
+    said = fork_child(lambda: print("hello"), 30)
+    assert (said.exit_code, said.stdout) == (0, "hello\n")
+    failed = fork_child(lambda: 1 / 0, 30)
+    assert failed.exit_code == 1 and "ZeroDivisionError" in failed.tail()
+
+
+def test_a_fork_of_the_fork_server_records_what_a_fresh_interpreter_does() -> None:
+    tasks = campaign_tasks(parse_campaign(TINY.replace("LIMIT", "120"), "tiny.yaml"))
+    server = ForkServer()
+    try:
+        forked = [run_task(t, server) for t in tasks[:2]]
+    finally:
+        server.close()
+    for task, there in zip(tasks, forked, strict=False):
+        here = run_task(task)
+        assert {k: v for k, v in there.items() if k not in TIMING} == {
+            k: v for k, v in here.items() if k not in TIMING
+        }
 
 
 def test_a_scenario_that_fails_is_recorded_with_its_reason_and_the_others_still_run(

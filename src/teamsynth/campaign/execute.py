@@ -14,11 +14,12 @@ from __future__ import annotations
 import json
 import os
 import sys
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from typing import Any, Protocol
 
 from teamsynth.campaign.child import run_child
+from teamsynth.campaign.forkserver import ForkServer
 from teamsynth.campaign.tasks import Task
 from teamsynth.errors import TeamsynthError
 
@@ -26,12 +27,16 @@ from teamsynth.errors import TeamsynthError
 FAILED = ("timeout", "memory limit", "error", "crashed")
 
 
-def run_task(task: Task) -> dict[str, Any]:
-    """Run `task` in a fresh interpreter; its record (the task's own fields included)."""
+def run_task(task: Task, server: ForkServer | None = None) -> dict[str, Any]:
+    """Run `task` in a fork of `server`, else in a fresh interpreter; its record (the
+    task's own fields included)."""
     limits = task.limits
-    cmd = [sys.executable, "-m", "teamsynth.campaign.worker", task.to_json()]
-    env = {**os.environ, "PYTHONHASHSEED": "0"}
-    child = run_child(cmd, limits.wall_s, env=env, cpu_limit_s=limits.cpu_s)
+    if server is not None:
+        child = server.run(task)
+    else:
+        cmd = [sys.executable, "-m", "teamsynth.campaign.worker", task.to_json()]
+        env = {**os.environ, "PYTHONHASHSEED": "0"}
+        child = run_child(cmd, limits.wall_s, env=env, cpu_limit_s=limits.cpu_s)
     record: dict[str, Any] = {}
     if child.killed:
         record = {"outcome": "timeout", "reason": f"wall time limit of {limits.wall_s:g} s"}
@@ -68,31 +73,57 @@ class Engine(Protocol):
 
 
 class LocalEngine:
-    """`jobs` runs at a time on this machine."""
+    """`jobs` runs at a time on this machine, each forked from a fork server of its job's
+    (`fork`) or in a fresh interpreter (`fork` False)."""
 
     name = "local"
 
-    def __init__(self, jobs: int):
+    def __init__(self, jobs: int, fork: bool = True):
         self.jobs = jobs
+        self.fork = fork
 
     def records(self, tasks: Iterable[Task]) -> Iterator[dict[str, Any]]:
         todo = iter(tasks)
-        with ThreadPoolExecutor(max_workers=self.jobs) as pool:
-            running: set[Future[dict[str, Any]]] = set()
+        idle = [ForkServer() if self.fork else None for _ in range(self.jobs)]
+        servers = list(idle)
+
+        def run(task: Task) -> dict[str, Any]:
+            server = idle.pop()  # one job per server; list.pop is atomic
             try:
-                while True:
-                    for task in todo:
-                        running.add(pool.submit(run_task, task))
-                        if len(running) >= self.jobs:
-                            break
-                    if not running:
-                        return
-                    finished, running = wait(running, return_when=FIRST_COMPLETED)
-                    for future in finished:
-                        yield future.result()
-            finally:  # interrupted: start nothing more; the running children end with it
-                for future in running:
-                    future.cancel()
+                return run_task(task, server)
+            finally:
+                idle.append(server)
+
+        try:
+            with ThreadPoolExecutor(max_workers=self.jobs) as pool:
+                yield from self._as_they_end(pool, todo, run)
+        finally:  # the servers end once their last fork has been reported
+            for server in servers:
+                if server is not None:
+                    server.close()
+
+    def _as_they_end(
+        self,
+        pool: ThreadPoolExecutor,
+        todo: Iterator[Task],
+        run: Callable[[Task], dict[str, Any]],
+    ) -> Iterator[dict[str, Any]]:
+        """At most `jobs` runs at once, a new one started as each ends."""
+        running: set[Future[dict[str, Any]]] = set()
+        try:
+            while True:
+                for task in todo:
+                    running.add(pool.submit(run, task))
+                    if len(running) >= self.jobs:
+                        break
+                if not running:
+                    return
+                finished, running = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    yield future.result()
+        finally:  # interrupted: start nothing more; the running children end with it
+            for future in running:
+                future.cancel()
 
 
 class RayEngine:
@@ -101,9 +132,10 @@ class RayEngine:
 
     name = "ray"
 
-    def __init__(self, jobs: int, address: str | None = None):
+    def __init__(self, jobs: int, address: str | None = None, fork: bool = True):
         self.jobs = jobs
         self.address = address
+        self.fork = fork
 
     def records(self, tasks: Iterable[Task]) -> Iterator[dict[str, Any]]:
         ray = _import_ray()
@@ -115,7 +147,9 @@ class RayEngine:
             else:
                 ray.init(num_cpus=self.jobs, include_dashboard=False, log_to_driver=False)
         try:
-            remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
+            remote = ray.remote(num_cpus=1, max_retries=0)(
+                run_in_fork_server if self.fork else run_task
+            )
             pending = [remote.remote(task) for task in tasks]
             while pending:
                 done, pending = ray.wait(pending, num_returns=1)
@@ -126,6 +160,18 @@ class RayEngine:
                 ray.shutdown()
 
 
+#: a Ray worker process's fork server (a Ray worker runs one task at a time)
+_SERVER: ForkServer | None = None
+
+
+def run_in_fork_server(task: Task) -> dict[str, Any]:
+    """`run_task` in a fork of this process's own fork server (started on first use)."""
+    global _SERVER
+    if _SERVER is None:
+        _SERVER = ForkServer()
+    return run_task(task, _SERVER)
+
+
 def _import_ray() -> Any:
     try:
         import ray
@@ -134,9 +180,9 @@ def _import_ray() -> Any:
     return ray
 
 
-def engine(name: str, jobs: int, address: str | None = None) -> Engine:
+def engine(name: str, jobs: int, address: str | None = None, fork: bool = True) -> Engine:
     if name == "ray":
-        return RayEngine(jobs, address)
+        return RayEngine(jobs, address, fork)
     if address is not None:
         raise TeamsynthError("--address names a Ray cluster; give it with --engine ray")
-    return LocalEngine(jobs)
+    return LocalEngine(jobs, fork)

@@ -78,6 +78,7 @@ RUN_DEFAULTS: dict[str, Any] = {
     "max_ticks": 10_000,
 }
 _BY = re.compile(r"(\d+)x(\d+)\Z")
+_FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*\Z")
 
 
 @dataclass(frozen=True)
@@ -122,7 +123,7 @@ class _CampaignReader(_Reader):
         top = self.mapping(root, "campaign", TOP_KEYS, required=("scenarios",))
         name = Path(self.source).stem or "campaign"
         if "name" in top:
-            name = self.name(top["name"][1], "campaign name")
+            name = self.campaign_name(top["name"][1])
         seeds = self.seeds(top["seeds"][1]) if "seeds" in top else (0,)
         families, files = self.scenarios(top["scenarios"][1], seeds)
         settings: list[dict[str, Any]] = [dict(RUN_DEFAULTS)]
@@ -133,6 +134,16 @@ class _CampaignReader(_Reader):
             repetitions = self.at_least(top["repetitions"][1], "repetitions", 1)
         limits = self.limits(top["limits"][1]) if "limits" in top else Limits()
         return Campaign(name, self.source, families, files, tuple(settings), repetitions, limits)
+
+    def campaign_name(self, node: Node) -> str:
+        """A name that can be a file's (the default database is NAME.duckdb)."""
+        if not isinstance(node, ScalarNode) or not _FILE_NAME.match(node.value):
+            raise self.fail(
+                node,
+                "campaign name must be letters, digits, '_', '-' and '.' (it names the "
+                f"database file), not {_describe(node)}",
+            )
+        return node.value
 
     # -- values and lists of them ----------------------------------------------------------
 

@@ -22,16 +22,14 @@ from teamsynth.scenario.model import Motion, Scenario
 
 def scenario_of(task: Task) -> Scenario:
     """The task's scenario, with the run's teammate model for every agent if it sets one."""
-    from teamsynth.scenario.generate import generate
-    from teamsynth.scenario.load import load_scenario, parse_scenario
+    from teamsynth.scenario.generate import generated
+    from teamsynth.scenario.load import load_scenario
 
     if "family" in task.scenario:
-        family = family_of(task.scenario["family"])
         try:
-            text = generate(family)
+            _, scenario = generated(family_of(task.scenario["family"]))
         except ValueError as e:
             raise TeamsynthError(str(e)) from e
-        scenario = parse_scenario(text, f"{family.default_name()}.yaml")
     else:
         scenario = load_scenario(task.scenario["file"])
     others = task.settings.get("others")

@@ -62,6 +62,12 @@ def campaign() -> None:
 @click.option(
     "--address", help="With --engine ray: an existing cluster's address (else a local one)."
 )
+@click.option(
+    "--spawn",
+    is_flag=True,
+    help="Each run in a fresh interpreter, not a fork of a server that has imported "
+    "teamsynth once (the same results, slower by Python's start-up per run).",
+)
 @click.option("--retry-failed", is_flag=True, help="Run again the runs that failed before.")
 @path_option("--parquet", help="Also export the runs table to this Parquet file.")
 @click.option("--json", "as_json", is_flag=True, help="Only the tally (runs, failed) as JSON.")
@@ -73,6 +79,7 @@ def run(
     jobs: int | None,
     engine: str,
     address: str | None,
+    spawn: bool,
     retry_failed: bool,
     parquet: str | None,
     as_json: bool,
@@ -95,7 +102,7 @@ def run(
     spec = load_campaign(campaign_file)
     db = db or str(Path("build") / "campaigns" / f"{spec.name}.duckdb")
     check_outputs({"--parquet": parquet}, [campaign_file, db])
-    chosen = make_engine(engine, jobs or os.cpu_count() or 1, address)
+    chosen = make_engine(engine, jobs or os.cpu_count() or 1, address, fork=not spawn)
     out, err = consoles(no_color, quiet or as_json)
     with Store(db) as store, _progress_bar(err, spec.name) as bar:
         tally = run_campaign(

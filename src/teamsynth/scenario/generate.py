@@ -24,6 +24,10 @@ from __future__ import annotations
 import math
 import random
 from dataclasses import astuple, dataclass, fields
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from teamsynth.scenario.model import Scenario
 
 Cell = tuple[int, int]  # (row, col); row 0 is north
 #: heading letter -> (row, col) step
@@ -401,6 +405,11 @@ def _plain_map(lay: Layout) -> str:
 def generate(family: Family, name: str | None = None) -> str:
     """The scenario YAML of `family`, checked as `teamsynth check` checks a file (a
     ValueError saying what is wrong otherwise); the same family gives the same bytes."""
+    return generated(family, name)[0]
+
+
+def generated(family: Family, name: str | None = None) -> tuple[str, Scenario]:
+    """`generate`'s text and the scenario it reads as (the check's own reading)."""
     from teamsynth.errors import ScenarioError
     from teamsynth.scenario.load import parse_scenario
 
@@ -408,7 +417,6 @@ def generate(family: Family, name: str | None = None) -> str:
     lay = layout(family)
     text = scenario_yaml(lay, name, objective=family.objective, others=family.others)
     try:
-        parse_scenario(text, f"<generated {name}>")
+        return text, parse_scenario(text, f"{name}.yaml")
     except ScenarioError as e:
         raise ValueError(f"the generated scenario does not pass check: {e}") from e
-    return text
