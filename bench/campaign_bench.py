@@ -110,6 +110,23 @@ def lines(m: dict) -> list[str]:
     ]
 
 
+#: runs of the campaign part of `make bench` (the issue's 200), and of `make bench-quick`
+RUNS, QUICK_RUNS = 200, 20
+
+
+def bench_part(quick: bool, out_dir: Path, say: Callable[[str], None]) -> dict:
+    """bench/run.py's campaign part: the campaign on every core, its figures also written to
+    OUT-DIR/campaign[-quick].json; its summary lines under "lines"."""
+    runs = QUICK_RUNS if quick else RUNS
+    jobs = os.cpu_count() or 1
+    say(f"campaign: {runs} generated 15x15 runs on {jobs} jobs")
+    m = measure(runs, jobs, out_dir, say)
+    m["lines"] = lines(m)
+    name = f"campaign{'-quick' if quick else ''}.json"
+    write_atomically(out_dir / name, json.dumps(m, indent=2) + "\n")
+    return m
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--runs", type=int, default=200)

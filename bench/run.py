@@ -570,7 +570,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--corpus", type=Path, default=CORPUS, help=f"the corpus (default {CORPUS})")
     p.add_argument("--no-corpus", action="store_true", help="skip the shared corpus")
     p.add_argument("--no-grid", action="store_true", help="skip the generated grid family")
-    p.add_argument("--no-scale", action="store_true", help="skip the scale part")
+    p.add_argument("--no-scale", action="store_true",
+                   help="skip the scale part (and the campaign, whole runs too)")  # fmt: skip
+    p.add_argument("--no-campaign", action="store_true", help="skip the campaign part")
     p.add_argument("--no-explicit", action="store_true", help="skip explicit extraction")
     p.add_argument("--no-plot", action="store_true", help="do not draw the picture")
     p.add_argument(
@@ -708,10 +710,16 @@ def main(argv: list[str] | None = None) -> int:
               f"{base.child_cpu_s:.2f} s CPU[/]")  # fmt: skip
     rows: list[Row] = []
     scale_results: list = []
+    campaign: dict | None = None
     started = time.monotonic()
     try:
         run_all(cases, args, rows, out, err, binary)
         run_scale(scale_cases, args, rows, scale_results, out, err)
+        wanted = args.only is None or re.search(args.only, "campaign")
+        if wanted and not (args.no_scale or args.no_campaign):  # issue 14: runs per minute
+            import campaign_bench
+
+            campaign = campaign_bench.bench_part(args.quick, args.out_dir, err.print)
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: reporting what was measured[/]")
     rows = [r for r in rows if r.check is not None]
@@ -728,6 +736,8 @@ def main(argv: list[str] | None = None) -> int:
         console.print(scale.table(scale_results, "scale: whole runs (medians of runs)"))
         for line in scale.summary_lines(scale_results):
             console.print(line, markup=False, highlight=False)
+    for line in campaign["lines"] if campaign else []:
+        console.print(line, markup=False, highlight=False)
     if not args.no_plot:
         import plot
 
