@@ -140,9 +140,14 @@ def _known(scenario: Scenario, text: str) -> int | HiddenObstacle:
 def _write_play(path: Path, scenario: Scenario | None, explanations: list[Explanation]) -> None:
     from teamsynth.runtime.trace import write_trace
 
-    played = [e for e in explanations if e.play is not None and e.subject.compiled is not None]
+    played = [
+        e for e in explanations if e.play is not None and e.play.inputs and e.subject.compiled
+    ]
     if scenario is None or not played:
-        raise TeamsynthError("--trace: no unrealizable agent with a play to write")
+        raise TeamsynthError(
+            "--trace: no unrealizable agent with a play to draw (realizable, --no-play, "
+            "or the environment wins before the first step)"
+        )
     write_trace(path, play_trace(scenario, played[0]))
 
 

@@ -14,7 +14,7 @@ def meaning(o: Origin) -> str:
         case "motion":
             return f"{o.agent}'s motion rule at cell {o.cell}{facing}"
         case "obstacle":
-            what = "known obstacle" if o.detail in ("", "obstacle") else o.detail
+            what = "a known wall" if o.detail in ("", "obstacle") else o.detail
             return f"{o.agent} keeps out of {o.cell} ({what})"
         case "objective":
             return f"{o.agent}'s objective: {o.detail} {targets}".rstrip()

@@ -42,8 +42,8 @@ def sentence(scenario: Scenario, compiled: CompiledAgent, origins: Iterable[Orig
             return f"{me} cannot reach {target}: every route from {_at(x)} passes {what}"
         region = routes.reached(x, set())
         return (
-            f"{me} cannot reach {target}: walls shut {_at(x)} in with {len(region) - 1} "
-            f"other cells ({_cells(sorted(region))}), and {y} is not among them"
+            f"{me} cannot reach {target}: walls shut {_at(x)} in with the cells it can reach "
+            f"({_cells(sorted(region))}), and {y} is not among them"
         )
     if others and pairs:
         o = others[0]
@@ -151,10 +151,12 @@ def _objective(compiled: CompiledAgent) -> str:
 
 
 def _obstacle(scenario: Scenario, agent: str, cell: int, kind: str) -> str:
+    """An obstacle of the core: typed (eq. 3), or a plain cell (eq. 1), which no agent may
+    enter: a wall (at run time, an uncertain region sensed not traversable)."""
     try:
         action = scenario.obstacle_type(kind).action
     except KeyError:
-        return f"{cell}, a known obstacle"
+        return f"{cell}, a known wall"
     return f"{cell}, a {kind} {agent} cannot {action}"
 
 
