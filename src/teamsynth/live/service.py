@@ -1,0 +1,519 @@
+"""The live service: the coordination layer driven by what robots report, not by a clock.
+
+The runtime's executor (`runtime.executor`, its step API) keeps doing the deciding: each of
+its ticks runs Fig. 2's blocks for the agents whose turn it is. What changes is who gets a
+turn. An agent takes one when its robot is ready: it has arrived at its last waypoint and done
+its last action (or it was told to hold, and then at the next tick anyone takes). Agents whose
+robots are under way take no turn and count as moving, so a fast robot takes several turns
+while a slow one crosses a cell: agents advance independently. Within a tick, turns go in the
+scenario's order, as in `simulate`, so that with robots of equal speeds a live run makes the
+same decisions as a simulated one.
+
+What the service knows of the world is what robots report (`LiveWorld`): a sensed obstacle
+enters as the executor's hidden obstacles do, and environment characterization discovers it
+by the same rule as in `simulate` (about to enter it, or within the sensing range). The
+scenario's `hidden` list, the ground truth, is never read here: that is the robots' (or the
+robot simulator's) to find. Pushing a door open has a known outcome and is resolved when it is
+commanded; an uncertain region's outcome is what the sensing robot reports when its action is
+done, and it is resolved then.
+
+A waypoint into a cell where a colliding teammate is, or is going, is held until that teammate
+has moved on (reported elsewhere); the robot holds meanwhile.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import heapq
+import logging
+import math
+import statistics
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from teamsynth.live.connect import End
+from teamsynth.live.messages import Command, MessageError, Observation
+from teamsynth.runtime.events import Event, OperatorNeeded, Resolved, TickLimit
+from teamsynth.runtime.executor import Outcome, RunEnded, RunOptions, _Run
+from teamsynth.runtime.trace import Tick, Trace, world_record
+from teamsynth.runtime.waypoints import cell_centre
+from teamsynth.runtime.world import Obstacle, World
+from teamsynth.scenario.model import Agent, Grid, HiddenObstacle, Scenario
+from teamsynth.scenario.motion import Pose, State, cell_of
+
+log = logging.getLogger(__name__)
+
+#: the trace's outcome when Ctrl-C stopped the run
+INTERRUPTED = "interrupted"
+
+
+@dataclass(frozen=True)
+class LiveOptions:
+    #: a robot silent this long (seconds) ends the run: an operator is needed
+    robot_timeout: float = 2.0
+    #: an observation waits this long after its receipt for earlier-stamped ones
+    reorder_window: float = 0.003
+    #: the transport's name and LCM URL, for the trace header
+    transport: str = "jsonl"
+    url: str | None = None
+
+
+@dataclass(frozen=True)
+class LiveWorld(World):
+    """The team's world in a live run: the obstacles robots reported, nothing else.
+    `awaiting` are reported obstacles whose truth (traversable or not) only an action will
+    tell: the blocks may not resolve them before a robot's report of that action."""
+
+    awaiting: frozenset[int] = frozenset()
+
+    def resolvable_from(self, agent: Agent, cell: int) -> list[Obstacle]:
+        return [o for o in super().resolvable_from(agent, cell) if o.cell not in self.awaiting]
+
+    def to_act_on(self, agent: Agent, cell: int) -> list[Obstacle]:
+        """Obstacles `agent` at `cell` could resolve but whose outcome must be found out."""
+        return [o for o in super().resolvable_from(agent, cell) if o.cell in self.awaiting]
+
+    def reported(self, cell: int, type_: str, status: str) -> LiveWorld:
+        """The world with an obstacle a robot sensed (its first report counts)."""
+        if cell in self.obstacles:
+            return self
+        truth = {"traversable": True, "not traversable": False}.get(status)
+        obstacles = {**self.obstacles, cell: Obstacle(HiddenObstacle(cell, type_, truth))}
+        awaiting = self.awaiting | ({cell} if status == "unknown" else set())
+        return dataclasses.replace(self, obstacles=obstacles, awaiting=awaiting)
+
+    def told(self, cell: int, outcome: str) -> LiveWorld:
+        """The world once an action on `cell` reported its outcome."""
+        if cell not in self.awaiting:
+            return self
+        o = self.obstacles[cell]
+        hidden = dataclasses.replace(o.hidden, traversable=outcome == "traversable")
+        obstacles = {**self.obstacles, cell: dataclasses.replace(o, hidden=hidden)}
+        return dataclasses.replace(self, obstacles=obstacles, awaiting=self.awaiting - {cell})
+
+
+@dataclass
+class Robot:
+    """What the service knows of one robot, and what it owes it."""
+
+    name: str
+    #: receipt time of its last message (the start of the service before its first)
+    heard: float
+    #: whether it has said anything yet
+    connected: bool = False
+    #: the cell it last reported, and that report's stamp
+    cell: int | None = None
+    stamp: float = -math.inf
+    #: commands sent and not yet reported done: a goto until `arrived`, an act until `done`
+    waiting: list[Command] = field(default_factory=list)
+    #: commands not sent yet: held until their waypoint is clear
+    held: list[Command] = field(default_factory=list)
+    #: the cell each pending act was commanded from (its resolution is made from there)
+    acted_from: dict[int, int] = field(default_factory=dict)
+    #: the kind of the last command sent (a hold is not repeated)
+    last_kind: str = ""
+
+    @property
+    def ready(self) -> bool:
+        return not self.waiting and not self.held
+
+
+@dataclass(frozen=True)
+class LiveResult:
+    outcome: str
+    message: str
+    trace: Trace
+    exit_code: int
+    #: seconds from the receipt of the observation that allowed a command to its sending
+    latencies: tuple[float, ...]
+    #: messages that did not follow the schema or named no agent of the scenario
+    rejected: int
+    syntheses_s: tuple[float, ...]
+
+
+class LiveService:
+    """One live run of `scenario` over `end` (see the module docstring)."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        end: End,
+        options: RunOptions | None = None,
+        live: LiveOptions | None = None,
+        clock: Callable[[], float] = time.monotonic,
+        wall: Callable[[], float] = time.time,
+        on_tick: Callable[[Tick, World], None] | None = None,
+    ):
+        self.scenario = scenario
+        self.end, self.options = end, options or RunOptions()
+        self.live = live or LiveOptions()
+        self.clock, self.wall = clock, wall
+        # the team knows the map and the obstacle types, not where the hidden obstacles are
+        self.known = dataclasses.replace(scenario, hidden=())
+        self.run = _Run(self.known, self.options, on_tick)
+        self.run.team = self.run.team.replace(world=LiveWorld(self.known, {}))
+        started = clock()
+        self.robots = {a.name: Robot(a.name, started) for a in scenario.agents}
+        self.inbox: list[tuple[float, int, float, Observation]] = []  # (stamp, n, receipt, o)
+        self.received = 0
+        self.rejected = 0
+        self.latencies: list[float] = []
+        self.seq = 0
+        #: receipt time of the observation that last let an agent take its turn
+        self.cause: float | None = None
+        self.walls: list[float] = []
+
+    @property
+    def grid(self) -> Grid:
+        return self.scenario.grid
+
+    @property
+    def world(self) -> LiveWorld:
+        world = self.run.team.world
+        assert isinstance(world, LiveWorld)  # noqa: S101 - set in __init__, kept by replace
+        return world
+
+    # ---- the service loop ------------------------------------------------------------
+    def serve(self) -> LiveResult:
+        """Serve until the run ends, or Ctrl-C; every robot is told to hold at the end."""
+        run, outcome, message = self.run, None, ""
+        try:
+            run.begin()
+            self.walls.append(self.wall())
+            self.await_robots()
+            t = 0
+            while outcome is None:
+                self.pump(0.0 if self.due() else 0.05)
+                silent = self.silent()
+                if silent is not None:
+                    outcome, message = self.operator_needed(silent)
+                    break
+                if not self.due():
+                    continue
+                t += 1
+                outcome, message = self.take_turns(t)
+        except KeyboardInterrupt:
+            outcome = INTERRUPTED
+            message = "interrupted (Ctrl-C): every robot told to hold"
+        except _Ended as e:
+            outcome, message = e.outcome, e.message
+        self.stop_all(outcome)
+        return self.result(outcome, message)
+
+    def take_turns(self, t: int) -> tuple[str | None, str]:
+        """Tick `t` for the ready agents; their commands out."""
+        run, steps, max_ticks = self.run, self.options.steps, self.options.max_ticks
+        limit = max_ticks if steps is None else min(steps, max_ticks)
+        by_steps = steps is not None and steps <= max_ticks
+        ready = [a for a in self.scenario.agents if self.robots[a.name].ready]
+        moving = frozenset(n for n, r in self.robots.items() if not r.ready)
+        before = dict(run.team.states)
+        last = TickLimit(limit) if t == limit and not by_steps else None
+        try:
+            ended = run.tick(t, ready, moving, last)
+        except RunEnded as stop:  # the blocks' own ends (deadlock, operator needed)
+            ended = run.stopped(stop)
+        self.walls.append(self.wall())
+        events = run.ticks[-1].events
+        for agent in ready:
+            self.command(agent, before[agent.name], run.team.states[agent.name], events)
+        self.cause = None
+        if ended is not None:
+            return ended[0].value, ended[1]
+        if t >= limit:
+            if by_steps:
+                return Outcome.STEP_LIMIT.value, f"stopped after {limit} ticks"
+            message = f"tick limit: the run did not end within {limit} ticks (--max-ticks)"
+            return Outcome.TICK_LIMIT.value, message
+        return None, ""
+
+    def due(self) -> bool:
+        """Whether a tick is due: an agent is ready and either an observation made it so
+        since the last tick, or no robot is under way (nothing else will happen); and no
+        observation waits in the inbox (robots arriving together take their turns in one
+        tick, as in `simulate`)."""
+        robots = self.robots.values()
+        if self.inbox or not any(r.ready for r in robots):
+            return False
+        return self.cause is not None or all(r.ready for r in robots)
+
+    def await_robots(self) -> None:
+        """Wait for every robot's first report: the run starts when the team is there."""
+        while not all(r.connected for r in self.robots.values()):
+            self.pump(0.05)
+            silent = self.silent()
+            if silent is not None:
+                raise _Ended(*self.operator_needed(silent))
+        self.cause = None
+
+    # ---- observations in -------------------------------------------------------------
+    def pump(self, wait: float) -> None:
+        """Receive what has come (waiting up to `wait` seconds, less while observations wait
+        in the inbox), and apply what has waited its reorder window, in stamp order."""
+        if self.inbox:
+            wait = min(wait, max(self.inbox[0][2] + self.live.reorder_window - self.clock(), 0))
+        for received, data in self.end.transport.receive(wait):
+            self.received += 1
+            try:
+                o = self.end.decode(data)
+                if o.agent not in self.robots:
+                    agents = ", ".join(self.robots)
+                    raise MessageError(f"unknown agent '{o.agent}'; agents are: {agents}")
+            except MessageError as e:
+                self.rejected += 1
+                log.warning("message %d rejected: %s", self.received, e.message)
+                continue
+            heapq.heappush(self.inbox, (o.stamp, self.received, received, o))
+            robot = self.robots[o.agent]
+            robot.heard, robot.connected = max(robot.heard, received), True
+        now = self.clock()
+        while self.inbox and (
+            self.inbox[0][2] + self.live.reorder_window <= now or self.end.transport.closed
+        ):
+            _, _, received, o = heapq.heappop(self.inbox)
+            self.observe(o, received)
+        if self.end.transport.closed and not self.inbox:
+            raise _Ended(*self.operator_needed(None, "the transport closed"))
+
+    def observe(self, o: Observation, received: float) -> None:
+        robot = self.robots[o.agent]
+        try:
+            cell = o.cell if o.cell is not None else self.cell_at(o.x or 0.0, o.y or 0.0)
+        except MessageError as e:
+            self.rejected += 1
+            log.warning("observation from %s rejected: %s", o.agent, e.message)
+            return
+        if not 0 <= cell < self.grid.rows * self.grid.cols:
+            self.rejected += 1
+            log.warning("observation from %s rejected: cell %d is off the grid", o.agent, cell)
+            return
+        if o.kind in ("position", "arrived") and o.stamp >= robot.stamp:
+            robot.cell, robot.stamp = cell, o.stamp  # an older position never overrides
+        if o.kind == "arrived":
+            self.complete(robot, received, lambda c: c.kind == "goto" and c.cell == cell)
+        elif o.kind == "sensed":
+            self.sensed(o, cell)
+        elif o.kind == "done":
+            self.done(robot, o, cell, received)
+        self.release(received)
+
+    def sensed(self, o: Observation, cell: int) -> None:
+        try:
+            self.scenario.obstacle_type(o.obstacle)
+        except KeyError:
+            self.rejected += 1
+            types = ", ".join(t.name for t in self.scenario.obstacle_types)
+            log.warning("sensed obstacle of unknown type '%s'; types are: %s", o.obstacle, types)
+            return
+        world = self.world.reported(cell, o.obstacle, o.status)
+        self.run.team = self.run.team.replace(world=world)
+
+    def done(self, robot: Robot, o: Observation, cell: int, received: float) -> None:
+        acted = self.complete(robot, received, lambda c: c.kind == "act" and c.cell == cell)
+        if acted is None or cell not in self.world.awaiting:
+            return
+        self.run.team = self.run.team.replace(world=self.world.told(cell, o.outcome))
+        agent = self.scenario.agent(robot.name)
+        try:  # resolved from where it acted; the events go to the next tick
+            self.run.resolve_from(agent, robot.acted_from.pop(cell, cell))
+        except RunEnded as stop:
+            outcome, message = self.run.stopped(stop)
+            raise _Ended(outcome.value, message) from None
+
+    def complete(
+        self, robot: Robot, received: float, matches: Callable[[Command], bool]
+    ) -> Command | None:
+        """The first command `robot` was waiting on that the report completes, removed."""
+        for i, c in enumerate(robot.waiting):
+            if matches(c):
+                del robot.waiting[i]
+                if robot.ready:
+                    self.cause = received
+                return c
+        return None
+
+    def cell_at(self, x: float, y: float) -> int:
+        g = self.grid
+        col, row_up = math.floor(x / g.cell_size), math.floor(y / g.cell_size)
+        row = g.rows - 1 - row_up
+        if not (0 <= col < g.cols and 0 <= row < g.rows):
+            raise MessageError(f"position ({x:g}, {y:g}) m is off the {g.rows}x{g.cols} grid")
+        return g.cell(row, col)
+
+    def silent(self) -> str | None:
+        """The first robot (by name order of the scenario) silent for too long."""
+        now = self.clock()
+        for name, robot in self.robots.items():
+            if now - robot.heard > self.live.robot_timeout:
+                return name
+        return None
+
+    # ---- commands out ----------------------------------------------------------------
+    def command(self, agent: Agent, before: State, after: State, events: Sequence[Event]):
+        """The commands of one turn: actions from where the agent stood, the waypoint (or
+        hold), actions from where it goes."""
+        robot, name = self.robots[agent.name], agent.name
+        old, new = cell_of(before), cell_of(after)
+        resolved = [e for e in events if isinstance(e, Resolved) and e.agent == name]
+        plan: list[Command] = []
+        for e in resolved:
+            if e.from_cell == old:
+                plan.append(self.act(name, e.cell))
+        for o in self.world.to_act_on(agent, old):
+            if o.cell not in robot.acted_from:
+                robot.acted_from[o.cell] = old
+                plan.append(self.act(name, o.cell))
+        if new != old:
+            plan.append(self.goto(name, after))
+        for e in resolved:
+            if e.from_cell == new != old:
+                plan.append(self.act(name, e.cell))
+        for o in self.world.to_act_on(agent, new):
+            if o.cell not in robot.acted_from:
+                robot.acted_from[o.cell] = new
+                plan.append(self.act(name, o.cell))
+        if not plan:
+            if robot.last_kind != "hold":
+                self.send(robot, self.hold(name))
+            return
+        robot.held.extend(plan)
+        self.release(self.cause)
+
+    def release(self, cause: float | None) -> None:
+        """Send every robot's held commands up to the first waypoint that is not clear."""
+        for robot in self.robots.values():
+            while robot.held:
+                c = robot.held[0]
+                if c.kind == "goto" and not self.clear(robot.name, c.cell):
+                    if robot.last_kind != "hold":
+                        self.send(robot, self.hold(robot.name), cause)
+                    break
+                robot.held.pop(0)
+                robot.waiting.append(c)
+                self.send(robot, c, cause)
+
+    def clear(self, name: str, cell: int | None) -> bool:
+        """Whether no colliding teammate is in `cell` or bound for it."""
+        agent = self.scenario.agent(name)
+        for other in self.scenario.agents:
+            if other.name == name or not self.scenario.collide(agent, other):
+                continue
+            robot = self.robots[other.name]
+            bound = [c.cell for c in robot.waiting + robot.held if c.kind == "goto"]
+            if cell == robot.cell or cell in bound:
+                return False
+        return True
+
+    def send(self, robot: Robot, c: Command, cause: float | None = None) -> None:
+        self.end.transport.send(self.end.encode(c))
+        robot.last_kind = c.kind
+        if cause is not None:
+            self.latencies.append(self.clock() - cause)
+
+    def next_seq(self) -> int:
+        self.seq += 1
+        return self.seq
+
+    def goto(self, name: str, state: State) -> Command:
+        cell = cell_of(state)
+        x, y = cell_centre(self.grid, cell)
+        heading = state.heading.value if isinstance(state, Pose) else ""
+        return Command("goto", name, self.clock(), self.next_seq(), cell, x, y, heading)
+
+    def act(self, name: str, cell: int) -> Command:
+        action = self.world.action(self.world.obstacles[cell])
+        return Command("act", name, self.clock(), self.next_seq(), cell, action=action)
+
+    def hold(self, name: str) -> Command:
+        return Command("hold", name, self.clock(), self.next_seq())
+
+    def stop_all(self, outcome: str | None) -> None:
+        """Every robot told to hold, then that the run is over."""
+        for robot in self.robots.values():
+            robot.held.clear()
+            self.send(robot, self.hold(robot.name))
+        end = Command("end", "*", self.clock(), self.next_seq(), outcome=outcome or "")
+        self.end.transport.send(self.end.encode(end))
+        self.end.transport.close()
+
+    # ---- the end ---------------------------------------------------------------------
+    def operator_needed(self, name: str | None, reason: str = "") -> tuple[str, str]:
+        """The run ends: a robot fell silent (or the transport closed)."""
+        run = self.run
+        if name is None:
+            name = next(iter(self.robots))
+            why = reason
+        else:
+            why = f"robot {name} has not reported for {self.live.robot_timeout:g} s" + (
+                "" if self.robots[name].connected else " (it never did)"
+            )
+        decision: OperatorNeeded = run.team.operator_needed(name, why)
+        run.note(decision)
+        run.record(len(run.ticks))
+        self.walls.append(self.wall())
+        return Outcome.OPERATOR_NEEDED.value, f"operator needed: {why}"
+
+    def result(self, outcome: str | None, message: str) -> LiveResult:
+        outcome = outcome or INTERRUPTED
+        run = self.run
+        if outcome == INTERRUPTED and len(self.walls) == len(run.ticks):
+            run.record(len(run.ticks))  # the tick Ctrl-C stopped, as far as it went
+            self.walls.append(self.wall())
+        exit_code = 130 if outcome == INTERRUPTED else Outcome(outcome).exit_code
+        trace = run.trace(Outcome.COMPLETED, message)
+        reported = dataclasses.replace(
+            self.scenario, hidden=tuple(o.hidden for _, o in sorted(self.world.obstacles.items()))
+        )
+        header = {
+            **trace.header,
+            "world": world_record(reported),
+            "live": {"transport": self.live.transport, "url": self.live.url},
+        }
+        end = {
+            **trace.end,
+            "outcome": outcome,
+            "messages": self.received,
+            "rejected": self.rejected,
+            **latency_record(self.latencies),
+        }
+        return LiveResult(
+            outcome,
+            message,
+            Trace(header, trace.ticks, end),
+            exit_code,
+            tuple(self.latencies),
+            self.rejected,
+            tuple(s.seconds for s in run.syntheses),
+        )
+
+    def trace_jsonl(self, trace: Trace) -> str:
+        """The trace as `simulate` writes it, each tick with its wall-clock stamp (`wall_s`,
+        seconds since the epoch: a timing, which `trace diff` ignores)."""
+        import json
+
+        lines = trace.lines()
+        for i, line in enumerate(lines[1:-1]):
+            if i < len(self.walls):
+                line["wall_s"] = round(self.walls[i], 6)
+        return "".join(json.dumps(line) + "\n" for line in lines)
+
+
+def latency_record(latencies: Iterable[float]) -> dict[str, Any]:
+    values = sorted(latencies)
+    if not values:
+        return {"commands": 0}
+    return {
+        "commands": len(values),
+        "latency_median_s": round(statistics.median(values), 6),
+        "latency_max_s": round(values[-1], 6),
+    }
+
+
+class _Ended(Exception):
+    """The run ended between ticks (a silent robot, a resolution that stopped the run)."""
+
+    def __init__(self, outcome: str, message: str):
+        super().__init__(message)
+        self.outcome, self.message = outcome, message
