@@ -10,6 +10,7 @@ from teamsynth.cli.campaign import campaign
 from teamsynth.cli.exits import Group
 from teamsynth.cli.explain import explain_command
 from teamsynth.cli.generate import generate
+from teamsynth.cli.live import robot_sim, run
 from teamsynth.cli.runs import simulate
 from teamsynth.cli.synthesis import check, compile, synthesize, verify
 from teamsynth.cli.traces import animate, plot, replay, trace
@@ -36,4 +37,6 @@ for command in (compile, check, synthesize, verify, simulate, plot, animate, tra
     main.add_command(command)
 main.add_command(explain_command, "explain")
 main.add_command(generate)
+main.add_command(run)
+main.add_command(robot_sim)
 main.add_command(campaign)
