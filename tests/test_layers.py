@@ -29,6 +29,8 @@ RANKS = {
     "runtime": 5,
     # campaigns run scenarios (a worker simulates) and hand plain results up to view and cli
     "campaign": 5.5,
+    # live mode drives the runtime's executor from robots' reports; only the CLI starts it
+    "live": 5.7,
     "view": 6,
     "cli": 7,
 }
