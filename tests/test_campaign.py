@@ -198,6 +198,11 @@ def test_the_report_summarises_the_database_and_draws_and_exports_it(tmp_path: P
     summary = json.loads(run("campaign", "report", db, "--json").stdout)
     assert summary["outcomes"] == outcomes and summary["runs"] == 4
     assert summary["groups"][0]["succeeded"] == succeeded
+    by_rule = json.loads(run("campaign", "report", db, "--json", "--by", "set_assign").stdout)
+    assert [(g["set_assign"], g["runs"]) for g in by_rule["groups"]] == [("first", 2),
+                                                                        ("nearest", 2)]  # fmt: skip
+    unknown = r"error: --by: unknown column 'colour'; columns are: run_id, .*"
+    assert_one_error_line(run("campaign", "report", db, "--by", "colour"), unknown)
 
 
 @pytest.mark.parametrize(

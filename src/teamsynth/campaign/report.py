@@ -10,6 +10,7 @@ from typing import Any
 
 from teamsynth.campaign.execute import FAILED
 from teamsynth.campaign.store import Store
+from teamsynth.errors import TeamsynthError
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,8 @@ class Group:
     median_ticks: float | None
     median_synthesis_s: float | None
     median_resynthesis_s: float | None
+    #: the values of the report's further grouping columns (`by`), in their order
+    by: tuple[Any, ...] = ()
 
     @property
     def size(self) -> str:
@@ -39,10 +42,17 @@ class Group:
     def success_rate(self) -> float:
         return self.succeeded / self.runs if self.runs else 0.0
 
+    @property
+    def series(self) -> str:
+        """The team, and the `by` values: one bar series of the success picture."""
+        return " ".join([self.team, *(str(v) for v in self.by)])
+
 
 @dataclass(frozen=True)
 class Summary:
     groups: tuple[Group, ...]
+    #: the further grouping columns, after size and team
+    by: tuple[str, ...]
     #: (outcome, runs), most frequent first
     outcomes: tuple[tuple[str, int], ...]
     #: every synthesis time: each agent's first, and the resyntheses after it
@@ -67,6 +77,7 @@ class Summary:
                     "median_ticks": g.median_ticks,
                     "median_synthesis_s": g.median_synthesis_s,
                     "median_resynthesis_s": g.median_resynthesis_s,
+                    **dict(zip(self.by, g.by, strict=True)),
                 }  # fmt: skip
                 for g in self.groups
             ],
@@ -74,15 +85,24 @@ class Summary:
         }
 
 
-def summary(store: Store) -> Summary:
+def summary(store: Store, by: tuple[str, ...] = ()) -> Summary:
+    """The runs by grid size and team, and by the columns `by` too (e.g. set_coordination)."""
+    from teamsynth.campaign.store import NAMES
+
+    for column in by:
+        if column not in NAMES:
+            raise TeamsynthError(
+                f"--by: unknown column '{column}'; columns are: {', '.join(NAMES)}"
+            )
     failed = ", ".join(f"'{o}'" for o in FAILED)
+    keys = ", ".join(["rows", "cols", "fliers", "walkers", *by])
     groups = store.query(
         f"""SELECT rows, cols, fliers, walkers, count(*), count(*) FILTER (WHERE success),
                    count(*) FILTER (WHERE outcome IN ({failed})), median(ticks),
                    list_median(flatten(list(synthesis_times))),
-                   list_median(flatten(list(resynthesis_times)))
-            FROM runs GROUP BY rows, cols, fliers, walkers
-            ORDER BY rows NULLS LAST, cols, fliers, walkers"""
+                   list_median(flatten(list(resynthesis_times))) {"".join(f", {c}" for c in by)}
+            FROM runs GROUP BY {keys}
+            ORDER BY rows NULLS LAST, {keys.split(", ", 1)[1]}"""
     )
     outcomes = store.query(
         "SELECT outcome, count(*) AS n FROM runs GROUP BY outcome ORDER BY n DESC, outcome"
@@ -94,7 +114,8 @@ def summary(store: Store) -> Summary:
         0
     ]
     return Summary(
-        tuple(Group(*row) for row in groups),
+        tuple(Group(*row[:10], by=tuple(row[10:])) for row in groups),
+        by,
         tuple((str(o), int(n)) for o, n in outcomes),
         tuple(firsts),
         tuple(resyntheses),
@@ -110,10 +131,10 @@ def picture(s: Summary, title: str) -> bytes:
     FigureCanvasAgg(fig)
     success, times, outcomes = fig.subplots(1, 3)
     sizes = sorted({g.size for g in s.groups}, key=_size_key)
-    teams = sorted({g.team for g in s.groups})
+    teams = sorted({g.series for g in s.groups})
     width = 0.8 / max(len(teams), 1)
     for i, team in enumerate(teams):
-        rates = {g.size: g.success_rate for g in s.groups if g.team == team}
+        rates = {g.size: g.success_rate for g in s.groups if g.series == team}
         xs = [k + i * width for k, size in enumerate(sizes) if size in rates]
         success.bar(xs, [100 * rates[size] for size in sizes if size in rates], width,
                     label=team)  # fmt: skip
@@ -123,8 +144,8 @@ def picture(s: Summary, title: str) -> bytes:
     success.set_xlabel("grid")
     success.set_title("success rate by size and team")
     if teams:
-        success.legend(title="team (fliers, walkers)", fontsize="small", loc="upper center",
-                       ncols=min(len(teams), 4))  # fmt: skip
+        success.legend(title=" ".join(["team", *s.by]), fontsize="small", loc="upper center",
+                       ncols=min(len(teams), 2))  # fmt: skip
     series = [(list(s.first_synthesis_times), "first syntheses"),
               (list(s.resynthesis_times), "resyntheses")]  # fmt: skip
     shown = [(values, label) for values, label in series if values]
@@ -137,14 +158,19 @@ def picture(s: Summary, title: str) -> bytes:
     times.set_title("synthesis and resynthesis times")
     names = [o for o, _ in s.outcomes][::-1]
     counts = [n for _, n in s.outcomes][::-1]
-    colours = ["tab:red" if o in FAILED else "tab:blue" for o in names]
+    colours = [_OUTCOME_COLOURS.get(o, "tab:orange" if o not in FAILED else "tab:red")
+               for o in names]  # fmt: skip
     outcomes.barh(names, counts, color=colours)
     outcomes.set_xlabel("runs")
-    outcomes.set_title("outcomes (red: the run failed)")
+    outcomes.set_title("outcomes (green: success, red: the run failed)")
     fig.suptitle(f"{title}: {s.runs} runs")
     out = io.BytesIO()
     fig.savefig(out, format="png", dpi=100)
     return out.getvalue()
+
+
+#: a success is green; another answer about the scenario orange; a failed run red
+_OUTCOME_COLOURS = {"completed": "tab:green", "step limit": "tab:green"}
 
 
 def _size_key(size: str) -> tuple[int, int]:

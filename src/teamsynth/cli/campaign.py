@@ -155,13 +155,26 @@ def _progress_bar(err: Console, name: str) -> Iterator[_Bar]:
 
 @campaign.command()
 @click.argument("db", type=click.Path())
+@click.option(
+    "--by",
+    multiple=True,
+    metavar="COLUMN",
+    help="Group by this runs-table column too, after size and team (e.g. set_coordination; "
+    "repeatable).",
+)
 @path_option("--plot", help="Draw success rates, synthesis times and outcomes here (PNG).")
 @path_option("--parquet", help="Export the runs table to this Parquet file.")
 @click.option("--json", "as_json", is_flag=True, help="The summary as JSON on stdout.")
 @output_options(quiet="Nothing on stderr.")
 @reports_errors
 def report(
-    db: str, plot: str | None, parquet: str | None, as_json: bool, quiet: bool, no_color: bool
+    db: str,
+    by: tuple[str, ...],
+    plot: str | None,
+    parquet: str | None,
+    as_json: bool,
+    quiet: bool,
+    no_color: bool,
 ) -> None:
     """Summarise the campaign database DB: runs, success rate, median ticks and synthesis
     times by grid size and team, and how the runs ended.
@@ -173,7 +186,7 @@ def report(
 
     check_outputs({"--plot": plot, "--parquet": parquet}, [db])
     with Store(db, read_only=True) as store:
-        s = summary(store)
+        s = summary(store, by)
         if parquet:
             store.export_parquet(parquet)
     if plot:
@@ -183,12 +196,14 @@ def report(
         click.echo(json.dumps(s.to_json()))
         return
     table = Table(title=f"{Path(db).stem}: {s.runs} runs", caption="ticks and times: medians")
-    for column in ("grid", "team", "runs", "succeeded", "failed", "ticks", "synthesis s",
-                   "resynthesis s"):  # fmt: skip
-        table.add_column(column, justify="left" if column in ("grid", "team") else "right")
+    for column in ("grid", "team", *s.by, "runs", "succeeded", "failed", "ticks",
+                   "synthesis s", "resynthesis s"):  # fmt: skip
+        numeric = column not in ("grid", "team", *s.by)
+        table.add_column(column, justify="right" if numeric else "left")
     for g in s.groups:
         table.add_row(
-            g.size, g.team, str(g.runs), f"{g.succeeded} ({100 * g.success_rate:.0f}%)",
+            g.size, g.team, *(str(v) for v in g.by), str(g.runs),
+            f"{g.succeeded} ({100 * g.success_rate:.0f}%)",
             str(g.failed), _number(g.median_ticks, "{:g}"),
             _number(g.median_synthesis_s, "{:.4f}"), _number(g.median_resynthesis_s, "{:.4f}"),
         )  # fmt: skip
