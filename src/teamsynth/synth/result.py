@@ -11,6 +11,7 @@ from teamsynth.errors import InvariantViolation
 from teamsynth.slugs.automaton import Automaton
 
 if TYPE_CHECKING:  # both import this module: names for the annotation only
+    from teamsynth.synth.assignable_graph import AssignableStrategy
     from teamsynth.synth.builtin import SymbolicStrategy
     from teamsynth.synth.graph import GraphStrategy
 
@@ -99,7 +100,8 @@ class SynthResult:
     strategy: Automaton | None = None
     #: the builtin engine's strategy in memory: the BDDs of its fixpoints, or the solved graph
     #: of an input-free game (synth/graph.py); None from a backend that only returns files
-    symbolic: SymbolicStrategy | GraphStrategy | None = None
+    #: or an assignable spec solved by explicit search (synth/assignable_graph.py)
+    symbolic: SymbolicStrategy | GraphStrategy | AssignableStrategy | None = None
     counterstrategy: Automaton | None = None
     log: str = ""
     message: str = ""
