@@ -9,14 +9,16 @@ import time
 
 from teamsynth.compiler.assignable import AssignableAgent, compile_assignable
 from teamsynth.errors import TeamsynthError
+from teamsynth.runtime.assignable_graph_controller import AssignableGraphController
 from teamsynth.runtime.events import Event, InputsSet
 from teamsynth.runtime.resynthesis import Synthesis, Update, undecided
 from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, initial_bits
 from teamsynth.runtime.team import Team
 from teamsynth.runtime.violation_resolution import nearest
 from teamsynth.scenario.model import Agent, Reach, Scenario, Stay, Wait
+from teamsynth.synth.assignable_graph import AssignableStrategy, solve_assignable
 from teamsynth.synth.backend import Backend
-from teamsynth.synth.builtin import SymbolicStrategy
+from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
 from teamsynth.synth.result import SynthOptions, SynthResult
 
 
@@ -40,20 +42,20 @@ class AssignableCoordination:
         self.requests: dict[str, tuple[bool, int | None]] = {}
 
     def start(self, team: Team) -> Update:
-        controllers: dict[str, SymbolicController] = {}
+        controllers: dict[str, SymbolicController | AssignableGraphController] = {}
         made: list[Synthesis] = []
         for agent in self.scenario.agents:
             # the synthesis time is all the run waits for: compiling, parsing and solving
             # (a step needs no more: it cofactors the strategy's layers)
             began = time.monotonic()
             spec = compile_assignable(self.scenario, agent.name)
-            result = self.backend.solve(spec.compiled.spec(), self.options)
-            stepper = _stepper(result)
+            result = self._solve(spec)
             made.append(
                 Synthesis(agent.name, agent.objective, result, None, time.monotonic() - began)
             )
             undecided(made[-1])
-            if stepper is None:
+            controller = _controller(agent, spec, result)
+            if controller is None:
                 reason = f"{agent.name}'s assignable spec is {result.verdict.value}"
                 return Update(
                     controllers,
@@ -62,19 +64,20 @@ class AssignableCoordination:
                     (),
                     team.operator_needed(agent.name, reason),
                 )
-            compiled = spec.compiled
             self.specs[agent.name] = spec
-            controllers[agent.name] = SymbolicController(
-                agent.name,
-                agent.objective,
-                compiled.encoding,
-                stepper,
-                compiled.avoided,
-                initial_bits(stepper.strategy),
-            )
+            controllers[agent.name] = controller
             self.requests[agent.name] = (False, None)
         refreshed = self.refresh(team.replace(controllers={**team.controllers, **controllers}))
         return dataclasses.replace(refreshed, controllers=controllers, syntheses=tuple(made))
+
+    def _solve(self, spec: AssignableAgent) -> SynthResult:
+        """By explicit search where that is exact (synth/assignable_graph.py: the same
+        winning set and moves as the fixpoints), else the backend on the spec's text."""
+        if self.options.graph and isinstance(self.backend, BuiltinBackend):
+            result = solve_assignable(spec, self.options)
+            if result is not None:
+                return result
+        return self.backend.solve(spec.compiled.spec(), self.options)
 
     def refresh(self, team: Team) -> Update:
         """The blocked agent waits, the helper is sent to its nearest resolution state."""
@@ -97,10 +100,22 @@ class AssignableCoordination:
         return self.specs[agent.name].next_inputs(controller.values(), wait, goal)
 
 
-def _stepper(result: SynthResult) -> Stepper | None:
-    """The strategy's stepper, or None without a strategy. A strategy in memory is a BDD
-    one, never a graph's: an assignable spec has inputs. Its move relations are not built:
-    a step cofactors the strategy's layers instead (`Stepper.moves_from`)."""
+def _controller(
+    agent: Agent, spec: AssignableAgent, result: SynthResult
+) -> SymbolicController | AssignableGraphController | None:
+    """The agent's controller on its strategy, or None without a strategy. On BDDs its move
+    relations are not built: a step cofactors the strategy's layers (`Stepper.moves_from`)."""
+    compiled = spec.compiled
+    if isinstance(result.symbolic, AssignableStrategy):
+        return AssignableGraphController.started(agent.name, agent.objective, result.symbolic)
     if not isinstance(result.symbolic, SymbolicStrategy):
         return None
-    return Stepper(result.symbolic)
+    stepper = Stepper(result.symbolic)
+    return SymbolicController(
+        agent.name,
+        agent.objective,
+        compiled.encoding,
+        stepper,
+        compiled.avoided,
+        initial_bits(stepper.strategy),
+    )
