@@ -1,0 +1,92 @@
+"""The three case studies run live: `teamsynth run --live` against `teamsynth robot-sim`, two
+real processes, on each transport. Each completes with the paper's narrative; with robots of
+equal speeds the door's run makes exactly `simulate`'s decisions (its golden trace's events),
+and a run whose robots differ in speed still completes, the fast one taking more turns."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from support.live import live_run, narrative, untimed
+from teamsynth.runtime.trace import read_trace
+
+GOLDEN = Path(__file__).parent / "golden"
+TRANSPORTS = ("jsonl", "lcm")
+
+
+def golden_events(case: str) -> list[dict]:
+    trace = read_trace(f"{GOLDEN}/{case}.jsonl")
+    return [e.to_json() for _, e in trace.events()]
+
+
+@pytest.mark.parametrize("transport", TRANSPORTS)
+def test_door_live_with_equal_speeds_makes_simulates_decisions(transport, tmp_path):
+    run = live_run("scenarios/door.yaml", transport, tmp_path)
+    assert (run.returncode, run.end["outcome"]) == (0, "completed"), run.stderr
+    assert untimed(run.events()) == untimed(golden_events("door"))
+    ticks = [line for line in run.trace if line["type"] == "tick"]
+    assert all("wall_s" in t for t in ticks)
+    assert [t["wall_s"] for t in ticks] == sorted(t["wall_s"] for t in ticks)
+
+
+@pytest.mark.parametrize("transport", TRANSPORTS)
+@pytest.mark.parametrize("case", ["scouting", "chain"])
+def test_case_study_live_tells_the_papers_story(case, transport, tmp_path):
+    """Digit asks, the quadcopter senses the region, each obstacle is resolved as in
+    `simulate`; the resolution arrives with the sensing robot's report, one turn after
+    simulate's, so the ticks after it may differ, not the story."""
+    run = live_run(f"scenarios/{case}.yaml", transport, tmp_path)
+    assert (run.returncode, run.end["outcome"]) == (0, "completed"), run.stderr
+    assert narrative(run.events()) == narrative(golden_events(case))
+    assert run.end["rejected"] == 0
+
+
+def test_robots_of_different_speeds_advance_independently(tmp_path):
+    """Digit at a quarter of the quadcopter's speed: the quadcopter takes its turns while
+    Digit crosses a cell, and the run completes as the paper tells it."""
+    run = live_run(
+        "scenarios/door.yaml",
+        "jsonl",
+        tmp_path,
+        sim_args=("--speed", "40", "--speed-of", "digit=10"),
+    )
+    assert (run.returncode, run.end["outcome"]) == (0, "completed"), run.stderr
+    assert narrative(run.events()) == narrative(golden_events("door"))
+    gotos = [c for c in run.commands if c["kind"] == "goto"]
+    quad, digit = (sum(c["agent"] == a for c in gotos) for a in ("quad", "digit"))
+    # the quadcopter is not made to wait for Digit at every step: in the time Digit takes to
+    # walk its waypoints, the quadcopter is sent more of its own than in lockstep
+    ticks = [line for line in run.trace if line["type"] == "tick"]
+    moved_alone = sum(
+        1
+        for a, b in zip(ticks, ticks[1:], strict=False)
+        if a["agents"]["quad"]["cell"] != b["agents"]["quad"]["cell"]
+        and a["agents"]["digit"] == b["agents"]["digit"]
+    )
+    assert moved_alone > 5, (quad, digit)
+
+
+def test_a_live_trace_replays_plots_and_diffs(tmp_path):
+    """The live trace is simulate's: `trace diff` against the golden trace finds only the
+    live header and end fields, `plot` draws it."""
+    from click.testing import CliRunner
+
+    from teamsynth.cli import main
+
+    run = live_run("scenarios/door.yaml", "jsonl", tmp_path)
+    trace = tmp_path / "door-jsonl.jsonl"
+    result = CliRunner().invoke(main, ["trace", "diff", str(trace), f"{GOLDEN}/door.jsonl"])
+    changed = [
+        line
+        for line in result.output.splitlines()
+        if line[:1] in "+-" and not line.startswith(("---", "+++"))
+    ]
+    assert all(line.startswith(("-header: live", "-end: ")) for line in changed), changed
+    picture = tmp_path / "door.png"
+    assert CliRunner().invoke(main, ["plot", str(trace), "-o", str(picture)]).exit_code == 0
+    assert picture.stat().st_size > 0
+    assert json.loads(trace.read_text().splitlines()[0])["live"]["transport"] == "jsonl"
+    assert run.returncode == 0
