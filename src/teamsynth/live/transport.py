@@ -137,4 +137,4 @@ class Lcm:
         return False  # LCM has no connection to lose; silence is noticed by its timeout
 
     def close(self) -> None:
-        self._lcm = None
+        """Nothing to do: LCM's sockets close with the LCM object."""
