@@ -71,7 +71,8 @@ def test_a_run_past_its_wall_time_is_a_timeout_and_retry_failed_runs_it_again(
 ) -> None:
     db = tmp_path / "c.duckdb"
     # 0.05 s is less than a Python interpreter takes to start: every run is killed
-    assert run("campaign", _campaign(tmp_path, limit=0.05), "--db", db, "-q").exit_code == 0
+    timed_out = run("campaign", _campaign(tmp_path, limit=0.05), "--db", db, "-q", "--spawn")
+    assert timed_out.exit_code == 0, timed_out.output
     with Store(db, read_only=True) as store:
         rows = store.rows()
     assert [r["outcome"] for r in rows] == ["timeout"] * 4
@@ -148,10 +149,14 @@ class _Interrupted:
         self.after = after
 
     def records(self, tasks: Iterable[Task]) -> Iterator[dict[str, Any]]:
-        for i, task in enumerate(tasks):
-            if i == self.after:
-                raise KeyboardInterrupt
-            yield run_task(task)
+        server = ForkServer()
+        try:
+            for i, task in enumerate(tasks):
+                if i == self.after:
+                    raise KeyboardInterrupt
+                yield run_task(task, server)
+        finally:
+            server.close()
 
 
 def test_an_interrupted_campaign_keeps_the_runs_it_finished(tmp_path: Path) -> None:
