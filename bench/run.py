@@ -711,6 +711,7 @@ def main(argv: list[str] | None = None) -> int:
     rows: list[Row] = []
     scale_results: list = []
     campaign: dict | None = None
+    live: dict | None = None
     started = time.monotonic()
     try:
         run_all(cases, args, rows, out, err, binary)
@@ -720,6 +721,11 @@ def main(argv: list[str] | None = None) -> int:
             import campaign_bench
 
             campaign = campaign_bench.bench_part(args.quick, args.out_dir, err.print)
+        live_wanted = args.only is None or re.search(args.only, "live")
+        if live_wanted and not args.no_scale:  # issue 13: command latency, whole live runs
+            import live_bench
+
+            live = live_bench.bench_part(args.quick, args.out_dir, err.print)
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: reporting what was measured[/]")
     rows = [r for r in rows if r.check is not None]
@@ -737,6 +743,8 @@ def main(argv: list[str] | None = None) -> int:
         for line in scale.summary_lines(scale_results):
             console.print(line, markup=False, highlight=False)
     for line in campaign["lines"] if campaign else []:
+        console.print(line, markup=False, highlight=False)
+    for line in live["lines"] if live else []:
         console.print(line, markup=False, highlight=False)
     if not args.no_plot:
         import plot
