@@ -507,6 +507,7 @@ def latency_record(latencies: Iterable[float]) -> dict[str, Any]:
     return {
         "commands": len(values),
         "latency_median_s": round(statistics.median(values), 6),
+        "latency_p90_s": round(values[int(0.9 * (len(values) - 1))], 6),
         "latency_max_s": round(values[-1], 6),
     }
 
