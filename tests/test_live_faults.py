@@ -58,6 +58,10 @@ def test_a_robot_that_stops_reporting_is_held_and_an_operator_is_needed(tmp_path
     assert "robot digit has not reported for 0.5 s" in last["reason"]
     tail = [(c["kind"], c["agent"]) for c in run.commands[-3:]]
     assert tail == [("hold", "quad"), ("hold", "digit"), ("end", "*")]
+    # held at half the timeout, before the run ended: nothing but that hold went to it since
+    to_digit = [c["kind"] for c in run.commands[:-3] if c["agent"] == "digit"]
+    assert to_digit[-1] == "hold"
+    assert "robot digit silent for" in run.stderr and ": held" in run.stderr
 
 
 def test_messages_are_applied_in_the_order_of_their_stamps():

@@ -114,10 +114,12 @@ class Robot:
     acted_from: dict[int, int] = field(default_factory=dict)
     #: the kind of the last command sent (a hold is not repeated)
     last_kind: str = ""
+    #: silent for half the robot timeout: told to hold, and given no turn until it speaks
+    silenced: bool = False
 
     @property
     def ready(self) -> bool:
-        return not self.waiting and not self.held
+        return not self.waiting and not self.held and not self.silenced
 
 
 @dataclass(frozen=True)
@@ -267,7 +269,7 @@ class LiveService:
                 continue
             heapq.heappush(self.inbox, (o.stamp, self.received, received, o))
             robot = self.robots[o.agent]
-            robot.heard, robot.connected = max(robot.heard, received), True
+            robot.heard, robot.connected, robot.silenced = max(robot.heard, received), True, False
         now = self.clock()
         while self.inbox and (
             self.inbox[0][2] + self.live.reorder_window <= now or self.end.transport.closed
@@ -343,11 +345,16 @@ class LiveService:
         return g.cell(row, col)
 
     def silent(self) -> str | None:
-        """The first robot (by name order of the scenario) silent for too long."""
-        now = self.clock()
+        """The first robot (in the scenario's order) silent for the robot timeout. One
+        silent for half of it is held: told to hold, and given no turn until it speaks."""
+        now, timeout = self.clock(), self.live.robot_timeout
         for name, robot in self.robots.items():
-            if now - robot.heard > self.live.robot_timeout:
+            if now - robot.heard > timeout:
                 return name
+            if robot.connected and not robot.silenced and now - robot.heard > timeout / 2:
+                log.warning("robot %s silent for %.3g s: held", name, now - robot.heard)
+                robot.silenced = True
+                self.send(robot, self.hold(name))
         return None
 
     # ---- commands out ----------------------------------------------------------------
