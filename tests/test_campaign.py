@@ -140,6 +140,16 @@ def test_a_scenario_that_fails_is_recorded_with_its_reason_and_the_others_still_
     assert all(r["outcome"] not in FAILED for r in good)
 
 
+def test_a_run_over_its_memory_limit_is_recorded_as_such() -> None:
+    text = """\
+scenarios: {generate: {size: 101, open: true, fliers: 1, walkers: 1}}
+limits: {memory_mib: 64}
+"""
+    record = run_task(campaign_tasks(parse_campaign(text, "big.yaml"))[0])
+    assert record["outcome"] == "memory limit" and not record["success"]
+    assert record["reason"].startswith("memory limit of 64 MiB reached while ")
+
+
 class _Interrupted:
     """An engine whose user presses Ctrl-C after `after` runs."""
 
