@@ -7,7 +7,7 @@ import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 from rich.console import Console
@@ -25,6 +25,9 @@ from teamsynth.cli.exits import reports_errors
 from teamsynth.cli.options import at_least, output_options, path_option
 from teamsynth.io import check_outputs, write_atomically
 from teamsynth.view.terminal import consoles
+
+if TYPE_CHECKING:
+    from teamsynth.campaign.report import Summary
 
 
 class _RunByDefault(click.Group):
@@ -195,7 +198,13 @@ def report(
     if as_json:
         click.echo(json.dumps(s.to_json()))
         return
-    table = Table(title=f"{Path(db).stem}: {s.runs} runs", caption="ticks and times: medians")
+    for table in summary_tables(s, Path(db).stem):
+        out.print(table)
+
+
+def summary_tables(s: Summary, title: str) -> list[Table]:
+    """The report's two tables: the groups (size, team, --by) and the outcome counts."""
+    table = Table(title=f"{title}: {s.runs} runs", caption="ticks and times: medians")
     for column in ("grid", "team", *s.by, "runs", "succeeded", "failed", "ticks",
                    "synthesis s", "resynthesis s"):  # fmt: skip
         numeric = column not in ("grid", "team", *s.by)
@@ -207,13 +216,12 @@ def report(
             str(g.failed), _number(g.median_ticks, "{:g}"),
             _number(g.median_synthesis_s, "{:.4f}"), _number(g.median_resynthesis_s, "{:.4f}"),
         )  # fmt: skip
-    out.print(table)
     outcomes = Table(title="outcomes")
     outcomes.add_column("outcome")
     outcomes.add_column("runs", justify="right")
     for outcome, n in s.outcomes:
         outcomes.add_row(outcome, str(n))
-    out.print(outcomes)
+    return [table, outcomes]
 
 
 def _number(value: float | None, form: str) -> str:
