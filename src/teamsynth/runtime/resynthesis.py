@@ -30,6 +30,7 @@ from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Objective, Patrol, Scenario, Sight
 from teamsynth.scenario.motion import State, cell_of
 from teamsynth.synth.agent import solve_agent
+from teamsynth.synth.assignable_graph import AssignableStrategy
 from teamsynth.synth.backend import Backend
 from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
 from teamsynth.synth.order import current_order, merged
@@ -112,7 +113,8 @@ def synthesize(
             compiled.encoding,
             result.strategy,
             compiled.avoided,
-            symbolic=result.symbolic,
+            # an assignable spec's explicit solution never comes this way (no automaton)
+            symbolic=None if isinstance(result.symbolic, AssignableStrategy) else result.symbolic,
         ).started_at(state, _initial_inputs(compiled, state, others))
     return Synthesis(agent, objective, result, controller, time.monotonic() - began)
 
