@@ -4,6 +4,7 @@ outcomes). Plain data out; the command line renders the tables."""
 
 from __future__ import annotations
 
+import dataclasses
 import io
 from dataclasses import dataclass
 from typing import Any
@@ -107,19 +108,21 @@ def summary(store: Store, by: tuple[str, ...] = ()) -> Summary:
     outcomes = store.query(
         "SELECT outcome, count(*) AS n FROM runs GROUP BY outcome ORDER BY n DESC, outcome"
     )
-    firsts = store.query("SELECT coalesce(flatten(list(first_synthesis_times)), []) FROM runs")[0][
-        0
-    ]
-    resyntheses = store.query("SELECT coalesce(flatten(list(resynthesis_times)), []) FROM runs")[0][
-        0
-    ]
+    measured = [f.name for f in dataclasses.fields(Group) if f.name != "by"]
     return Summary(
-        tuple(Group(*row[:10], by=tuple(row[10:])) for row in groups),
+        tuple(
+            Group(**dict(zip(measured, row, strict=False)), by=tuple(row[10:])) for row in groups
+        ),
         by,
         tuple((str(o), int(n)) for o, n in outcomes),
-        tuple(firsts),
-        tuple(resyntheses),
+        _every(store, "first_synthesis_times"),
+        _every(store, "resynthesis_times"),
     )
+
+
+def _every(store: Store, column: str) -> tuple[float, ...]:
+    """Every value of a list column, over all runs."""
+    return tuple(store.query(f"SELECT coalesce(flatten(list({column})), []) FROM runs")[0][0])
 
 
 def picture(s: Summary, title: str) -> bytes:
