@@ -240,6 +240,16 @@ def test_bad_command_lines_are_one_error_line(tmp_path: Path, args: list, patter
                           pattern)  # fmt: skip
 
 
+def test_the_ray_engine_without_ray_installed_is_one_error_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray: ImportError
+    result = run("campaign", _campaign(tmp_path), "--engine", "ray", "--db", tmp_path / "c.db")
+    assert_one_error_line(
+        result, r"error: --engine ray needs Ray: pip install 'teamsynth\[cluster\]'"
+    )
+
+
 def test_a_file_that_is_not_a_campaign_database_is_refused(tmp_path: Path) -> None:
     other = tmp_path / "other.duckdb"
     duckdb.connect(str(other)).execute("CREATE TABLE t (x INTEGER)").close()

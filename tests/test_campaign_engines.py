@@ -3,11 +3,13 @@ on a real local Ray cluster the test starts (offline: no dashboard, no usage rep
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 
 import pytest
 
+from support.cli_run import run
 from teamsynth.campaign.execute import LocalEngine, RayEngine
 from teamsynth.campaign.run import run_campaign
 from teamsynth.campaign.spec import load_campaign
@@ -42,3 +44,13 @@ def test_local_and_ray_engines_record_the_same_runs(tmp_path: Path, ray_cluster)
         assert here == there, here["run_id"]
     assert len({r["outcome"] for r in local}) >= 1
     assert all(r["ticks"] and r["syntheses"] for r in local)
+
+
+def test_the_command_line_runs_a_campaign_on_ray(tmp_path: Path, ray_cluster) -> None:
+    path = tmp_path / "c.yaml"
+    path.write_text(
+        "scenarios: {generate: {size: 7, fliers: 1, walkers: 1}}\nseeds: 2\nrun: {cycles: 1}\n"
+    )
+    result = run("campaign", path, "--engine", "ray", "--db", tmp_path / "c.duckdb", "--json")
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["ran"] == 2

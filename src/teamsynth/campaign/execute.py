@@ -136,16 +136,18 @@ class RayEngine:
         self.jobs = jobs
         self.address = address
         self.fork = fork
+        _import_ray()  # missing, it is one error line before any work
 
     def records(self, tasks: Iterable[Task]) -> Iterator[dict[str, Any]]:
         ray = _import_ray()
         started = not ray.is_initialized()
         if started:
             os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # never phone home
+            quiet = {"log_to_driver": False, "logging_level": "ERROR"}  # progress is ours
             if self.address:
-                ray.init(address=self.address, log_to_driver=False)
+                ray.init(address=self.address, **quiet)
             else:
-                ray.init(num_cpus=self.jobs, include_dashboard=False, log_to_driver=False)
+                ray.init(num_cpus=self.jobs, include_dashboard=False, **quiet)
         try:
             remote = ray.remote(num_cpus=1, max_retries=0)(
                 run_in_fork_server if self.fork else run_task
