@@ -215,3 +215,16 @@ def test_bad_known_cells_and_agents_are_one_error_line():
         run("explain", corridor, "--agent", "north"),
         r"error: unknown agent 'north'; agents are: west, east",
     )
+
+
+def test_synthesize_explain_adds_the_explanation_to_an_unrealizable_result(tmp_path):
+    r = run("synthesize", SCENARIOS / "corridor.yaml", "--explain", "--json", "-o", tmp_path)
+    assert r.exit_code == 1, r.output
+    rows = json.loads(r.stdout)["agents"]
+    assert [row["explanation"]["agent"] for row in rows] == ["west", "east"]
+    assert "keeping clear of west" in rows[1]["explanation"]["sentence"]
+    spec = tmp_path / "never.slugsin"
+    spec.write_text("[INPUT]\n[OUTPUT]\nx\n[SYS_TRANS]\n! x'\n[SYS_LIVENESS]\nx\n")
+    r = run("synthesize", spec, "--explain", "--no-color")
+    assert r.exit_code == 1 and f"{spec}:5  SYS_TRANS" in r.stdout
+    assert "then step 0 again, for ever" in r.stdout

@@ -25,7 +25,7 @@ from teamsynth.cli.options import (
 from teamsynth.errors import Location
 from teamsynth.io import check_outputs, folder_atomically, write_all_atomically, write_atomically
 from teamsynth.scenario.paths import is_scenario_path
-from teamsynth.synth.result import Semantics, SynthOptions, SynthResult
+from teamsynth.synth.result import Semantics, SynthOptions, SynthResult, Verdict
 from teamsynth.view.terminal import consoles, progress, render_result, render_team
 
 
@@ -97,6 +97,11 @@ def check(scenario: str) -> None:
     help="Decide realizability only; skip building the explicit strategy.",
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
+@click.option(
+    "--explain",
+    is_flag=True,
+    help="If unrealizable, also say why, as `teamsynth explain` does (in --json: explanation).",
+)
 @backend_options
 @memory_option
 @output_options
@@ -108,6 +113,7 @@ def synthesize(
     counterstrategy: str | None,
     check_only: bool,
     as_json: bool,
+    explain: bool,
     backend: str,
     synth: SynthOptions,
     memory_limit: int | None,
@@ -133,10 +139,10 @@ def synthesize(
     )
     with budget.memory_limit(memory_limit):
         if is_scenario_path(spec):
-            code = _synthesize_scenario(spec, options, backend, output, as_json, out, err)
+            code = _synthesize_scenario(spec, options, backend, output, as_json, out, err, explain)
         else:
             code = _synthesize_spec(
-                spec, options, backend, output, counterstrategy, as_json, out, err
+                spec, options, backend, output, counterstrategy, as_json, out, err, explain
             )
     # the result's BDDs were freed on return, Functions before their manager; left in this
     # frame, SystemExit's traceback keeps them alive and a later cyclic collection may free
@@ -153,6 +159,7 @@ def _synthesize_spec(
     as_json: bool,
     out: Console,
     err: Console,
+    explain: bool = False,
 ) -> int:
     from teamsynth.synth.run import synthesize_file
 
@@ -161,10 +168,21 @@ def _synthesize_spec(
         result, summary = synthesize_file(
             spec, options, backend, output, counterstrategy, bar.update
         )
+    why = None
+    if explain and result.verdict is Verdict.UNREALIZABLE:
+        from teamsynth.explain.sources import spec_subject
+
+        with progress(err, f"explaining {Path(spec).name}"):
+            why = _explained(spec_subject(spec), options)
+        summary["explanation"] = why.to_json()
     if as_json:
         click.echo(json.dumps(summary))
     else:
         render_result(out, summary)
+        if why is not None:
+            from teamsynth.view.explanation import render_explanation
+
+            render_explanation(out, why)
     _report_failure(spec, result)
     return result.verdict.exit_code
 
@@ -177,6 +195,7 @@ def _synthesize_scenario(
     as_json: bool,
     out: Console,
     err: Console,
+    explain: bool = False,
 ) -> int:
     from teamsynth.scenario.load import load_scenario
     from teamsynth.synth.team import synthesize_team
@@ -206,13 +225,35 @@ def _synthesize_scenario(
         }
         for o in outcomes
     ]
+    whys = []
+    if explain:
+        from teamsynth.compiler.compile import compile_agent
+        from teamsynth.explain.sources import agent_subject
+
+        with progress(err, f"explaining {scenario.name}"):
+            for row, o in zip(rows, outcomes, strict=True):
+                if o.result.verdict is Verdict.UNREALIZABLE:
+                    subject = agent_subject(scenario, compile_agent(scenario, o.agent))
+                    whys.append(_explained(subject, options))
+                    row["explanation"] = whys[-1].to_json()
     if as_json:
         click.echo(json.dumps({"scenario": scenario.name, "agents": rows}))
     else:
         render_team(out, scenario.name, rows, out_dir)
+        from teamsynth.view.explanation import render_explanation
+
+        for why in whys:
+            render_explanation(out, why)
     for o in outcomes:
         _report_failure(f"{spec} ({o.agent})", o.result)
     return max(o.result.verdict.exit_code for o in outcomes)
+
+
+def _explained(subject, options: SynthOptions):  # -> explain.explanation.Explanation
+    """`teamsynth explain`'s answer for a spec `synthesize` found unrealizable."""
+    from teamsynth.explain.explanation import ExplainOptions, explain
+
+    return explain(subject, ExplainOptions(robotics=options.semantics is Semantics.ROBOTICS))
 
 
 def _report_failure(source: str, result: SynthResult) -> None:

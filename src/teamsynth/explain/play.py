@@ -12,7 +12,7 @@ missing a guarantee: it meets every assumption on it) or the system has no legal
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
@@ -21,8 +21,8 @@ from teamsynth import budget
 from teamsynth.compiler.encoding import decode
 from teamsynth.explain.clauses import ClauseGame
 from teamsynth.explain.core import Core
-from teamsynth.slugs.automaton import Automaton
-from teamsynth.synth.counterstrategy import counterstrategy
+from teamsynth.synth.choice import BitValues
+from teamsynth.synth.counterstrategy import Mover, environment_winning_set, initial_states
 
 Values = dict[str, int | bool]
 
@@ -54,46 +54,67 @@ class Play:
 
 
 def winning_play(game: ClauseGame, core: Core, limit: int = 60) -> Play:
-    """The environment's play against the core (module docstring); `limit` bounds the
-    steps the system spends trying new states (see `follow`)."""
+    """The environment's play against the system (module docstring); `limit` bounds the
+    steps the system spends trying new states. Only the one play is built: the whole
+    counterstrategy graph holds every answer of the system, which on the moving-obstacle
+    specs costs hundreds of times the solve."""
     # the whole spec's play: the core's alone would let the system break every rule the
     # core leaves out (a robot could jump across the map), which explains nothing
     sym = game.symbolic(game.guarantees, game.assumptions)
+    check = budget.current().check
     with budget.current().running("computing the counterstrategy"), _quiet_dd():
-        a = counterstrategy(sym, game.robotics, budget.current().check)
-    return follow(a, game.spec.inputs, limit)
+        it = environment_winning_set(sym, check)
+        mover = Mover(sym, it)
+        meta: dict = {}
+        starts = initial_states(sym, it.losing, game.robotics, meta)
+        if not starts:
+            first = meta.get("initial_input")
+            stuck = decode(sym.inputs, first) if first is not None else None
+            return Play((), (), stuck_input=stuck, no_start=True)
+        return _follow(mover, starts[0], sym.inputs, sym.pre, limit, check)
 
 
-def follow(a: Automaton, inputs: tuple[str, ...], limit: int = 60) -> Play:
-    """The play of counterstrategy `a` from its first node; the system answers with its
-    first legal move to a node not yet played, for `limit` steps, then with its first legal
-    move, until a node comes round again; `inputs` are the spec's input bits."""
-    if not a.nodes:
-        first = a.meta.get("initial_input")
-        stuck = _values(inputs, first) if first is not None else None
-        return Play((), (), stuck_input=stuck, no_start=True)
-    seen: dict[int, int] = {}
-    order: list[int] = []
-    n = 0
-    while n not in seen:
-        seen[n] = len(order)
-        order.append(n)
-        answers = a.nodes[n].trans
-        if not answers:
-            break
-        # the system tries somewhere new while it can (a longer look at what it cannot
-        # escape), then its first answer, which closes the loop within `len(nodes)` steps
-        fresh = [m for m in answers if m not in seen] if len(order) < limit else []
-        n = fresh[0] if fresh else answers[0]
-    states = [decode(a.variables, a.nodes[k].state) for k in order]
+def _follow(
+    mover: Mover,
+    state: BitValues,
+    inputs: tuple[str, ...],
+    variables: tuple[str, ...],
+    limit: int,
+    check: Callable[[], None],
+) -> Play:
+    """From `state`, the environment's moves and the system's answers (module docstring)."""
+    memory = mover.fresh_memory(state)
+    seen: dict[tuple[BitValues, tuple[int, int]], int] = {}
+    visited: set[BitValues] = set()
+    states: list[BitValues] = []
+    while (state, memory) not in seen:
+        check()
+        seen[(state, memory)] = len(states)
+        states.append(state)
+        visited.add(state)
+        chosen, successors = mover.move(state, *memory)
+        if successors is None:
+            return _play(states, inputs, variables, stuck=decode(inputs, chosen))
+        # somewhere new while it can, then its first answer, which closes a loop (the
+        # counterstrategy's graph is finite)
+        fresh = [s for s in successors if s[0] not in visited] if len(states) < limit else []
+        state, after = (fresh or successors)[0]
+        memory = after if after is not None else mover.fresh_memory(state)
+    return _play(states, inputs, variables, loop_from=seen[(state, memory)])
+
+
+def _play(
+    states: list[BitValues],
+    inputs: tuple[str, ...],
+    variables: tuple[str, ...],
+    loop_from: int | None = None,
+    stuck: Values | None = None,
+) -> Play:
+    decoded = [decode(variables, s) for s in states]
     ins = {v.split("@", 1)[0] for v in inputs}
-    env = tuple({k: v for k, v in s.items() if k in ins} for s in states)
-    system = tuple({k: v for k, v in s.items() if k not in ins} for s in states)
-    last = order[-1]
-    dead = a.meta.get("dead_ends", {}).get(str(last))
-    if dead is not None:
-        return Play(env, system, stuck_input=_values(inputs, dead))
-    return Play(env, system, loop_from=seen.get(n))
+    env = tuple({k: v for k, v in s.items() if k in ins} for s in decoded)
+    system = tuple({k: v for k, v in s.items() if k not in ins} for s in decoded)
+    return Play(env, system, loop_from=loop_from, stuck_input=stuck)
 
 
 @contextmanager
@@ -108,7 +129,3 @@ def _quiet_dd() -> Iterator[None]:
         yield
     finally:
         logger.setLevel(level)
-
-
-def _values(inputs: tuple[str, ...], bits: list[int]) -> Values:
-    return decode(inputs, bits)

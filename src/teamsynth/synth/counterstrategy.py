@@ -324,8 +324,14 @@ class _Mover:
         return j, next_i
 
 
+#: public names for following one play (explain.play) without extracting the whole graph
+Mover = _Mover
+initial_states = _initial_states
+
 __all__ = [
     "CounterIterates",
+    "Mover",
+    "initial_states",
     "EnvLayer",
     "counterstrategy",
     "environment_winning_set",

@@ -56,7 +56,9 @@ def _play(console: Console, play: Play) -> None:
         )
         return
     if play.loop_from is not None:
-        ending = f"then steps {play.loop_from}-{len(play.inputs) - 1} again, for ever"
+        last = len(play.inputs) - 1
+        again = f"step {last}" if play.loop_from == last else f"steps {play.loop_from}-{last}"
+        ending = f"then {again} again, for ever"
     elif play.stuck_input is not None:
         ending = f"then the environment plays {_values(play.stuck_input)}: no legal answer"
     else:
