@@ -19,7 +19,14 @@ from functools import cache
 
 import pytest
 
-from support.explicit_gr1 import Solution, check_counterstrategy, check_strategy, members, solve
+from support.explicit_gr1 import (
+    ExplicitGame,
+    Solution,
+    check_counterstrategy,
+    check_strategy,
+    members,
+    solve,
+)
 from support.randspec import liveness_effect, random_spec
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
@@ -49,6 +56,9 @@ class EngineRun:
     counterstrategy: Automaton | None
     #: the engine's winning set as a bitset of oracle states, when the result keeps it
     win: int | None
+    #: the states on which the engine says its winning set is exact (synth/influence.py),
+    #: as a bitset; every state where None
+    domain: int | None = None
 
 
 @cache
@@ -61,7 +71,11 @@ def engine(seed: int, semantics: Semantics, recycle: bool = True) -> EngineRun:
     )
     result = BuiltinBackend().solve(spec, options)
     win = engine_winning_set(result, sol)
-    return EngineRun(result.verdict, result.strategy, result.counterstrategy, win)
+    iterates = getattr(result.symbolic, "iterates", None)
+    domain = getattr(iterates, "domain", None)
+    if domain is not None:
+        domain = bdd_states(result.symbolic.spec.mgr, domain, sol)
+    return EngineRun(result.verdict, result.strategy, result.counterstrategy, win, domain)
 
 
 @cache
@@ -104,6 +118,15 @@ def engine_winning_set(result: SynthResult, sol: Solution) -> int | None:
     return bdd_states(sym.mgr, iterates.winning, sol)
 
 
+def reached(game: ExplicitGame) -> int:
+    """The states a play can be in: initial (both init sections) or the successor of a
+    transition both players' relations allow."""
+    states = game.env_init & game.sys_init
+    for t in members(game.env_trans & game.sys_trans):
+        states |= 1 << (t >> game.n)
+    return states
+
+
 def bdd_states(mgr, u, sol: Solution) -> int:
     """The states of a BDD over unprimed variables, as a bitset of oracle states."""
     game = sol.game
@@ -140,8 +163,13 @@ def test_builtin_engine_agrees_with_explicit_oracle(seed, semantics):
         )
         return
     if result.win is not None:
-        assert result.win == sol.win, describe(
-            seed, semantics, f"engine's winning states {members(result.win)} != oracle's"
+        domain = sol.game.all_states if result.domain is None else result.domain
+        # a smaller game's winning set is exact where plays go: that must be all they reach
+        assert reached(sol.game) & ~domain == 0, describe(
+            seed, semantics, f"reachable states {members(reached(sol.game) & ~domain)} left out"
+        )
+        assert result.win & domain == sol.win & domain, describe(
+            seed, semantics, f"engine's winning states {members(result.win & domain)} != oracle's"
         )
     assert result.strategy is not None, describe(seed, semantics, "no explicit strategy")
     problems = check_strategy(sol.game, sol.win, result.strategy, semantics)

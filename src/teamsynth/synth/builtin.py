@@ -13,7 +13,7 @@ from teamsynth.budget import Budget
 from teamsynth.errors import SynthesisTimeout
 from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
-from teamsynth.synth import cudd
+from teamsynth.synth import cudd, influence
 from teamsynth.synth.backend import Capabilities, CheckedBackend
 from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
 from teamsynth.synth.order import adopt_if_smaller, following, static_order
@@ -79,8 +79,10 @@ class BuiltinBackend(CheckedBackend):
     ) -> SynthResult:
         with deadline.running("solving"):
             robotics = options.semantics is Semantics.ROBOTICS
+            # the same iterates on every state a play reaches, from smaller relations
+            smaller = influence.smaller_game(sym) if options.drop_irrelevant else None
             it = winning_set(
-                sym,
+                sym if smaller is None else smaller.spec,
                 options.recycle,
                 deadline,
                 _outer_iterations(deadline),
@@ -88,6 +90,8 @@ class BuiltinBackend(CheckedBackend):
                 per_goal=options.z_per_goal,
                 lost=_lost(sym, robotics) if options.stop_when_lost else None,
             )
+            if smaller is not None:
+                it = dataclasses.replace(it, domain=smaller.domain)
             ok = realizable(sym, it.winning, robotics)
         solved = time.monotonic()
         if it.complete:  # else `winning` only bounds the winning set: no size to report

@@ -41,6 +41,9 @@ class WinningIterates:
     layers: tuple[tuple[cudd.Function, ...], ...]
     outer_iterations: int
     complete: bool = True
+    #: the states on which `winning` and the layers are exact, where the fixpoints ran on a
+    #: smaller game (synth/influence.py): every state a play can reach; None: every state
+    domain: cudd.Function | None = None
 
 
 class _Budget:

@@ -54,6 +54,10 @@ class SynthOptions:
     #: solve a spec without inputs by explicit graph search where one is at hand (same
     #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
     graph: bool = True
+    #: run the fixpoints without the variables that cannot influence the game where that is
+    #: exact (the same verdict, and winning states wherever a play goes; where assumptions
+    #: about them are dropped, the strategy may pick other winning moves: synth/influence.py)
+    drop_irrelevant: bool = True
     reorder: bool = True
     #: use the variable order read off the formulas (integers compared with each other
     #: interleaved, see synth/order.py), without dynamic reordering, where it proves smaller

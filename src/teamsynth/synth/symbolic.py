@@ -12,9 +12,10 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from teamsynth import budget
-from teamsynth.slugs.formula import Formula, fold
+from teamsynth.slugs.formula import Formula, fold, variables
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Clause, Spec
-from teamsynth.synth import cudd
+from teamsynth.synth import cudd, influence
+from teamsynth.synth.influence import Relations
 
 
 def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
@@ -52,6 +53,9 @@ class SymbolicSpec:
     sys_trans: cudd.Function
     env_liveness: tuple[cudd.Function, ...]
     sys_liveness: tuple[cudd.Function, ...]
+    #: the transition relations split by what can influence the game (synth/influence.py),
+    #: where some clauses cannot; None where every clause can
+    parts: Relations | None = None
 
     @property
     def inputs(self) -> tuple[str, ...]:
@@ -97,6 +101,37 @@ def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
     return u
 
 
+def _and(mgr: cudd.BDD, us: list[cudd.Function]) -> cudd.Function:
+    out = mgr.true
+    for u in us:
+        out &= u
+    return out
+
+
+def _parts(
+    mgr: cudd.BDD,
+    split: influence.Split,
+    env_clauses: list[cudd.Function],
+    sys_clauses: list[cudd.Function],
+    spec: Spec,
+) -> Relations:
+    def side(us: list[cudd.Function], other: frozenset[int], want: bool) -> cudd.Function:
+        return _and(mgr, [u for i, u in enumerate(us) if (i in other) is want])
+
+    return Relations(
+        split.relevant,
+        env_relevant=side(env_clauses, split.env_other, False),
+        env_other=side(env_clauses, split.env_other, True),
+        sys_relevant=side(sys_clauses, split.sys_other, False),
+        sys_other=side(sys_clauses, split.sys_other, True),
+        dropped_assumptions=split.dropped_assumptions,
+        primed_assumptions=tuple(
+            any(v.endswith("'") for v in variables(spec.env_liveness[i].formula))
+            for i in split.dropped_assumptions
+        ),
+    )
+
+
 def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
     budget.current().advance()
     return formula_to_bdd(mgr, c.formula)
@@ -123,15 +158,34 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
         mgr.declare(v, v + "'")
     if order is not None:
         cudd.set_order(mgr, order)
+    env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
+    sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
+    # only inputs are irrelevant in the specs teamsynth writes (a teammate's position):
+    # without any, splitting is not worth holding every clause's BDD at once
+    if spec.inputs:
+        env_clauses = [_clause(mgr, c) for c in spec.env_trans]
+        sys_clauses = [_clause(mgr, c) for c in spec.sys_trans]
+        split = influence.split(
+            *(
+                [frozenset(mgr.support(u)) for u in us]
+                for us in (sys_liveness, env_clauses, sys_clauses, env_liveness)
+            )
+        )
+        parts = None if split.trivial else _parts(mgr, split, env_clauses, sys_clauses, spec)
+        env_trans, sys_trans = _and(mgr, env_clauses), _and(mgr, sys_clauses)
+    else:
+        parts = None
+        env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,
         env_init=_conjoin(mgr, spec.env_init),
         sys_init=_conjoin(mgr, spec.sys_init),
-        env_trans=_conjoin(mgr, spec.env_trans),
-        sys_trans=_conjoin(mgr, spec.sys_trans),
-        env_liveness=tuple(_clause(mgr, c) for c in spec.env_liveness) or (mgr.true,),
-        sys_liveness=tuple(_clause(mgr, c) for c in spec.sys_liveness) or (mgr.true,),
+        env_trans=env_trans,
+        sys_trans=sys_trans,
+        env_liveness=env_liveness or (mgr.true,),
+        sys_liveness=sys_liveness or (mgr.true,),
+        parts=parts,
     )
 
 
