@@ -8,6 +8,8 @@ from collections import deque
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from support.cli_run import assert_one_error_line, run
 from teamsynth.scenario.generate import Family, generate, layout, rooms_of
@@ -38,6 +40,45 @@ def test_every_generated_scenario_passes_check(tmp_path: Path, family: Family) -
 
 @pytest.mark.parametrize("family", FAMILIES, ids=lambda f: f.default_name())
 def test_no_room_is_cut_off_even_when_every_blocked_cell_is_a_wall(family: Family) -> None:
+    lay = layout(family)
+    closed = lay.walls | {h.cell for h in lay.hidden if h.traversable is False}
+    free = {(r, c) for r in range(lay.rows) for c in range(lay.cols)} - closed
+    assert _component(free, lay.agents[0].start) == free
+
+
+@st.composite
+def families(draw: st.DrawFn) -> Family:
+    counted = draw(st.booleans())
+    uncertain = draw(st.integers(0, 4)) if counted else None
+    return Family(
+        rows=draw(st.integers(5, 21)),
+        cols=draw(st.integers(5, 21)),
+        rooms=(draw(st.integers(1, 3)), draw(st.integers(1, 3))),
+        open=draw(st.booleans()) and not counted,
+        gaps=draw(st.none() | st.integers(1, 3)),
+        doors=draw(st.integers(0, 3)) if counted else None,
+        uncertain=uncertain,
+        blocked=draw(st.integers(0, uncertain)) if uncertain else None,
+        interior_walls=draw(st.integers(0, 3)),
+        fliers=draw(st.integers(0, 3)),
+        walkers=draw(st.integers(0, 3)),
+        objective=draw(st.sampled_from(["patrol", "visit"])),
+        seed=draw(st.integers(0, 1000)),
+    )
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(families())
+def test_any_family_is_refused_saying_why_or_passes_check_with_every_room_reachable(
+    family: Family,
+) -> None:
+    try:
+        text = generate(family)
+    except ValueError as e:
+        assert str(e) and "does not pass check" not in str(e), str(e)
+        return
+    s = parse_scenario(text)
+    assert len(s.agents) == family.fliers + family.walkers
     lay = layout(family)
     closed = lay.walls | {h.cell for h in lay.hidden if h.traversable is False}
     free = {(r, c) for r in range(lay.rows) for c in range(lay.cols)} - closed

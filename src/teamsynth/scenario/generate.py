@@ -324,7 +324,8 @@ def _team(
         start = rng.choice(here)
         taken.add(start)
         a = rng.choice([c for c in here if c != start])
-        b = rng.choice(_free(rooms[other].cells(margin), walls, {a}))
+        there = _free(rooms[other].cells(margin), walls, {a})
+        b = rng.choice(there or _free(rooms[other].cells(0), walls, {a}))
         counts[flier] += 1
         name = f"{'quad' if flier else 'digit'}{counts[flier]}"
         heading = None
