@@ -9,7 +9,7 @@ through bench/child.py like every other part. The figures are medians over `repe
 
     .venv/bin/python bench/explain_bench.py                 # every unrealizable spec
     .venv/bin/python bench/explain_bench.py --only 16x16    # a few
-    .venv/bin/python bench/run.py --explain-only            # the same, from the bench
+    .venv/bin/python bench/run.py --no-grid --no-scale      # the bench runs it too
 """
 
 from __future__ import annotations
@@ -74,12 +74,14 @@ def cases(only: str | None, corpus: Path = CORPUS) -> list[tuple[Path, str]]:
     return found
 
 
-def bench_part(only: str | None, repeat: int, limit_s: float, say) -> list[dict]:
+def bench_part(
+    only: str | None, repeat: int, limit_s: float, say, corpus: Path = CORPUS
+) -> list[dict]:
     """Every case measured; a row per case (`ratio`: explain / check, medians)."""
     from child import run_child
 
     rows = []
-    todo = cases(only)
+    todo = cases(only, corpus)
     for i, (path, semantics) in enumerate(todo, 1):
         say(f"[{i}/{len(todo)}] explain {path.name} ({semantics})")
         runs = []

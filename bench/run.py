@@ -573,6 +573,9 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--no-scale", action="store_true",
                    help="skip the scale part (and the campaign, whole runs too)")  # fmt: skip
     p.add_argument("--no-campaign", action="store_true", help="skip the campaign part")
+    p.add_argument("--no-explain", action="store_true",
+                   help="skip the explain part (issue 12: explain vs the check, unrealizable "
+                   "corpus specs; bench/explain_bench.py)")  # fmt: skip
     p.add_argument("--no-explicit", action="store_true", help="skip explicit extraction")
     p.add_argument("--no-plot", action="store_true", help="do not draw the picture")
     p.add_argument(
@@ -721,6 +724,16 @@ def main(argv: list[str] | None = None) -> int:
             import campaign_bench
 
             campaign = campaign_bench.bench_part(args.quick, args.out_dir, err.print)
+        if not (args.no_explain or args.no_corpus):  # issue 12: explain within 20x the check
+            import explain_bench
+
+            quick = "8x8|16x16|baby|cinderella" if args.quick else None
+            explained = explain_bench.bench_part(
+                args.only or quick, 1, args.timeout, err.print, args.corpus
+            )
+            write_atomically(args.out_dir / "explain.json", json.dumps(explained, indent=1))
+            for line in explain_bench.lines(explained):
+                console.print(line, markup=False, highlight=False)
         live_wanted = args.only is None or re.search(args.only, "live")
         if live_wanted and not args.no_scale:  # issue 13: command latency, whole live runs
             import live_bench
