@@ -378,3 +378,15 @@ def test_write_then_parse_gives_back_the_same_variables_and_formulas(seed):
         for c, d in zip(a, b, strict=True):
             assert same_function(c.formula, d.formula), f"{section}: {c.text!r} vs {d.text!r}"
     assert write_slugsin(second) == text
+
+
+def test_a_formula_read_before_is_reused_only_where_its_names_are_allowed():
+    """Formulas are kept across parses (resynthesis reads specs that differ in a few lines);
+    a kept formula must not let a name through that this spec does not allow there."""
+    first = parse_slugsin("[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n| a' b'\n")
+    again = parse_slugsin("[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n| a' b'\n")
+    assert again.sys_trans[0].formula is first.sys_trans[0].formula
+    with pytest.raises(SpecSyntaxError, match="'b'' is not allowed in ENV_TRANS"):
+        parse_slugsin("[INPUT]\na\n[OUTPUT]\nb\n[ENV_TRANS]\n| a' b'\n")
+    with pytest.raises(SpecSyntaxError, match=r"<spec>:6:3: unknown variable 'a''"):
+        parse_slugsin("[INPUT]\nc\n[OUTPUT]\nb\n[SYS_TRANS]\n| a' b'\n")

@@ -638,3 +638,15 @@ def test_corpus_translation_equals_slugs_compiler(path):
                 assert formula_to_bdd(mgr, x.formula) == formula_to_bdd(mgr, y.formula), x.text
         else:
             assert _same(mgr, a, b), section
+
+
+def test_a_line_translated_before_follows_the_declarations_of_this_spec():
+    """Translations are kept across compiles (resynthesis compiles specs that differ in a
+    few lines): the same line over an integer of another range, or an undeclared name, must
+    come out as this spec says."""
+    line = "[SYS_TRANS]\nx' = 2\n"
+    narrow = compile_structured("[OUTPUT]\nx:0...3\n" + line)
+    wide = compile_structured("[OUTPUT]\nx:0...7\n" + line)
+    assert narrow != wide and "x@2" in wide and "x@2" not in narrow
+    with pytest.raises(SpecSyntaxError, match="x"):
+        compile_structured("[OUTPUT]\ny:0...3\n" + line)

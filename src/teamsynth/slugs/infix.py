@@ -188,11 +188,35 @@ def _parse(text: str) -> Tree:
 
 def translate(text: str, ctx: Context) -> str:
     """The prefix slugsin formula of one infix line (`text` is the line as written)."""
+    # what a translation depends on: the line, the section's rules, and the declarations
+    # of the names in it (a line's position only shows in its errors, which are not kept)
+    key = (text, ctx.section, ctx.allowed, tuple(ctx.variables.get(n) for n in _names(text)))
+    done = _TRANSLATED.get(key)
+    if done is not None:
+        return done
     try:
         tree = _parse(text)
     except UnexpectedInput as e:
         raise _syntax_error(e, text, ctx) from None
-    return _Translator(ctx).formula(tree, primed=False)
+    done = _Translator(ctx).formula(tree, primed=False)
+    if len(_TRANSLATED) >= _KEPT:
+        _TRANSLATED.clear()
+    _TRANSLATED[key] = done
+    return done
+
+
+#: translations kept, like the parse trees (`_parse`): resynthesis compiles specs that
+#: differ from the last in a few lines, and translating a belief spec's teammate lines again
+#: cost a third of a Digit's resynthesis
+_TRANSLATED: dict[tuple, str] = {}
+_KEPT = 1 << 14
+_NAME = re.compile(r"[A-Za-z_.@][A-Za-z0-9_.@]*")
+
+
+@lru_cache(maxsize=1 << 14)
+def _names(text: str) -> tuple[str, ...]:
+    """The distinct names in a line (variables and keywords alike), in order."""
+    return tuple(dict.fromkeys(_NAME.findall(text)))
 
 
 _BINARY = {"conj": "& {} {}", "disj": "| {} {}", "xor": "^ {} {}", "imp": "| ! {} {}",

@@ -8,6 +8,7 @@ everything, primed outputs included.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 from teamsynth.budget import current
@@ -257,15 +258,23 @@ def _parse(text: str, source: str) -> Spec:
     extra_vars = tuple(v for lines in extra.values() for v in lines)
     declared = set(ins) | set(outs) | set(extra_vars)
     checks.counting(len(pending), "formula")
+    # variables of the extra sections are inputs of SLUGS's other modes: allowed where
+    # inputs are, so such specs read (backends then decide whether they can solve them)
+    allowed = {s: _allowed(s, ins + extra_vars, outs) for s in FORMULA_SECTIONS}
     for section, lineno, raw in pending:
         checks.advance()
-        # variables of the extra sections are inputs of SLUGS's other modes: allowed where
-        # inputs are, so such specs read (backends then decide whether they can solve them)
-        parser = _FormulaParser(
-            raw, lineno, source, _allowed(section, ins + extra_vars, outs), section
-        )
-        parser.declared = declared
-        clauses[section].append(Clause(parser.parse(), raw.strip(), lineno))
+        text = raw.strip()
+        # a formula read before stands if the section allows every name in it: its line
+        # number, and what else is declared, only show in errors, which are never kept
+        formula = _PARSED.get(text)
+        if formula is None or not allowed[section].issuperset(_names(text)):
+            parser = _FormulaParser(raw, lineno, source, allowed[section], section)
+            parser.declared = declared
+            formula = parser.parse()
+            if len(_PARSED) >= _KEPT:
+                _PARSED.clear()
+            _PARSED[text] = formula
+        clauses[section].append(Clause(formula, text, lineno))
     return Spec(
         inputs=ins,
         outputs=outs,
@@ -274,6 +283,21 @@ def _parse(text: str, source: str) -> Spec:
         source=source,
         text=text,
     )
+
+
+#: formulas kept across parses: resynthesis parses specs that differ from the last in a few
+#: lines (formulas are immutable, so specs may share them)
+_PARSED: dict[str, Formula] = {}
+_KEPT = 1 << 14
+
+
+@lru_cache(maxsize=1 << 14)
+def _names(text: str) -> frozenset[str]:
+    """The variable names (primed ones with their prime) in a formula line."""
+    return frozenset(t for t in text.split() if t not in _NOT_NAMES and not t.isdigit())
+
+
+_NOT_NAMES = frozenset((*BINARY, *UNARY, "$", "?"))
 
 
 def read_slugsin(path: str | Path) -> Spec:
