@@ -140,6 +140,21 @@ def test_a_scenario_that_fails_is_recorded_with_its_reason_and_the_others_still_
     assert all(r["outcome"] not in FAILED for r in good)
 
 
+def test_a_run_past_its_cpu_time_is_a_timeout_saying_so() -> None:
+    """The assignable spec of a 25x25 Digit takes far more than a second of CPU (README)."""
+    text = """\
+scenarios: {generate: {size: 25, fliers: 1, walkers: 1}}
+run: {coordination: assignable}
+limits: {cpu_s: 1}
+"""
+    server = ForkServer()
+    try:
+        record = run_task(campaign_tasks(parse_campaign(text, "slow.yaml"))[0], server)
+    finally:
+        server.close()
+    assert (record["outcome"], record["reason"]) == ("timeout", "CPU time limit of 1 s")
+
+
 def test_a_run_over_its_memory_limit_is_recorded_as_such() -> None:
     text = """\
 scenarios: {generate: {size: 101, open: true, fliers: 1, walkers: 1}}

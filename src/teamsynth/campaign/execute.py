@@ -40,7 +40,7 @@ def run_task(task: Task, server: ForkServer | None = None) -> dict[str, Any]:
     record: dict[str, Any] = {}
     if child.killed:
         record = {"outcome": "timeout", "reason": f"wall time limit of {limits.wall_s:g} s"}
-    elif child.out_of_cpu:
+    elif child.out_of_cpu and child.cpu_s >= limits.cpu_s - 0.5:  # not another SIGKILL
         record = {"outcome": "timeout", "reason": f"CPU time limit of {limits.cpu_s:g} s"}
     else:
         try:
