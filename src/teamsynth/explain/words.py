@@ -28,10 +28,12 @@ def sentence(scenario: Scenario, compiled: CompiledAgent, origins: Iterable[Orig
     others = list(dict.fromkeys(o.other for o in found if o.kind == "collision" and o.other))
     routes = Routes(scenario, compiled)
     pairs = [(x, y) for x, y in _legs(compiled) if x != y]
-    reach_any = isinstance(compiled.objective, Reach)
-    if reach_any and any(y in routes.reached(x, set(obstacles)) for x, y in pairs):
-        pairs = []  # one of the targets will do: no leg is cut off
-    for x, y in pairs:
+    cut_off = pairs
+    if isinstance(compiled.objective, Reach) and any(
+        y in routes.reached(x, set(obstacles)) for x, y in pairs
+    ):
+        cut_off = []  # one of a reach's targets will do: none of them is what is cut off
+    for x, y in cut_off:
         if y in routes.reached(x, set(obstacles)):
             continue
         target = f"{compiled.objective.kind} target {y}"

@@ -352,9 +352,10 @@ class _Run:
             "synthesis_s": round(sum(s.seconds for s in self.syntheses), 6),
         }
         needed = [e for t in self.ticks for e in t.events if isinstance(e, OperatorNeeded)]
+        why: dict[str, object] = {}
         if needed and needed[-1].explanation is not None:
-            end["explanation"] = dict(needed[-1].explanation)  # why, as data (issue 12)
-        return Trace(header, tuple(self.ticks), end)
+            why["explanation"] = dict(needed[-1].explanation)  # why, as data (issue 12)
+        return Trace(header, tuple(self.ticks), {**end, **why})
 
     def record(self, t: int) -> None:
         team, agents = self.team, {}
