@@ -240,7 +240,7 @@ class _Run:
         """Tick 0: the first controllers, and the configuration the run starts from."""
         self.apply(self.coordination.start(self.team))
         self.record(0)
-        self.seen[self.configuration()] = 0
+        self.seen[self.configuration(), frozenset()] = 0
 
     def tick(
         self,
@@ -266,7 +266,8 @@ class _Run:
         self.quiet = 0 if moved else self.quiet + 1
         if self.progressed(before) or len(self.syntheses) != syntheses:
             self.seen.clear()
-        again = self.seen.setdefault(self.configuration(), t)
+        # agents under way are part of where the team is: their waypoints are not reached yet
+        again = self.seen.setdefault((self.configuration(), moving), t)
         ended: tuple[Outcome, str] | None = None
         if self.completed():
             ended = Outcome.COMPLETED, self.completion_message()
