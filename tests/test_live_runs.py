@@ -70,23 +70,33 @@ def test_robots_of_different_speeds_advance_independently(tmp_path):
 
 
 def test_a_live_trace_replays_plots_and_diffs(tmp_path):
-    """The live trace is simulate's: `trace diff` against the golden trace finds only the
-    live header and end fields, `plot` draws it."""
+    """The live trace is simulate's: `trace diff` reads it and ignores its wall-clock stamps,
+    `plot` draws it and `replay` makes its HTML page."""
     from click.testing import CliRunner
 
     from teamsynth.cli import main
 
     run = live_run("scenarios/door.yaml", "jsonl", tmp_path)
+    assert run.returncode == 0, run.stderr
     trace = tmp_path / "door-jsonl.jsonl"
-    result = CliRunner().invoke(main, ["trace", "diff", str(trace), f"{GOLDEN}/door.jsonl"])
-    changed = [
-        line
-        for line in result.output.splitlines()
-        if line[:1] in "+-" and not line.startswith(("---", "+++"))
-    ]
-    assert all(line.startswith(("-header: live", "-end: ")) for line in changed), changed
-    picture = tmp_path / "door.png"
-    assert CliRunner().invoke(main, ["plot", str(trace), "-o", str(picture)]).exit_code == 0
-    assert picture.stat().st_size > 0
-    assert json.loads(trace.read_text().splitlines()[0])["live"]["transport"] == "jsonl"
-    assert run.returncode == 0
+    lines = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert lines[0]["live"]["transport"] == "jsonl"
+    later = tmp_path / "later.jsonl"  # the same run, stamped an hour later
+    later.write_text(
+        "".join(
+            json.dumps({**line, "wall_s": line["wall_s"] + 3600} if "wall_s" in line else line)
+            + "\n"
+            for line in lines
+        )
+    )
+    same = CliRunner().invoke(main, ["trace", "diff", str(trace), str(later)])
+    assert same.exit_code == 0 and "are the same run" in same.output, same.output
+    moved = [line for line in lines if line["type"] == "tick"][-1]
+    moved["agents"]["quad"]["cell"] += 1
+    later.write_text("".join(json.dumps(line) + "\n" for line in lines))
+    differs = CliRunner().invoke(main, ["trace", "diff", str(trace), str(later)])
+    assert differs.exit_code == 1 and "quad.cell" in differs.output
+    for command, out in (("plot", tmp_path / "door.png"), ("replay", tmp_path / "door.html")):
+        result = CliRunner().invoke(main, [command, str(trace), "-o", str(out)])
+        assert result.exit_code == 0, result.output
+        assert out.stat().st_size > 0

@@ -24,7 +24,7 @@ from support.required import unavailable
 
 ROOT = Path(__file__).resolve().parents[2]
 #: robots fast enough that a case study takes a second or two of motion
-FAST = ("--speed", "25")
+FAST = ("--speed", "60")
 
 
 def teamsynth_command() -> list[str]:

@@ -103,8 +103,11 @@ class RobotSimulator:
             now = time.monotonic()
             if timeout is not None and now - began > timeout:
                 return "timeout"
-            for received, data in self.end.transport.receive(self.options.step):
-                self.command(data, received)
+            batch = self.end.transport.receive(self.options.step)
+            if batch:  # the rest of a burst: the commands of one tick, written together
+                batch += self.end.transport.receive(0.001)
+            for _, data in batch:  # and started together, so equal robots arrive together
+                self.command(data, batch[0][0])
             now = time.monotonic()
             for robot in self.robots.values():
                 self.advance(robot, now)

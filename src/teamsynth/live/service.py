@@ -116,6 +116,9 @@ class Robot:
     last_kind: str = ""
     #: silent for half the robot timeout: told to hold, and given no turn until it speaks
     silenced: bool = False
+    #: the turns it has taken, and whether its last turn told it to hold (nothing to report)
+    turns: int = 0
+    stayed: bool = False
 
     @property
     def ready(self) -> bool:
@@ -209,7 +212,7 @@ class LiveService:
         run, steps, max_ticks = self.run, self.options.steps, self.options.max_ticks
         limit = max_ticks if steps is None else min(steps, max_ticks)
         by_steps = steps is not None and steps <= max_ticks
-        ready = [a for a in self.scenario.agents if self.robots[a.name].ready]
+        ready = self.eligible()
         moving = frozenset(n for n, r in self.robots.items() if not r.ready)
         before = dict(run.team.states)
         last = TickLimit(limit) if t == limit and not by_steps else None
@@ -220,6 +223,7 @@ class LiveService:
         self.walls.append(self.wall())
         events = run.ticks[-1].events
         for agent in ready:
+            self.robots[agent.name].turns += 1
             self.command(agent, before[agent.name], run.team.states[agent.name], events)
         self.cause = None
         if ended is not None:
@@ -231,15 +235,26 @@ class LiveService:
             return Outcome.TICK_LIMIT.value, message
         return None, ""
 
+    def eligible(self) -> list[Agent]:
+        """The agents that take a turn at the next tick, in the scenario's order: those whose
+        robots are ready, except that one told to hold waits for the teammates that have
+        taken fewer turns (its next turn comes after theirs, as in `simulate`; one that
+        arrived goes on at once, however far ahead)."""
+        least = min(r.turns for r in self.robots.values())
+        return [
+            a
+            for a in self.scenario.agents
+            if (r := self.robots[a.name]).ready and (not r.stayed or r.turns <= least)
+        ]
+
     def due(self) -> bool:
-        """Whether a tick is due: an agent is ready and either an observation made it so
+        """Whether a tick is due: an agent is eligible and either an observation made it so
         since the last tick, or no robot is under way (nothing else will happen); and no
         observation waits in the inbox (robots arriving together take their turns in one
         tick, as in `simulate`)."""
-        robots = self.robots.values()
-        if self.inbox or not any(r.ready for r in robots):
+        if self.inbox or not self.eligible():
             return False
-        return self.cause is not None or all(r.ready for r in robots)
+        return self.cause is not None or all(r.ready for r in self.robots.values())
 
     def await_robots(self) -> None:
         """Wait for every robot's first report: the run starts when the team is there."""
@@ -381,6 +396,7 @@ class LiveService:
             if o.cell not in robot.acted_from:
                 robot.acted_from[o.cell] = new
                 plan.append(self.act(name, o.cell))
+        robot.stayed = not plan
         if not plan:
             if robot.last_kind != "hold":
                 self.send(robot, self.hold(name))
