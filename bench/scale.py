@@ -135,7 +135,9 @@ CASES: tuple[ScaleCase, ...] = (
         "25x25 assignable",
         _generated(25, 4),
         coordination="assignable",
-        limit_s=600,
+        # a whole run takes ~30 s wall since the explicit search (before: over 300 s for a
+        # Digit's synthesis alone)
+        limit_s=120,
         targets=(Target("first_max_s", 10.0, "synthesis < 10 s per agent"),),
         size=25,
     ),
