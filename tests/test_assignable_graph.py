@@ -13,8 +13,11 @@ from collections import deque
 import pytest
 
 from support.controller_contract import RING, ControllerContract, ring
+from teamsynth import budget
+from teamsynth.budget import Budget
 from teamsynth.compiler.assignable import AssignableAgent, compile_assignable
 from teamsynth.compiler.encoding import encode
+from teamsynth.errors import MemoryLimitExceeded
 from teamsynth.runtime.assignable_graph_controller import AssignableGraphController
 from teamsynth.runtime.controller import Controller
 from teamsynth.runtime.executor import RunOptions, simulate
@@ -233,3 +236,24 @@ class TestAssignableGraphController(ControllerContract):
 @functools.cache
 def _ring_spec(agent: str) -> AssignableAgent:
     return compile_assignable(ring(), agent)
+
+
+def open_room(size: int) -> str:
+    rows = ["#" * size, *("#" + "." * (size - 2) + "#" for _ in range(size - 2)), "#" * size]
+    grid = "\n".join("    " + r for r in rows)
+    far = (size - 2) * size + size - 2
+    return (
+        f"name: room\ngrid:\n  map: |\n{grid}\nagents:\n  digit: {{capabilities: [push], "
+        f"motion: heading, start: {size + 1}, heading: E, patrol: [{size + 1}, {far}]}}\n"
+    )
+
+
+def test_a_goal_game_too_big_for_the_memory_limit_is_refused_before_it_is_built():
+    """20x20: 324 goals x 15,552 agent states, some 60 MB of arrays, against the 8 MiB a
+    limit below what the process holds leaves."""
+    spec = compile_assignable(parse_scenario(open_room(20), "room.yaml"), "digit")
+    with pytest.raises(MemoryLimitExceeded) as e, budget.watching_memory(1), Budget().active():
+        solve_assignable(spec, OPTIONS)
+    assert e.value.message == (
+        "memory limit of 1 MiB reached while solving (assignable graph search)"
+    )

@@ -209,11 +209,18 @@ class _Ranks:
     first successor; processed in increasing rank, so the first answer is the least. Nodes
     travel as (status, x) pairs of int32 arrays, node ids status * n + x only index."""
 
+    #: bytes per node: rank, stamp (int32), two done flags, a counter (int16)
+    NODE_BYTES = 12
+
     def __init__(self, game: WaitGame, seeds: np.ndarray, product: bool, deadline: Budget):
         self.game, self.deadline = game, deadline
         n = game.size
         self.n = n
         self.slices = len(game.goals) + 1 if product else 1
+        headroom = budget.headroom_bytes()
+        if headroom is not None and self.slices * n * self.NODE_BYTES > headroom:
+            # refused before allocating, as CUDD refuses at its ceiling
+            raise budget.memory_exceeded(deadline)
         self.u = self.slices - 1
         self.product = product
         self.reversed = tuple(
