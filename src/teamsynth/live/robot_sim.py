@@ -158,7 +158,10 @@ class RobotSimulator:
                 self.act(robot, c, robot.clock)
                 robot.current = None
                 continue
-            assert c.x is not None and c.y is not None and c.cell is not None  # noqa: S101
+            if c.x is None or c.y is None or c.cell is None:  # the service always sends them
+                robot.current = None
+                self.rejected += 1
+                continue
             dx, dy = c.x - robot.x, c.y - robot.y
             distance = math.hypot(dx, dy)
             metres_per_s = robot.speed * self.scenario.grid.cell_size
@@ -176,8 +179,7 @@ class RobotSimulator:
 
     def act(self, robot: SimRobot, c: Command, now: float) -> None:
         """Perform an action: a door opens, a region tells its truth."""
-        assert c.cell is not None  # noqa: S101
-        hidden = self.unresolved.pop(c.cell, None)
+        hidden = None if c.cell is None else self.unresolved.pop(c.cell, None)
         if hidden is None or hidden.traversable is None:
             outcome = "opened"
         else:

@@ -33,6 +33,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from teamsynth.errors import check
 from teamsynth.live.connect import End
 from teamsynth.live.messages import Command, MessageError, Observation
 from teamsynth.runtime.events import Event, OperatorNeeded, Resolved, TickLimit
@@ -177,7 +178,8 @@ class LiveService:
     @property
     def world(self) -> LiveWorld:
         world = self.run.team.world
-        assert isinstance(world, LiveWorld)  # noqa: S101 - set in __init__, kept by replace
+        check(isinstance(world, LiveWorld), "a live run's world is a LiveWorld")
+        assert isinstance(world, LiveWorld)  # for mypy; check() above is the invariant
         return world
 
     # ---- the service loop ------------------------------------------------------------
