@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from teamsynth import budget
 from teamsynth.explain.clauses import ClauseGame, ClauseInfo
 from teamsynth.explain.ddmin import ddmin
 
@@ -38,18 +39,19 @@ def find_core(game: ClauseGame, assumptions: bool = True) -> Core | None:
     the second step is skipped and every assumption is reported as needed."""
     began, solves = time.monotonic(), game.solves
     every = game.assumptions
-    if game.realizable(game.guarantees, every):
-        return None
-    core = ddmin(game.guarantees, lambda g: not game.realizable(g, every))
+    with budget.current().running("deciding realizability"):
+        if game.realizable(game.guarantees, every):
+            return None
+    with budget.current().running("finding the core of the guarantees"):
+        core = ddmin(game.guarantees, lambda g: not game.realizable(g, every))
     needed: list[int] = list(every)
     if assumptions:
 
         def keeps_smaller_realizable(a: list[int]) -> bool:
             return all(game.realizable([x for x in core if x != g], a) for g in core)
 
-        needed = ddmin(every, keeps_smaller_realizable)
-        if every and not needed and not keeps_smaller_realizable([]):
-            needed = list(every)  # ddmin assumes the whole list holds: a bug otherwise
+        with budget.current().running("finding the assumptions the core needs"):
+            needed = ddmin(every, keeps_smaller_realizable)
     return Core(tuple(core), tuple(needed), game.solves - solves, time.monotonic() - began)
 
 
