@@ -25,7 +25,8 @@ from teamsynth.runtime.symbolic_controller import Stepper, SymbolicController, i
 from teamsynth.scenario.load import parse_scenario
 from teamsynth.scenario.model import Scenario
 from teamsynth.scenario.motion import cell_of
-from teamsynth.synth.assignable_graph import INF, AssignableStrategy, Step, solve_assignable
+from teamsynth.synth.assignable_graph import AssignableStrategy, Step, solve_assignable
+from teamsynth.synth.assignable_ranks import INF
 from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
 from teamsynth.synth.result import SynthOptions, Verdict
 
