@@ -159,7 +159,7 @@ class _FormulaParser:
                     buffers.pop()
                     done = top.parts[-1]  # a buffer stands for its last entry
                 else:
-                    done = Formula(top.op, tuple(top.parts))
+                    done = _node(top.op, tuple(top.parts))
             else:
                 return done
 
@@ -186,7 +186,7 @@ class _FormulaParser:
                     col,
                 )
             raise self.error(f"unknown variable '{tok}'", col)
-        return Formula("var", name=tok)
+        return _node("var", (), tok)
 
 
 #: a line's formula checks the budget every so many tokens (a line may hold a whole spec)
@@ -284,6 +284,22 @@ def _parse(text: str, source: str) -> Spec:
         text=text,
     )
 
+
+def _node(op: str, args: tuple[Formula, ...], name: str | None = None) -> Formula:
+    """The one Formula of this shape: equal sub-formulas are one object, so that a fold
+    with a shared memo (the BDD build) computes each once for every clause that has it; a
+    belief spec's 75,000 nodes are 6,000 distinct ones."""
+    key = (op, name, *map(id, args))
+    found = _INTERNED.get(key)
+    if found is None:
+        if len(_INTERNED) >= _INTERNED_KEPT:
+            _INTERNED.clear()  # the keys' ids stay valid: the values keep their args alive
+        found = _INTERNED[key] = Formula(op, args, name)
+    return found
+
+
+_INTERNED: dict[tuple, Formula] = {}
+_INTERNED_KEPT = 1 << 18
 
 #: formulas kept across parses: resynthesis parses specs that differ from the last in a few
 #: lines (formulas are immutable, so specs may share them)

@@ -42,7 +42,8 @@ class WinningIterates:
     outer_iterations: int
     complete: bool = True
     #: the states on which `winning` and the layers are exact, where the fixpoints ran on a
-    #: smaller game (synth/influence.py): every state a play can reach; None: every state
+    #: smaller game (synth/influence.py): every state a play can reach, and more; None:
+    #: every state
     domain: cudd.Function | None = None
 
 

@@ -12,7 +12,7 @@ over the transition relations, every bit of a clause that constrains the next va
 relevant bit (one that mentions a primed R bit). The other bits (I) only constrain each
 other's next values. The fixpoints may then drop every transition clause and every
 environment liveness that mentions an I bit, where in every state a play can reach
-(`reachable`: initial, or the successor of some transition):
+(`reachable`: initial, or a successor of some transition; a superset of them is checked):
 
     (a) the environment can always keep its I clauses: ∀ R'_in. ENV_R → ∃ I'_in. ENV_I
     (b) the system can always keep its I clauses:
@@ -37,7 +37,7 @@ the game is solved as it is.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -119,18 +119,32 @@ class Relations:
     dropped_assumptions: tuple[int, ...]
     #: per dropped assumption: whether it mentions primed bits (a transition predicate)
     primed_assumptions: tuple[bool, ...]
+    #: every successor state a transition can have, and more (over primed bits: `reachable`)
+    successors: cudd.Function
+
+
+def successors(mgr: cudd.BDD, clauses: Iterable[cudd.Function], pre: set[str]) -> cudd.Function:
+    """A superset of the successors of all transitions, from the transition clauses one at a
+    time: each clause's own successors, conjoined. What it keeps out are the states the
+    clauses rule out whatever the state before, e.g. the out-of-range codes of an integer;
+    the exact set (one image of the whole relation) can cost more than a small solve."""
+    out = mgr.true
+    for u in clauses:
+        out &= mgr.exist(pre, u)
+    return out
 
 
 def reachable(sym: SymbolicSpec) -> cudd.Function:
-    """The states a play can be in: initial, or the successor of some transition."""
-    successors = cudd.and_exists(sym.env_trans, sym.sys_trans, set(sym.pre))
-    return (sym.env_init & sym.sys_init) | sym.unprime(successors)
+    """The states a play can be in, and more: initial, or a successor (`successors`)."""
+    assert sym.parts is not None
+    return (sym.env_init & sym.sys_init) | sym.unprime(sym.parts.successors)
 
 
 @dataclass(frozen=True)
 class SmallerGame:
-    """The game to run the fixpoints on, and the states where its iterates are the full
-    game's (the winning set may differ elsewhere, on states no play reaches)."""
+    """The game to run the fixpoints on, and states where its iterates are the full game's:
+    every state a play reaches, and more (the winning set may differ on states no play
+    reaches)."""
 
     spec: SymbolicSpec
     domain: cudd.Function

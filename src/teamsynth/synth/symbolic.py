@@ -18,9 +18,12 @@ from teamsynth.synth import cudd, influence
 from teamsynth.synth.influence import Relations
 
 
-def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
+def formula_to_bdd(
+    mgr: cudd.BDD, f: Formula, memo: dict[int, cudd.Function] | None = None
+) -> cudd.Function:
     """The BDD of `f`, bottom up without recursion; the budget is checked at every operator
-    (one line may hold a whole spec's worth of them)."""
+    (one line may hold a whole spec's worth of them). `memo`: the BDDs of sub-formulas
+    already built on `mgr` (shared by a spec's clauses, see `fold`)."""
     checks = budget.current()
 
     def leaf(g: Formula) -> cudd.Function:
@@ -38,7 +41,7 @@ def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
             return args[0] | args[1]
         return mgr.apply("xor", args[0], args[1])  # dd.cudd.Function has no `^`
 
-    return fold(f, leaf, node)
+    return fold(f, leaf, node, memo)
 
 
 @dataclass(eq=False)
@@ -94,10 +97,12 @@ class SymbolicSpec:
         return self.mgr.let(names, u) if names else u
 
 
-def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
+def _conjoin(
+    mgr: cudd.BDD, clauses: tuple[Clause, ...], memo: dict[int, cudd.Function]
+) -> cudd.Function:
     u = mgr.true
     for c in clauses:
-        u &= _clause(mgr, c)
+        u &= _clause(mgr, c, memo)
     return u
 
 
@@ -129,12 +134,19 @@ def _parts(
             any(v.endswith("'") for v in variables(spec.env_liveness[i].formula))
             for i in split.dropped_assumptions
         ),
+        successors=influence.successors(mgr, env_clauses + sys_clauses, set(spec.variables)),
     )
 
 
-def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
+def _clause(mgr: cudd.BDD, c: Clause, memo: dict[int, cudd.Function]) -> cudd.Function:
     budget.current().advance()
-    return formula_to_bdd(mgr, c.formula)
+    if len(memo) > _MEMO_KEPT:  # between clauses only: a fold reads back what it stored
+        memo.clear()
+    return formula_to_bdd(mgr, c.formula, memo)
+
+
+#: sub-formula BDDs a build keeps for the clauses after (a 64x64 map's spec has millions)
+_MEMO_KEPT = 1 << 17
 
 
 def build(spec: Spec, reorder: bool = True, order: list[str] | None = None) -> SymbolicSpec:
@@ -158,13 +170,14 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
         mgr.declare(v, v + "'")
     if order is not None:
         cudd.set_order(mgr, order)
-    env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
-    sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
+    memo: dict[int, cudd.Function] = {}  # what the clauses share is built once
+    env_liveness = tuple(_clause(mgr, c, memo) for c in spec.env_liveness)
+    sys_liveness = tuple(_clause(mgr, c, memo) for c in spec.sys_liveness)
     # only inputs are irrelevant in the specs teamsynth writes (a teammate's position):
     # without any, splitting is not worth holding every clause's BDD at once
     if spec.inputs:
-        env_clauses = [_clause(mgr, c) for c in spec.env_trans]
-        sys_clauses = [_clause(mgr, c) for c in spec.sys_trans]
+        env_clauses = [_clause(mgr, c, memo) for c in spec.env_trans]
+        sys_clauses = [_clause(mgr, c, memo) for c in spec.sys_trans]
         split = influence.split(
             *(
                 [frozenset(mgr.support(u)) for u in us]
@@ -175,12 +188,15 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
         env_trans, sys_trans = _and(mgr, env_clauses), _and(mgr, sys_clauses)
     else:
         parts = None
-        env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
+        env_trans, sys_trans = (
+            _conjoin(mgr, spec.env_trans, memo),
+            _conjoin(mgr, spec.sys_trans, memo),
+        )
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,
-        env_init=_conjoin(mgr, spec.env_init),
-        sys_init=_conjoin(mgr, spec.sys_init),
+        env_init=_conjoin(mgr, spec.env_init, memo),
+        sys_init=_conjoin(mgr, spec.sys_init, memo),
         env_trans=env_trans,
         sys_trans=sys_trans,
         env_liveness=env_liveness or (mgr.true,),
