@@ -22,15 +22,19 @@ otherwise r(s) = max over the environment's moves of the least r of the system's
 one where wait is false (a held state may stay in X_k; a hold that leads back to the state
 itself is that stay). The ranks are found backwards, a layer at a time, as an attractor with
 counters; the strategy's move from s is the least output among the legal successors of least
-rank (layer 0: when J_j holds, any successor in Z), the rule of `strategy.py`.
+rank (layer 0: when J_j holds, any successor in Z, or of rank 0 where s is held), the rule of
+`strategy.py`. The goal guarantee's game forgets the objective's memory where no move and no
+rank-0 state depends on it (`without_memory`: states differing only in memory are then
+bisimilar), which halves a patrol's.
 
 Where it is exact. When Z is the same for every status (a state's winning does not depend on
 which goal is pending, because every goal can be reached from every winning state), the own
 guarantees' ranks do not depend on the status either and are solved on x alone; the goal
 guarantee's ranks are solved on (status, x) for every goal at once. `solve_assignable` checks
 that condition at every step of the outer loop and answers None where it fails (a goal that
-some winning state cannot reach, e.g. an avoided cell), or where the spec has other inputs,
-or the objective is a visit: the caller then runs the fixpoints.
+some winning state cannot reach, e.g. a pocket a walker can enter and never leave), where
+the spec has other inputs (a teammate observed, avoided or believed in), or where the
+objective is a visit: the caller then runs the fixpoints.
 """
 
 from __future__ import annotations
