@@ -248,14 +248,20 @@ class _Run:
         agents: Sequence[Agent],
         moving: frozenset[str] = frozenset(),
         last: Event | None = None,
+        stop_after: Callable[[Agent], bool] | None = None,
     ) -> tuple[Outcome, str] | None:
         """Tick `t`: the turns of `agents`, in that order, then the tick recorded; the run's
         outcome and message if the tick ends it. `moving` are agents that take no turn but
         are under way (a live robot on its way to a waypoint): they count as moving, not as
-        standing still. `last` is noted when the tick ends nothing (the tick limit)."""
+        standing still. `last` is noted when the tick ends nothing (the tick limit). When
+        `stop_after(agent)` says so after a turn, the agents after it wait for the next tick
+        (a live robot's action whose outcome they would see): they count as under way."""
         before, syntheses = self.team, len(self.syntheses)
-        for agent in agents:
+        for i, agent in enumerate(agents):
             self.turn(agent)
+            if stop_after is not None and stop_after(agent):
+                moving = moving | {a.name for a in agents[i + 1 :]}
+                break
         self.still = frozenset(
             n for n, s in self.team.states.items() if s == before.states[n] and n not in moving
         )
