@@ -1,7 +1,7 @@
 """The three case studies run live: `teamsynth run --live` against `teamsynth robot-sim`, two
-real processes, on each transport. Each completes with the paper's narrative; with robots of
-equal speeds the door's run makes exactly `simulate`'s decisions (its golden trace's events),
-and a run whose robots differ in speed still completes, the fast one taking more turns."""
+real processes, on each transport. Each completes with the paper's narrative, and with robots
+of equal speeds makes exactly `simulate`'s decisions (its golden trace's events); a run whose
+robots differ in speed still completes, the fast one taking more turns."""
 
 from __future__ import annotations
 
@@ -23,25 +23,20 @@ def golden_events(case: str) -> list[dict]:
 
 
 @pytest.mark.parametrize("transport", TRANSPORTS)
-def test_door_live_with_equal_speeds_makes_simulates_decisions(transport, tmp_path):
-    run = live_run("scenarios/door.yaml", transport, tmp_path)
-    assert (run.returncode, run.end["outcome"]) == (0, "completed"), run.stderr
-    assert untimed(run.events()) == untimed(golden_events("door"))
-    ticks = [line for line in run.trace if line["type"] == "tick"]
-    assert all("wall_s" in t for t in ticks)
-    assert [t["wall_s"] for t in ticks] == sorted(t["wall_s"] for t in ticks)
-
-
-@pytest.mark.parametrize("transport", TRANSPORTS)
-@pytest.mark.parametrize("case", ["scouting", "chain"])
-def test_case_study_live_tells_the_papers_story(case, transport, tmp_path):
-    """Digit asks, the quadcopter senses the region, each obstacle is resolved as in
-    `simulate`; the resolution arrives with the sensing robot's report, one turn after
-    simulate's, so the ticks after it may differ, not the story."""
+@pytest.mark.parametrize("case", ["door", "scouting", "chain"])
+def test_case_study_live_with_equal_speeds_makes_simulates_decisions(case, transport, tmp_path):
+    """Each case study completes live with the paper's story, and with robots of equal
+    speeds the very events of `simulate` (its golden trace), in the same order: the tick
+    numbers may differ (an agent after the quadcopter waits for its sensing report in a tick
+    of its own), not what is decided."""
     run = live_run(f"scenarios/{case}.yaml", transport, tmp_path)
     assert (run.returncode, run.end["outcome"]) == (0, "completed"), run.stderr
     assert narrative(run.events()) == narrative(golden_events(case))
+    assert untimed(run.events()) == untimed(golden_events(case))
     assert run.end["rejected"] == 0
+    ticks = [line for line in run.trace if line["type"] == "tick"]
+    assert all("wall_s" in t for t in ticks)
+    assert [t["wall_s"] for t in ticks] == sorted(t["wall_s"] for t in ticks)
 
 
 def test_robots_of_different_speeds_advance_independently(tmp_path):

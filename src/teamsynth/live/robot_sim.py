@@ -196,12 +196,21 @@ class RobotSimulator:
         for cell, h in sorted(self.unresolved.items()):
             r, c = grid.row_col(cell)
             if abs(r - r0) + abs(c - c0) <= 1:
-                status = "closed" if h.traversable is None else "unknown"
+                status = self.status(robot.agent, h)
                 self.emit(
                     Observation(
                         "sensed", robot.agent.name, now, cell, obstacle=h.type, status=status
                     )
                 )
+
+    def status(self, agent: Agent, hidden: HiddenObstacle) -> str:
+        """What a robot's sensors tell of an obstacle: a door is closed; an uncertain region's
+        truth only a robot with the action that resolves it (sense) can tell."""
+        if hidden.traversable is None:
+            return "closed"
+        if self.scenario.obstacle_type(hidden.type).action not in agent.capabilities:
+            return "unknown"
+        return "traversable" if hidden.traversable else "not traversable"
 
     def report(self, robot: SimRobot, now: float) -> None:
         self.report_position(robot, now)

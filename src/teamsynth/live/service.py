@@ -40,7 +40,7 @@ from teamsynth.runtime.events import Event, OperatorNeeded, Resolved, TickLimit
 from teamsynth.runtime.executor import Outcome, RunEnded, RunOptions, _Run
 from teamsynth.runtime.trace import Tick, Trace, world_record
 from teamsynth.runtime.waypoints import cell_centre
-from teamsynth.runtime.world import Obstacle, World
+from teamsynth.runtime.world import Obstacle, Status, World
 from teamsynth.scenario.model import Agent, Grid, HiddenObstacle, Scenario
 from teamsynth.scenario.motion import Pose, State, cell_of
 
@@ -77,9 +77,11 @@ class LiveWorld(World):
         return [o for o in super().resolvable_from(agent, cell) if o.cell in self.awaiting]
 
     def reported(self, cell: int, type_: str, status: str) -> LiveWorld:
-        """The world with an obstacle a robot sensed (its first report counts)."""
+        """The world with an obstacle a robot sensed: its first report counts, and a later
+        one that tells the truth the first did not."""
         if cell in self.obstacles:
-            return self
+            told = status in ("traversable", "not traversable")
+            return self.told(cell, status) if told else self
         truth = {"traversable": True, "not traversable": False}.get(status)
         obstacles = {**self.obstacles, cell: Obstacle(HiddenObstacle(cell, type_, truth))}
         awaiting = self.awaiting | ({cell} if status == "unknown" else set())
@@ -218,13 +220,23 @@ class LiveService:
         moving = frozenset(n for n, r in self.robots.items() if not r.ready)
         before = dict(run.team.states)
         last = TickLimit(limit) if t == limit and not by_steps else None
+        turned: list[Agent] = []
+
+        def stop_after(agent: Agent) -> bool:
+            """An agent bound for where it resolves an obstacle whose outcome only its robot
+            will tell: the agents after it wait for that report, as in `simulate` they see
+            the obstacle resolved in the same tick."""
+            turned.append(agent)
+            here, acted = cell_of(run.team.states[agent.name]), self.robots[agent.name].acted_from
+            return any(o.cell not in acted for o in self.world.to_act_on(agent, here))
+
         try:
-            ended = run.tick(t, ready, moving, last)
+            ended = run.tick(t, ready, moving, last, stop_after)
         except RunEnded as stop:  # the blocks' own ends (deadlock, operator needed)
             ended = run.stopped(stop)
         self.walls.append(self.wall())
         events = run.ticks[-1].events
-        for agent in ready:
+        for agent in turned:
             self.robots[agent.name].turns += 1
             self.command(agent, before[agent.name], run.team.states[agent.name], events)
         self.cause = None
@@ -238,16 +250,19 @@ class LiveService:
         return None, ""
 
     def eligible(self) -> list[Agent]:
-        """The agents that take a turn at the next tick, in the scenario's order: those whose
-        robots are ready, except that one told to hold waits for the teammates that have
-        taken fewer turns (its next turn comes after theirs, as in `simulate`; one that
-        arrived goes on at once, however far ahead)."""
+        """The agents that take a turn at the next tick: those whose robots are ready, except
+        that one told to hold waits for the teammates that have taken fewer turns (its next
+        turn comes after theirs, as in `simulate`; one that arrived goes on at once, however
+        far ahead)."""
         least = min(r.turns for r in self.robots.values())
-        return [
+        ready = [
             a
             for a in self.scenario.agents
             if (r := self.robots[a.name]).ready and (not r.stayed or r.turns <= least)
         ]
+        # simulate's order: earlier turns first (an agent that waited in the last tick goes
+        # before one that turned in it), then the scenario's order
+        return sorted(ready, key=lambda a: self.robots[a.name].turns)
 
     def due(self) -> bool:
         """Whether a tick is due: an agent is eligible and either an observation made it so
@@ -331,12 +346,16 @@ class LiveService:
 
     def done(self, robot: Robot, o: Observation, cell: int, received: float) -> None:
         acted = self.complete(robot, received, lambda c: c.kind == "act" and c.cell == cell)
-        if acted is None or cell not in self.world.awaiting:
+        if acted is None:
             return
+        where = robot.acted_from.pop(cell, None)
         self.run.team = self.run.team.replace(world=self.world.told(cell, o.outcome))
+        obstacle = self.world.obstacles.get(cell)
+        if where is None or obstacle is None or obstacle.status is not Status.KNOWN:
+            return  # a door pushed open (resolved when commanded), or resolved since
         agent = self.scenario.agent(robot.name)
         try:  # resolved from where it acted; the events go to the next tick
-            self.run.resolve_from(agent, robot.acted_from.pop(cell, cell))
+            self.run.resolve_from(agent, where)
         except RunEnded as stop:
             outcome, message = self.run.stopped(stop)
             raise _Ended(outcome.value, message) from None
