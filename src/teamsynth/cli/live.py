@@ -42,8 +42,8 @@ def _end(kind: str, url: str | None, robot: bool):
         raise TeamsynthError(str(e)) from None
 
 
-def _pairs(option: str, values: tuple[str, ...]) -> dict[str, float]:
-    """AGENT=NUMBER values of a repeated option."""
+def _pairs(option: str, what: str, values: tuple[str, ...]) -> dict[str, float]:
+    """AGENT=NUMBER values of a repeated option (`what` names the number)."""
     out = {}
     for value in values:
         name, sep, number = value.partition("=")
@@ -52,7 +52,9 @@ def _pairs(option: str, values: tuple[str, ...]) -> dict[str, float]:
         except ValueError:
             sep = ""
         if not sep or not name or out[name] < 0:
-            raise TeamsynthError(f"{option} takes AGENT=SECONDS or AGENT=NUMBER, got '{value}'")
+            raise TeamsynthError(
+                f"{option} takes AGENT={what} (a number, at least 0), got '{value}'"
+            )
     return out
 
 
@@ -253,7 +255,10 @@ def robot_sim(
 
     model = load_scenario(scenario)
     names = {a.name for a in model.agents}
-    speeds, quiet_after = _pairs("--speed-of", speed_of), _pairs("--silent", silent)
+    speeds, quiet_after = _pairs("--speed-of", "N", speed_of), _pairs("--silent", "S", silent)
+    for name, value in speeds.items():
+        if value <= 0:
+            raise TeamsynthError(f"--speed-of {name}={value:g}: a speed is more than 0")
     for name in [*speeds, *quiet_after]:
         if name not in names:
             raise TeamsynthError(f"unknown agent '{name}'; agents are: {', '.join(sorted(names))}")

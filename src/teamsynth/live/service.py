@@ -309,7 +309,7 @@ class LiveService:
             _, _, received, o = heapq.heappop(self.inbox)
             self.observe(o, received)
         if self.end.transport.closed and not self.inbox:
-            raise _Ended(*self.operator_needed(None, "the transport closed"))
+            raise _Ended(*self.operator_needed(None, "the transport closed: no robot can report"))
 
     def observe(self, o: Observation, received: float) -> None:
         robot = self.robots[o.agent]

@@ -111,10 +111,14 @@ class Lcm:
         try:
             self._lcm = lcm.LCM(url or DEFAULT_LCM_URL)
         except RuntimeError as e:
-            raise OSError(
-                f"LCM cannot start on {url or DEFAULT_LCM_URL} ({e}); on loopback it needs a "
-                "multicast route: ip route add 224.0.0.0/4 dev lo"
-            ) from None
+            where = url or DEFAULT_LCM_URL
+            hint = (
+                "; UDP multicast on this machine needs a multicast route, e.g. "
+                "ip route add 224.0.0.0/4 dev lo"
+                if where.startswith("udpm://")
+                else "; LCM URLs look like udpm://239.255.76.67:7667?ttl=0"
+            )
+            raise OSError(f"LCM cannot start on {where} ({e}){hint}") from None
         self._send_channel = send_channel
         self._inbox: list[tuple[float, bytes]] = []
         self._lcm.subscribe(receive_channel, self._received)
