@@ -15,6 +15,7 @@ from teamsynth.runtime.trace import read_trace
 
 GOLDEN = Path(__file__).parent / "golden"
 TRANSPORTS = ("jsonl", "lcm")
+DOOR_YAML = "scenarios/door.yaml"
 
 
 def golden_events(case: str) -> list[dict]:
@@ -95,3 +96,11 @@ def test_a_live_trace_replays_plots_and_diffs(tmp_path):
         result = CliRunner().invoke(main, [command, str(trace), "-o", str(out)])
         assert result.exit_code == 0, result.output
         assert out.stat().st_size > 0
+
+
+def test_the_assignable_coordination_runs_live_too(tmp_path):
+    """Specs synthesized once, their wait and goal inputs set at run time: the door live
+    makes the events of its assignable golden trace."""
+    run = live_run(DOOR_YAML, "jsonl", tmp_path, run_args=("--coordination", "assignable"))
+    assert (run.returncode, run.end["outcome"]) == (0, "completed"), run.stderr
+    assert untimed(run.events()) == untimed(golden_events("door-assignable"))

@@ -81,6 +81,28 @@ def _pairs(option: str, what: str, values: tuple[str, ...]) -> dict[str, float]:
     help="Discover a reported obstacle up to N cells away (0: when about to enter it).",
 )
 @click.option(
+    "--assign",
+    type=click.Choice(["nearest", "first"]),
+    default="nearest",
+    show_default=True,
+    help="Helper choice, as simulate's.",
+)
+@click.option(
+    "--coordination",
+    type=click.Choice(["resynthesis", "assignable"]),
+    default="resynthesis",
+    show_default=True,
+    help="As simulate's: new controllers when objectives change, or specs synthesized "
+    "once whose wait and goal inputs the coordination layer sets.",
+)
+@click.option(
+    "--deadlock-ticks",
+    type=int,
+    default=20,
+    show_default=True,
+    help="Declare a deadlock after N ticks in which nothing moves or is resolved.",
+)
+@click.option(
     "--robot-timeout",
     type=FiniteFloatRange(min=0, min_open=True),
     default=2.0,
@@ -106,6 +128,9 @@ def run(
     cycles: int,
     steps: int | None,
     sensing_range: int,
+    assign: str,
+    coordination: str,
+    deadlock_ticks: int,
     robot_timeout: float,
     reorder_window: float,
     trace_path: str | None,
@@ -130,7 +155,7 @@ def run(
     from teamsynth.view.terminal import EventLog
 
     options = _run_options(
-        cycles, steps, sensing_range, "nearest", "resynthesis", 20, backend, synth
+        cycles, steps, sensing_range, assign, coordination, deadlock_ticks, backend, synth
     )
     check_outputs({"--trace": trace_path}, [scenario])
     model = load_scenario(scenario)
