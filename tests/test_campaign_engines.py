@@ -17,7 +17,10 @@ from teamsynth.campaign.spec import load_campaign, parse_campaign
 from teamsynth.campaign.store import NAMES, TIMING, Store
 from teamsynth.campaign.tasks import campaign_tasks
 
-ray = pytest.importorskip("ray", reason="the [cluster] extra (make install has it)")
+if os.environ.get("TEAMSYNTH_RAY_TESTS") == "required":  # .ci/run: a missing Ray fails
+    import ray
+else:
+    ray = pytest.importorskip("ray", reason="the [cluster] extra (make install has it)")
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ROOT / "campaigns" / "small.yaml"
