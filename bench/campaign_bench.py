@@ -80,6 +80,9 @@ def measure(
         "runs_per_minute": 60 * tally.ran / elapsed if elapsed else None,
         "outcomes": outcomes,
         "run_wall_s": wall,
+        # how much of the jobs' time went on runs: the rest is the campaign's own (starting
+        # the fork servers, storing records, waiting on a slow last run)
+        "busy": wall / (elapsed * jobs) if elapsed else None,
         "run_cpu_s": cpu,
         "split": {
             "synthesis": share(synthesis),
@@ -106,7 +109,8 @@ def lines(m: dict) -> list[str]:
         f"campaign time, of the runs' wall time: synthesis {100 * split['synthesis']:.0f}%, "
         f"simulation {100 * split['simulation']:.0f}%, scenario set-up "
         f"{100 * split['setup']:.0f}%, process overhead ({OVERHEAD[m['start']]}) "
-        f"{100 * split['overhead']:.0f}%",
+        f"{100 * split['overhead']:.0f}%; the jobs spent {100 * (m['busy'] or 0):.0f}% of the "
+        "campaign's time in runs (the rest: starting fork servers, storing records, the tail)",
     ]
 
 
