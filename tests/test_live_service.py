@@ -83,3 +83,19 @@ def test_the_team_knows_only_what_robots_reported():
     assert known.reported(60, "uncertain", "not traversable").resolve(60)[1] == "not traversable"
     assert known.reported(60, "uncertain", "unknown") == known
     assert isinstance(told, LiveWorld)
+
+
+def test_an_arrival_reported_before_the_last_one_completes_nothing():
+    """A repeated `arrived` at 14 from before the robot left it for 15 is delayed on the way;
+    the robot is sent back to 14: the stale report must not count as arriving there."""
+    door = load_scenario(ROOT / "scenarios/door.yaml")
+    live, out = service(door)
+    quad = door.agent("quad")
+    live.command(quad, 14, 15, ())
+    live.observe(Observation("arrived", "quad", 2.0, 15), received=0.0)
+    assert live.robots["quad"].ready
+    live.command(quad, 15, 14, ())
+    live.observe(Observation("arrived", "quad", 1.0, 14), received=0.0)  # stale
+    assert not live.robots["quad"].ready
+    live.observe(Observation("arrived", "quad", 3.0, 14), received=0.0)
+    assert live.robots["quad"].ready

@@ -109,6 +109,8 @@ class Robot:
     #: the cell it last reported, and that report's stamp
     cell: int | None = None
     stamp: float = -math.inf
+    #: the stamp of the report that completed its last command
+    completed: float = -math.inf
     #: commands sent and not yet reported done: a goto until `arrived`, an act until `done`
     waiting: list[Command] = field(default_factory=list)
     #: commands not sent yet: held until their waypoint is clear
@@ -326,7 +328,7 @@ class LiveService:
         if o.kind in ("position", "arrived") and o.stamp >= robot.stamp:
             robot.cell, robot.stamp = cell, o.stamp  # an older position never overrides
         if o.kind == "arrived":
-            self.complete(robot, received, lambda c: c.kind == "goto" and c.cell == cell)
+            self.complete(robot, o, received, lambda c: c.kind == "goto" and c.cell == cell)
         elif o.kind == "sensed":
             self.sensed(o, cell)
         elif o.kind == "done":
@@ -345,7 +347,7 @@ class LiveService:
         self.run.team = self.run.team.replace(world=world)
 
     def done(self, robot: Robot, o: Observation, cell: int, received: float) -> None:
-        acted = self.complete(robot, received, lambda c: c.kind == "act" and c.cell == cell)
+        acted = self.complete(robot, o, received, lambda c: c.kind == "act" and c.cell == cell)
         if acted is None:
             return
         where = robot.acted_from.pop(cell, None)
@@ -361,12 +363,17 @@ class LiveService:
             raise _Ended(outcome.value, message) from None
 
     def complete(
-        self, robot: Robot, received: float, matches: Callable[[Command], bool]
+        self, robot: Robot, o: Observation, received: float, matches: Callable[[Command], bool]
     ) -> Command | None:
-        """The first command `robot` was waiting on that the report completes, removed."""
+        """The first command `robot` was waiting on that report `o` completes, removed. A
+        report stamped no later than the one that completed its last command is a repeat
+        from before (an `arrived` at a cell it has since left and is sent back to)."""
+        if o.stamp <= robot.completed:
+            return None
         for i, c in enumerate(robot.waiting):
             if matches(c):
                 del robot.waiting[i]
+                robot.completed = o.stamp
                 if robot.ready:
                     self.cause = received
                 return c
