@@ -10,7 +10,8 @@ from pathlib import Path
 
 from teamsynth.live.connect import End
 from teamsynth.live.messages import Observation, encode_json, observation_from_json
-from teamsynth.live.service import LiveService, LiveWorld
+from teamsynth.live.service import LiveService
+from teamsynth.live.world import LiveWorld
 from teamsynth.runtime.world import Status
 from teamsynth.scenario.load import load_scenario
 from teamsynth.scenario.model import CollisionRule

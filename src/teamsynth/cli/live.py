@@ -150,6 +150,7 @@ def run(
 
     Example: teamsynth run scenarios/door.yaml --live lcm --trace build/live.jsonl
     """
+    from teamsynth.live.record import trace_jsonl
     from teamsynth.live.service import LiveOptions, LiveService
     from teamsynth.scenario.load import load_scenario
     from teamsynth.view.terminal import EventLog
@@ -167,7 +168,7 @@ def run(
     service = LiveService(model, end, options, live, on_tick=lambda tick, world: log(tick, world))
     result = service.serve()
     if trace_path:
-        write_all_atomically({Path(trace_path): service.trace_jsonl(result.trace)})
+        write_all_atomically({Path(trace_path): trace_jsonl(result.trace, service.walls)})
     record = dict(result.trace.end)
     if as_json:
         click.echo(json.dumps(record), err=True)

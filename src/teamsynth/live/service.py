@@ -27,21 +27,21 @@ import dataclasses
 import heapq
 import logging
 import math
-import statistics
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 from teamsynth.errors import check
 from teamsynth.live.connect import End
 from teamsynth.live.messages import Command, MessageError, Observation
+from teamsynth.live.record import latency_record
+from teamsynth.live.world import LiveWorld
 from teamsynth.runtime.events import Event, OperatorNeeded, Resolved, TickLimit
 from teamsynth.runtime.executor import Outcome, RunEnded, RunOptions, _Run
 from teamsynth.runtime.trace import Tick, Trace, world_record
 from teamsynth.runtime.waypoints import cell_centre
-from teamsynth.runtime.world import Obstacle, Status, World
-from teamsynth.scenario.model import Agent, Grid, HiddenObstacle, Scenario
+from teamsynth.runtime.world import Status, World
+from teamsynth.scenario.model import Agent, Grid, Scenario
 from teamsynth.scenario.motion import Pose, State, cell_of
 
 log = logging.getLogger(__name__)
@@ -59,42 +59,6 @@ class LiveOptions:
     #: the transport's name and LCM URL, for the trace header
     transport: str = "jsonl"
     url: str | None = None
-
-
-@dataclass(frozen=True)
-class LiveWorld(World):
-    """The team's world in a live run: the obstacles robots reported, nothing else.
-    `awaiting` are reported obstacles whose truth (traversable or not) only an action will
-    tell: the blocks may not resolve them before a robot's report of that action."""
-
-    awaiting: frozenset[int] = frozenset()
-
-    def resolvable_from(self, agent: Agent, cell: int) -> list[Obstacle]:
-        return [o for o in super().resolvable_from(agent, cell) if o.cell not in self.awaiting]
-
-    def to_act_on(self, agent: Agent, cell: int) -> list[Obstacle]:
-        """Obstacles `agent` at `cell` could resolve but whose outcome must be found out."""
-        return [o for o in super().resolvable_from(agent, cell) if o.cell in self.awaiting]
-
-    def reported(self, cell: int, type_: str, status: str) -> LiveWorld:
-        """The world with an obstacle a robot sensed: its first report counts, and a later
-        one that tells the truth the first did not."""
-        if cell in self.obstacles:
-            told = status in ("traversable", "not traversable")
-            return self.told(cell, status) if told else self
-        truth = {"traversable": True, "not traversable": False}.get(status)
-        obstacles = {**self.obstacles, cell: Obstacle(HiddenObstacle(cell, type_, truth))}
-        awaiting = self.awaiting | ({cell} if status == "unknown" else set())
-        return dataclasses.replace(self, obstacles=obstacles, awaiting=awaiting)
-
-    def told(self, cell: int, outcome: str) -> LiveWorld:
-        """The world once an action on `cell` reported its outcome."""
-        if cell not in self.awaiting:
-            return self
-        o = self.obstacles[cell]
-        hidden = dataclasses.replace(o.hidden, traversable=outcome == "traversable")
-        obstacles = {**self.obstacles, cell: dataclasses.replace(o, hidden=hidden)}
-        return dataclasses.replace(self, obstacles=obstacles, awaiting=self.awaiting - {cell})
 
 
 @dataclass
@@ -538,29 +502,6 @@ class LiveService:
             self.rejected,
             tuple(s.seconds for s in run.syntheses),
         )
-
-    def trace_jsonl(self, trace: Trace) -> str:
-        """The trace as `simulate` writes it, each tick with its wall-clock stamp (`wall_s`,
-        seconds since the epoch: a timing, which `trace diff` ignores)."""
-        import json
-
-        lines = trace.lines()
-        for i, line in enumerate(lines[1:-1]):
-            if i < len(self.walls):
-                line["wall_s"] = round(self.walls[i], 6)
-        return "".join(json.dumps(line) + "\n" for line in lines)
-
-
-def latency_record(latencies: Iterable[float]) -> dict[str, Any]:
-    values = sorted(latencies)
-    if not values:
-        return {"commands": 0}
-    return {
-        "commands": len(values),
-        "latency_median_s": round(statistics.median(values), 6),
-        "latency_p90_s": round(values[int(0.9 * (len(values) - 1))], 6),
-        "latency_max_s": round(values[-1], 6),
-    }
 
 
 class _Ended(Exception):
