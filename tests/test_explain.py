@@ -284,3 +284,30 @@ def test_robotics_semantics_is_the_games_own(tmp_path, robotics):
     game = game_of(write(tmp_path, "init.slugsin", text), robotics)
     core = find_core(game)
     assert (core is None) is (not robotics)
+
+
+COUNT_TO_TWO = """\
+[OUTPUT]
+n:0...3
+[SYS_TRANS]
+n' = n | n' = n + 1
+n' != 1
+[SYS_LIVENESS]
+n = 2
+"""
+
+
+def test_a_looser_games_winning_set_as_the_start_gives_the_same_winning_set(tmp_path):
+    """Fewer guarantees win more: a looser game's W contains the tighter game's, so the
+    engine may start Z there (fixpoint.winning_set's `start`), as the clause game does, and
+    reach the same W (here n = 1 or 2: from 0 the counter cannot pass 1, from 3 not reach 2)."""
+    from teamsynth.synth.fixpoint import winning_set
+
+    game = game_of(write(tmp_path, "count.structuredslugs", COUNT_TO_TWO))
+    every, tight = game.assumptions, game.guarantees
+    plain = winning_set(game.symbolic(tight, every)).winning
+    assert plain not in (game.mgr.true, game.mgr.false)
+    for g in tight:
+        loose = winning_set(game.symbolic([x for x in tight if x != g], every)).winning
+        assert loose != plain and (plain & ~loose) == game.mgr.false
+        assert winning_set(game.symbolic(tight, every), start=loose).winning == plain

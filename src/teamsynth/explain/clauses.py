@@ -72,6 +72,7 @@ class ClauseGame:
         )
         self._limits = tuple(i for i, c in enumerate(self.clauses) if c.limit)
         self._known: list[tuple[frozenset[int], frozenset[int], bool]] = []
+        self._bounds: list[tuple[frozenset[int], frozenset[int], cudd.Function]] = []
         self.solves = 0
 
     def symbolic(self, guarantees: Iterable[int], assumptions: Iterable[int]) -> SymbolicSpec:
@@ -114,10 +115,22 @@ class ClauseGame:
             sym,
             deadline=budget.current(),
             lost=lambda z: not realizable(sym, z & sym.env_init, robotics),
+            start=self._bound(g, a),
         )
         ok = realizable(sym, it.winning, robotics)
         self._known.append((g, a, ok))
+        self._bounds.append((g, a, it.winning))
         return ok
+
+    def _bound(self, g: frozenset[int], a: frozenset[int]) -> cudd.Function | None:
+        """A set containing the winning set of (g, a): the winning sets (or, where the solve
+        stopped early, the last iterates, which contain them) of looser games, fewer
+        guarantees and more assumptions, each of which wins wherever (g, a) does."""
+        bound = None
+        for other_g, other_a, winning in self._bounds:
+            if other_g <= g and other_a >= a:
+                bound = winning if bound is None else bound & winning
+        return bound
 
     def _implied(self, g: frozenset[int], a: frozenset[int]) -> bool | None:
         """The answer an earlier one implies: fewer guarantees and more assumptions keep a

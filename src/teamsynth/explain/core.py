@@ -46,9 +46,17 @@ def find_core(game: ClauseGame, assumptions: bool = True) -> Core | None:
         core = ddmin(game.guarantees, lambda g: not game.realizable(g, every))
     needed: list[int] = list(every)
     if assumptions:
+        order = list(core)
 
         def keeps_smaller_realizable(a: list[int]) -> bool:
-            return all(game.realizable([x for x in core if x != g], a) for g in core)
+            # the clause whose removal last lost is tried first: it tends to lose again,
+            # and a losing game stops early where a winning one is solved to the end
+            for g in order:
+                if not game.realizable([x for x in core if x != g], a):
+                    order.remove(g)
+                    order.insert(0, g)
+                    return False
+            return True
 
         with budget.current().running("finding the assumptions the core needs"):
             needed = ddmin(every, keeps_smaller_realizable)

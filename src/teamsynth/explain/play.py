@@ -1,8 +1,8 @@
 """The environment's winning play: one concrete play of the counterstrategy against the core.
 
-The counterstrategy (synth.counterstrategy) is solved on the whole spec, whose guarantees
-include the core's, so the system's moves keep all of its rules and the environment's all
-of its assumptions. From its first initial node the
+The counterstrategy (synth.counterstrategy) is solved on the spec's assumptions and its
+guarantees but the liveness ones outside the core, so the system's moves keep all of its
+init and safety rules and the environment's all of its assumptions. From its first initial node the
 play follows, at each node, the environment's chosen input and the system's first legal
 answer, until a node comes round again (the loop the environment can keep up for ever,
 missing a guarantee: it meets every assumption on it) or the system has no legal answer
@@ -58,9 +58,16 @@ def winning_play(game: ClauseGame, core: Core, limit: int = 60) -> Play:
     steps the system spends trying new states. Only the one play is built: the whole
     counterstrategy graph holds every answer of the system, which on the moving-obstacle
     specs costs hundreds of times the solve."""
-    # the whole spec's play: the core's alone would let the system break every rule the
-    # core leaves out (a robot could jump across the map), which explains nothing
-    sym = game.symbolic(game.guarantees, game.assumptions)
+    # the core's liveness with every init and safety rule of the spec: the core's rules
+    # alone would let the system break every other (a robot could jump across the map),
+    # which explains nothing; the other liveness guarantees only make the environment's
+    # fixpoint longer to solve (moving_obstacle_24x24: 3.9 s against 1.4 s)
+    kept = [
+        i
+        for i in game.guarantees
+        if game.clauses[i].section != "SYS_LIVENESS" or i in core.guarantees
+    ]
+    sym = game.symbolic(kept, game.assumptions)
     check = budget.current().check
     with budget.current().running("computing the counterstrategy"), _quiet_dd():
         it = environment_winning_set(sym, check)

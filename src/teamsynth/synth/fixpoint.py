@@ -154,6 +154,7 @@ def winning_set(
     early: bool = True,
     per_goal: bool = True,
     lost: Callable[[cudd.Function], bool] | None = None,
+    start: cudd.Function | None = None,
 ) -> WinningIterates:
     """νZ. ⋀_j μY. ⋁_i νX. CPre((J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')), with its strategy layers.
 
@@ -166,6 +167,9 @@ def winning_set(
     solved is not solved again. `early` shortens the inner loops (see `_innermost`). With
     `lost`, the loop stops once lost(Z) holds (the iterates only shrink towards W, so W is
     lost too): the verdict is then known, the iterates are not (`complete` is False).
+    `start`, a set known to contain W (a looser game's winning set: explain/clauses.py), is
+    where Z starts instead of TRUE: each iterate still contains W, and the loop ends at a Z
+    with Z ⊆ Y_j(Z) for every j, which lies inside the greatest fixpoint W, so it is W.
     """
     budget = _Budget(deadline, progress)
     mgr = sym.mgr
@@ -175,7 +179,7 @@ def winning_set(
     solved: list[tuple[cudd.Function, cudd.Function, list[cudd.Function]] | None]
     solved = [None] * len(sym.sys_liveness)  # per guarantee: the Z it was solved at, Y, layers
     z_old = None
-    z = mgr.true
+    z = mgr.true if start is None else start
     layers: list[list[cudd.Function]] = []
     rounds = 0
     while z != z_old:
