@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 
 from teamsynth.compiler.gr1 import Line, Var, comment
 from teamsynth.scenario import motion as mm
@@ -89,6 +90,15 @@ def belief_lines(
 ) -> list[Line]:
     """ENV_TRANS lines (a)-(d) of the module docstring; `positions` are the cells the other
     agent may occupy (free, and no known obstacle it avoids)."""
+    return list(_belief_lines(grid, me, prev, b, positions))
+
+
+# Kept: every resynthesis of an agent writes its teammate's belief lines again, the same
+# until the known obstacles change, and they took half of compiling a belief Digit's spec
+@lru_cache(maxsize=64)
+def _belief_lines(
+    grid: Grid, me: Var, prev: Var, b: BeliefInput, positions: frozenset[int]
+) -> tuple[Line, ...]:
     var, n = b.var, len(b.regions)
 
     def step(x: int) -> set[int]:
@@ -131,4 +141,4 @@ def belief_lines(
                 here = f"{_is(me, c)} & {_is(prev, d)} & {_is(var, b.first + k)}"
                 then = f"({_any(var, nexts, True)})" if nexts else "FALSE"
                 lines.append(Line(f"{here} -> {then}"))
-    return lines
+    return tuple(lines)

@@ -63,7 +63,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, replace
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 from teamsynth.compiler.belief import BeliefInput, belief_lines
 from teamsynth.compiler.encoding import decode
@@ -706,8 +706,8 @@ def _liveness_lines(
     lines: list[Line] = []
     me = enc.cell
     for targets in _live_targets(objective, cell):
-        goal = set(targets) - set(avoided)
-        reach = _reach(grid, goal, set(avoided))
+        goal = frozenset(targets) - set(avoided)
+        reach, cuts = _cuts(grid, goal, frozenset(avoided))
         name = " or ".join(map(str, targets))
         if cell not in reach:
             lines.append(comment(f"{other.name} cannot reach {name}: no assumption"))
@@ -715,8 +715,7 @@ def _liveness_lines(
         options = [_is(var, t) for t in sorted(goal)]
         if belief is not None:
             options += [_is(var, v) for v in sorted({belief.region_value(t) for t in goal})]
-        for m in sorted(reach):
-            cut = reach - _reach(grid, goal - {m}, {*avoided, m}) - {m}
+        for m, cut in cuts:
             if cut == reach - {m}:
                 options.append(_is(me, m))  # wherever o is
             elif cut:
@@ -751,6 +750,22 @@ def _within(var: Var, cells: set[int], outside: set[int]) -> str:
         else:
             terms.append(f"{lo} <= {var.name} & {var.name} <= {hi}")
     return terms[0] if len(terms) == 1 else "(" + " | ".join(terms) + ")"
+
+
+# Kept: a resynthesis asks again for the same teammate targets on the same map, and a
+# search from every cell of the way there is most of compiling a belief spec
+@lru_cache(maxsize=256)
+def _cuts(
+    grid: Grid, goal: frozenset[int], avoided: frozenset[int]
+) -> tuple[frozenset[int], tuple[tuple[int, frozenset[int]], ...]]:
+    """The cells from which `goal` can be reached avoiding `avoided`, and for each of them,
+    `m`, the cells of that way cut off from `goal` when `m` is blocked."""
+    reach = frozenset(_reach(grid, set(goal), set(avoided)))
+    cuts = tuple(
+        (m, frozenset(reach - _reach(grid, set(goal - {m}), {*avoided, m}) - {m}))
+        for m in sorted(reach)
+    )
+    return reach, cuts
 
 
 def _reach(grid: Grid, sources: set[int], blocked: set[int]) -> set[int]:
