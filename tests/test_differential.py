@@ -59,6 +59,8 @@ class EngineRun:
     #: the states on which the engine says its winning set is exact (synth/influence.py),
     #: as a bitset; every state where None
     domain: int | None = None
+    #: on `domain`, the engine's winning set is only inside the winning set
+    within: bool = False
 
 
 @cache
@@ -75,7 +77,8 @@ def engine(seed: int, semantics: Semantics, recycle: bool = True) -> EngineRun:
     domain = getattr(iterates, "domain", None)
     if domain is not None:
         domain = bdd_states(result.symbolic.spec.mgr, domain, sol)
-    return EngineRun(result.verdict, result.strategy, result.counterstrategy, win, domain)
+    within = bool(getattr(iterates, "within", False))
+    return EngineRun(result.verdict, result.strategy, result.counterstrategy, win, domain, within)
 
 
 @cache
@@ -168,9 +171,16 @@ def test_builtin_engine_agrees_with_explicit_oracle(seed, semantics):
         assert reached(sol.game) & ~domain == 0, describe(
             seed, semantics, f"reachable states {members(reached(sol.game) & ~domain)} left out"
         )
-        assert result.win & domain == sol.win & domain, describe(
-            seed, semantics, f"engine's winning states {members(result.win & domain)} != oracle's"
-        )
+        if result.within:  # a smaller game's: its winning states must all be winning
+            assert result.win & domain & ~sol.win == 0, describe(
+                seed, semantics, f"engine's {members(result.win & domain & ~sol.win)} losing"
+            )
+        else:
+            assert result.win & domain == sol.win & domain, describe(
+                seed,
+                semantics,
+                f"engine's winning states {members(result.win & domain)} != oracle's",
+            )
     assert result.strategy is not None, describe(seed, semantics, "no explicit strategy")
     problems = check_strategy(sol.game, sol.win, result.strategy, semantics)
     assert not problems, describe(seed, semantics, "strategy rejected:\n" + "\n".join(problems))

@@ -35,12 +35,12 @@ def spec_text(*, env_trans="", sys_trans="", env_liveness="", sys_liveness="x") 
 
 
 def verdicts(text: str) -> tuple[Verdict, Verdict, bool]:
-    """The verdict with the reduction and without, and whether it applied."""
+    """The verdict with the reduction and without, and whether the smaller game is exact."""
     spec = parse_slugsin(text)
-    applied = influence.smaller_game(build(spec)) is not None
+    smaller = influence.smaller_game(build(spec))
     on = BuiltinBackend().solve(spec, SynthOptions())
     off = BuiltinBackend().solve(spec, SynthOptions(drop_irrelevant=False))
-    return on.verdict, off.verdict, applied
+    return on.verdict, off.verdict, smaller is not None and smaller.exact
 
 
 def test_an_input_no_guarantee_reads_is_dropped_with_its_assumption():
@@ -65,15 +65,32 @@ def test_an_environment_that_cannot_keep_its_irrelevant_clauses_is_not_dropped()
 
 def test_a_system_that_cannot_keep_its_irrelevant_clauses_is_not_dropped():
     # (b): z', read by no guarantee, must be both true and false: the system has no move
-    on, off, applied = verdicts(spec_text(sys_trans="z'\n! z'"))
-    assert not applied and on is off is Verdict.UNREALIZABLE
+    text = spec_text(sys_trans="z'\n! z'")
+    assert influence.smaller_game(build(parse_slugsin(text))) is None
+    on, off, _ = verdicts(text)
+    assert on is off is Verdict.UNREALIZABLE
 
 
 def test_an_assumption_the_environment_cannot_meet_is_not_dropped():
     # (c): y never rises, so "y infinitely often" fails and the system wins whatever it
-    # does, x never rising included; dropping the assumption would make it lose
-    on, off, applied = verdicts(spec_text(env_trans="! y'", env_liveness="y", sys_trans="! x'"))
-    assert not applied and on is off is Verdict.REALIZABLE
+    # does, x never rising included; without the assumption it loses: the full game decides
+    text = spec_text(env_trans="! y'", env_liveness="y", sys_trans="! x'")
+    on, off, exact = verdicts(text)
+    assert not exact and on is off is Verdict.REALIZABLE
+    result = BuiltinBackend().solve(parse_slugsin(text), SynthOptions())
+    assert result.symbolic is not None and result.symbolic.iterates.domain is None
+
+
+def test_a_smaller_game_won_without_an_unmet_assumption_gives_the_strategy():
+    # y never rises, but x needs nothing of y: the smaller game wins, and its strategy wins
+    # the full game, although its winning set may be smaller than the full game's
+    text = spec_text(env_trans="! y'", env_liveness="y")
+    spec = parse_slugsin(text)
+    result = BuiltinBackend().solve(spec, SynthOptions())
+    assert result.verdict is Verdict.REALIZABLE and result.symbolic is not None
+    assert result.symbolic.iterates.within and result.strategy is not None
+    report = verify(spec, result.strategy, Semantics.STANDARD)
+    assert report.ok, report
 
 
 def test_an_assumption_met_only_after_some_steps_is_dropped():

@@ -79,20 +79,15 @@ class BuiltinBackend(CheckedBackend):
     ) -> SynthResult:
         with deadline.running("solving"):
             robotics = options.semantics is Semantics.ROBOTICS
-            # the same iterates on every state a play reaches, from smaller relations
             smaller = influence.smaller_game(sym) if options.drop_irrelevant else None
-            it = winning_set(
-                sym if smaller is None else smaller.spec,
-                options.recycle,
-                deadline,
-                _outer_iterations(deadline),
-                early=options.early_fixpoints,
-                per_goal=options.z_per_goal,
-                lost=_lost(sym, robotics) if options.stop_when_lost else None,
-            )
-            if smaller is not None:
-                it = dataclasses.replace(it, domain=smaller.domain)
+            it = self._winning(sym if smaller is None else smaller.spec, sym, options, deadline)
             ok = realizable(sym, it.winning, robotics)
+            if smaller is not None and (ok or smaller.exact):
+                # the same iterates on every state a play reaches, from smaller relations
+                it = dataclasses.replace(it, domain=smaller.domain, within=not smaller.exact)
+            elif smaller is not None:  # lost without the dropped assumptions: ask the full game
+                it = self._winning(sym, sym, options, deadline)
+                ok = realizable(sym, it.winning, robotics)
         solved = time.monotonic()
         if it.complete:  # else `winning` only bounds the winning set: no size to report
             sizes = dataclasses.replace(sizes, winning_bdd_nodes=cudd.node_count(it.winning))
@@ -132,6 +127,21 @@ class BuiltinBackend(CheckedBackend):
             strategy=strategy,
             symbolic=SymbolicStrategy(sym, it),
             log=log,
+        )
+
+    def _winning(
+        self, game: SymbolicSpec, sym: SymbolicSpec, options: SynthOptions, deadline: Budget
+    ) -> WinningIterates:
+        """The fixpoints on `game` (`sym` itself or a smaller game of it)."""
+        robotics = options.semantics is Semantics.ROBOTICS
+        return winning_set(
+            game,
+            options.recycle,
+            deadline,
+            _outer_iterations(deadline),
+            early=options.early_fixpoints,
+            per_goal=options.z_per_goal,
+            lost=_lost(sym, robotics) if options.stop_when_lost else None,
         )
 
 

@@ -45,6 +45,10 @@ class WinningIterates:
     #: smaller game (synth/influence.py): every state a play can reach, and more; None:
     #: every state
     domain: cudd.Function | None = None
+    #: on `domain`, `winning` is only inside the winning set: the smaller game's system wins
+    #: there without the assumptions it dropped (synth/influence.py), and where it does not,
+    #: the engine solved the full game instead
+    within: bool = False
 
 
 class _Budget:

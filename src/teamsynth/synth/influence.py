@@ -30,8 +30,13 @@ its clauses (a) and meets the dropped livenesses in turn (c); the system's extra
 only restrict it. So the winning set is the same on every state a play reaches. Stepping and
 extraction keep using the full relations; with livenesses dropped, the strategy layers are
 the smaller game's, so the strategy may choose other moves than the full game's would (it
-no longer waits on what it does not need). Where a check fails, or nothing is irrelevant,
-the game is solved as it is.
+no longer waits on what it does not need). Where nothing is irrelevant, or (b) fails, the
+game is solved as it is.
+
+Where only (b) holds, the smaller game still says something: its winning set lies inside the
+full game's, since its system wins without the assumptions it dropped and its moves extend
+to I. So where it wins from the initial states, its strategy is the answer (`within`); where
+it does not, the full game decides.
 """
 
 from __future__ import annotations
@@ -142,17 +147,21 @@ def reachable(sym: SymbolicSpec) -> cudd.Function:
 
 @dataclass(frozen=True)
 class SmallerGame:
-    """The game to run the fixpoints on, and states where its iterates are the full game's:
-    every state a play reaches, and more (the winning set may differ on states no play
-    reaches)."""
+    """The game to run the fixpoints on, and states (every state a play reaches, and more)
+    where its winning set is the full game's (`exact`) or inside it."""
 
     spec: SymbolicSpec
     domain: cudd.Function
+    exact: bool
 
 
 def smaller_game(sym: SymbolicSpec) -> SmallerGame | None:
-    """`sym` without what cannot influence the game, for the fixpoints, where (a), (b) and
-    (c) of the module docstring hold; else None (solve the full game)."""
+    """`sym` without what cannot influence the game, for the fixpoints, where (b) of the
+    module docstring holds; else None (solve the full game). Exact where (a) and (c) hold
+    too; else its winning set may be smaller than the full game's (the environment may fail
+    a dropped assumption there, which the full game's system could wait for), but wherever
+    it wins, its strategy wins the full game: it meets the guarantees outright, and its moves
+    extend to the dropped bits by (b)."""
     parts = sym.parts
     if parts is None:
         return None
@@ -166,13 +175,20 @@ def smaller_game(sym: SymbolicSpec) -> SmallerGame | None:
         """Whether u ∧ v is satisfiable, without building the conjunction."""
         return cudd.and_exists(u, v, everything) != mgr.false
 
-    # (a)
-    if meet(states & ~mgr.exist(other_in, parts.env_other), parts.env_relevant):
-        return None
     # (b)
     stuck = states & ~mgr.exist(other_out, parts.sys_other)
     if meet(cudd.and_exists(stuck, parts.sys_relevant, sym.post_outputs), sym.env_trans):
         return None
+    kept = tuple(a for i, a in enumerate(sym.env_liveness) if i not in parts.dropped_assumptions)
+    smaller = dataclasses.replace(
+        sym,
+        env_trans=parts.env_relevant,
+        sys_trans=parts.sys_relevant,
+        env_liveness=kept or (mgr.true,),
+        parts=None,
+    )
+    # (a)
+    exact = not meet(states & ~mgr.exist(other_in, parts.env_other), parts.env_relevant)
     # (c)
     rest = (sym.post_inputs - other_in) | sym.post_outputs
 
@@ -192,17 +208,10 @@ def smaller_game(sym: SymbolicSpec) -> SmallerGame | None:
     # than against the legal moves alone, and mostly enough
     anything, legal = forcing(mgr.true), forcing(parts.env_relevant & sym.sys_trans)
     for i, primed in zip(parts.dropped_assumptions, parts.primed_assumptions, strict=True):
-        if not (meets(i, primed, anything) or meets(i, primed, legal)):
-            return None
-    kept = tuple(a for i, a in enumerate(sym.env_liveness) if i not in parts.dropped_assumptions)
-    smaller = dataclasses.replace(
-        sym,
-        env_trans=parts.env_relevant,
-        sys_trans=parts.sys_relevant,
-        env_liveness=kept or (mgr.true,),
-        parts=None,
-    )
-    return SmallerGame(smaller, states)
+        if not exact:
+            break
+        exact = meets(i, primed, anything) or meets(i, primed, legal)
+    return SmallerGame(smaller, states, exact)
 
 
 def _attractor(
