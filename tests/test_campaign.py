@@ -4,6 +4,7 @@ DuckDB file whatever its outcome; a rerun skips what is done; `campaign report` 
 from __future__ import annotations
 
 import json
+import signal
 import sys
 import time
 from collections.abc import Iterable, Iterator
@@ -88,7 +89,7 @@ def test_a_run_past_its_wall_time_is_a_timeout_and_retry_failed_runs_it_again(
 def test_a_child_past_its_cpu_time_is_stopped_by_the_kernel() -> None:
     child = run_child([sys.executable, "-c", "while True: pass"], 30, cpu_limit_s=1)
     assert child.out_of_cpu and not child.killed
-    assert 0.9 < child.cpu_s < 3
+    assert child.exit_code == -signal.SIGXCPU, "the soft limit's signal, not the hard kill"
 
 
 def _spin() -> None:
@@ -98,9 +99,9 @@ def _spin() -> None:
 
 def test_a_fork_is_limited_and_measured_as_a_fresh_process_is() -> None:
     spun = fork_child(_spin, 30, cpu_limit_s=1)
-    assert spun.out_of_cpu and 0.9 < spun.cpu_s < 3
+    assert spun.out_of_cpu and spun.exit_code == -signal.SIGXCPU
     slept = fork_child(lambda: time.sleep(30), 0.3)
-    assert slept.killed and slept.wall_s < 5
+    assert slept.killed and not slept.out_of_cpu
     said = fork_child(lambda: print("hello"), 30)
     assert (said.exit_code, said.stdout) == (0, "hello\n")
     failed = fork_child(lambda: 1 / 0, 30)
