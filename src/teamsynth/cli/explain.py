@@ -9,7 +9,6 @@ from typing import Any
 
 import click
 
-from teamsynth import __version__
 from teamsynth.budget import Budget
 from teamsynth.cli.exits import reports_errors
 from teamsynth.cli.options import output_options, path_option, semantics_option
@@ -138,6 +137,7 @@ def _known(scenario: Scenario, text: str) -> int | HiddenObstacle:
 
 
 def _write_play(path: Path, scenario: Scenario | None, explanations: list[Explanation]) -> None:
+    from teamsynth.runtime.explained import play_trace
     from teamsynth.runtime.trace import write_trace
 
     played = [
@@ -149,54 +149,3 @@ def _write_play(path: Path, scenario: Scenario | None, explanations: list[Explan
             "or the environment wins before the first step)"
         )
     write_trace(path, play_trace(scenario, played[0]))
-
-
-def play_trace(scenario: Scenario, e: Explanation):  # -> runtime.trace.Trace
-    """The environment's winning play as a run's trace: the explained agent moves as the
-    system, the teammates its spec models as the environment (goal "environment"); agents
-    it does not model stand at their starts. The end record holds the explanation."""
-    from teamsynth.runtime.trace import AgentSnapshot, Tick, Trace, world_record
-    from teamsynth.scenario.motion import Pose
-
-    compiled, play = e.subject.compiled, e.play
-    if compiled is None or play is None:
-        raise TeamsynthError("no play to write")
-    enc = compiled.encoding
-    top = enc.cell.bounds[1]
-    ticks = []
-    where = {a.name: a.start for a in scenario.agents}
-    for t, (env, system) in enumerate(zip(play.inputs, play.outputs, strict=True)):
-        agents = {}
-        for a in scenario.agents:
-            if a.name == compiled.agent:
-                state = enc.state(system)
-                heading = state.heading.value if isinstance(state, Pose) else None
-                cell = state.cell if isinstance(state, Pose) else state
-                agents[a.name] = AgentSnapshot(cell, heading, compiled.objective.describe(), 0)
-                continue
-            var = dict(enc.other_cells).get(a.name)
-            value = None if var is None else env.get(var.name)
-            if isinstance(value, int) and not isinstance(value, bool) and value <= top:
-                where[a.name] = value  # else out of sight (a belief value): where last seen
-            role = "environment" if var is not None else "not modelled"
-            heading = a.heading.value if a.heading is not None else None
-            agents[a.name] = AgentSnapshot(where[a.name], heading, role, 0)
-        ticks.append(Tick(t, agents))
-    header = {
-        "type": "header",
-        "scenario": scenario.name,
-        "teamsynth": __version__,
-        "backend": "builtin",
-        "agents": [a.name for a in scenario.agents],
-        "options": {"explain": compiled.agent},
-        "world": world_record(scenario),
-    }
-    end = {
-        "type": "end",
-        "outcome": "unrealizable",
-        "message": e.sentence or "",
-        "ticks": len(ticks) - 1,
-        "loop_from": play.loop_from,
-        "explanation": e.to_json(),
-    }
-    return Trace(header, tuple(ticks), end)

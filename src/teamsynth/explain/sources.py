@@ -3,10 +3,12 @@ and, for a scenario's agent, the Origin the compiler gave it (compiler.gr1)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 from teamsynth.compiler.compile import CompiledAgent
+from teamsynth.compiler.gr1 import Origin
 from teamsynth.errors import InvariantViolation, SpecSyntaxError
 from teamsynth.explain.clauses import ClauseInfo
 from teamsynth.io import read_text
@@ -62,7 +64,16 @@ def agent_subject(scenario: Scenario, compiled: CompiledAgent) -> Subject:
     return Subject(compiled.source, spec, clauses, compiled, scenario)
 
 
-def _structured_clauses(spec, numbers, text_at, origin_at=lambda n: None):
+def _no_origin(line: int) -> Origin | None:
+    return None
+
+
+def _structured_clauses(
+    spec: Spec,
+    numbers: Mapping[str, tuple[int | None, ...]],
+    text_at: Callable[[int], str],
+    origin_at: Callable[[int], Origin | None] = _no_origin,
+) -> tuple[ClauseInfo, ...]:
     """ClauseInfos of a spec compiled from structured slugs, `numbers` saying which line of
     the structured text each slugsin formula came from (None: a range limit)."""
     out = []
