@@ -120,7 +120,15 @@ class ClauseGame:
         ok = realizable(sym, it.winning, robotics)
         self._known.append((g, a, ok))
         self._bounds.append((g, a, it.winning))
+        # the order CUDD settled on for the first game serves its subsets: reordering
+        # again in every solve costs more than it saves (moving_obstacle_24x24: the core's
+        # solves 8.9 s -> 5.7 s), as SLUGS also turns it off once the fixpoints are done
+        cudd.set_reordering(self.mgr, False)
         return ok
+
+    def forget_bounds(self) -> None:
+        """Free the winning sets kept as starts (see `_bound`) once no more subsets come."""
+        self._bounds.clear()
 
     def _bound(self, g: frozenset[int], a: frozenset[int]) -> cudd.Function | None:
         """A set containing the winning set of (g, a): the winning sets (or, where the solve

@@ -105,6 +105,7 @@ def explain(subject: Subject, options: ExplainOptions = ExplainOptions()) -> Exp
     began = time.monotonic()
     game = ClauseGame(subject.spec, subject.clauses, options.robotics)
     core = find_core(game, options.assumptions)
+    game.forget_bounds()
     warnings: tuple[CheckWarning, ...] = ()
     if options.checks:
         warnings = tuple(
