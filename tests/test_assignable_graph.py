@@ -81,8 +81,12 @@ def solved(text: str, agent: str) -> tuple[AssignableAgent, AssignableStrategy, 
     return spec, mine.symbolic, theirs.symbolic
 
 
+#: the ring's walker told to stay: with the goal inputs it returns to its cell again and again
+RING_STAY = RING.replace("patrol: [12, 22]", "stay: 12")
+
+
 def cases() -> list[tuple[str, str]]:
-    return [(RING, "digit"), (LOOPS, "quad")]
+    return [(RING, "digit"), (RING_STAY, "digit"), (LOOPS, "quad")]
 
 
 @pytest.mark.parametrize("text,agent", cases())
@@ -154,7 +158,7 @@ def legal_inputs(spec: AssignableAgent, strategy: AssignableStrategy, step: Step
                 yield inputs
 
 
-@pytest.mark.parametrize("text,agent", cases())
+@pytest.mark.parametrize("text,agent", [(RING, "digit"), (LOOPS, "quad")])
 def test_its_strategy_is_legal_and_its_ranks_fall_until_each_guarantee_is_met(text, agent):
     """The check a verifier makes, on every (state, guarantee) the strategy reaches from the
     start under any legal inputs: a move for every input; from a state meeting the guarantee

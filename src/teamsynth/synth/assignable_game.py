@@ -209,3 +209,30 @@ def without_memory(game: WaitGame, seeds: np.ndarray) -> tuple[WaitGame, np.ndar
         goal_slice=game.goal_slice[reps],
     )
     return quotient, states, reps
+
+
+#: goals whose rows of a status-dependent Z are searched together (bounds the memory)
+_CHUNK = 32
+
+
+def _any_in_rows(ptr: np.ndarray, succ: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """_any_in for each row of z (one row per status) at once."""
+    out = np.zeros((len(z), len(ptr) - 1), dtype=bool)
+    for first in range(0, len(z), _CHUNK):
+        hits = np.cumsum(z[first : first + _CHUNK, succ], axis=1, dtype=np.int32)
+        hits = np.concatenate((np.zeros((len(hits), 1), dtype=np.int32), hits), axis=1)
+        out[first : first + _CHUNK] = hits[:, ptr[1:]] > hits[:, ptr[:-1]]
+    return out
+
+
+def status_cpre(game: WaitGame, zu: np.ndarray, zp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """CPre(Z) for a Z that depends on the status: `zu` (per x, no goal pending) and `zp`
+    (per goal slice and x; a hub, the goal the agent stands on, is read as zu). With goal g
+    pending the environment only holds or lets go; with none, it also names any goal."""
+    rows = np.vstack((zp, zu[None, :]))
+    hub = game.goal_slice
+    rows[hub, np.arange(game.size)] = zu
+    go = _any_in_rows(*game.go, rows)
+    hold = _any_in_rows(*game.hold, rows) | ~game.can_hold[None, :]
+    both = go & hold
+    return both.all(axis=0), both[:-1]

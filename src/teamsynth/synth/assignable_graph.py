@@ -52,7 +52,13 @@ from teamsynth.compiler.assignable import FREE_STEPS, AssignableAgent
 from teamsynth.errors import SynthesisTimeout, check
 from teamsynth.scenario.motion import State
 from teamsynth.slugs.integers import integer_variable
-from teamsynth.synth.assignable_game import WaitGame, cpre, wait_game, without_memory
+from teamsynth.synth.assignable_game import (
+    WaitGame,
+    cpre,
+    status_cpre,
+    wait_game,
+    without_memory,
+)
 from teamsynth.synth.assignable_ranks import INF, ranks
 from teamsynth.synth.result import Sizes, SynthOptions, SynthResult, Timings, Verdict
 
@@ -226,18 +232,38 @@ def winning(game: WaitGame, deadline: Budget) -> AssignableStrategy | None:
             m = on.size
             u = r[-m:] < INF
             pending = r[:-m].reshape(-1, m) < INF
-            mine = np.unique(states[z])
-            if not np.all(pending[:, mine] == u[mine]):
-                return None  # winning would depend on the goal pending
             goal_states = states
             solved[j] = (z, r)
-            z = z & u[states]
+            z = _same_for_every_status(game, z & u[states], z[None, :] & pending[:, states])
+            if z is None:
+                return None  # winning depends on the goal pending
         rounds += 1
     ranks_at_w = []
     for entry in solved:
         check(entry is not None and np.array_equal(entry[0], z), "every guarantee solved at W")
         ranks_at_w.append(entry[1] if entry is not None else z)
     return AssignableStrategy(game, z, tuple(ranks_at_w), rounds, goal_states)
+
+
+#: CPre steps tried to make a status-dependent Z the same for every status again
+SETTLE_STEPS = 8
+
+
+def _same_for_every_status(game: WaitGame, zu: np.ndarray, zp: np.ndarray) -> np.ndarray | None:
+    """Z ∩ Y_goal, given per status (`zu`: no goal pending, `zp`: goal g pending), made the
+    same for every status again by shrinking it with CPre, which keeps it a superset of W
+    (W ⊆ CPre(W)): a walker stranded where some goal cannot be reached, say, is lost
+    under every status once the environment may name that goal. None if that does not
+    happen within SETTLE_STEPS steps: W itself may depend on the goal pending."""
+    hub = (game.goal_slice, np.arange(game.size))
+    for _ in range(SETTLE_STEPS + 1):
+        zp = zp.copy()
+        zp[hub] = zu  # standing on its goal is no goal pending
+        if np.array_equal(zp, np.broadcast_to(zu, zp.shape)):
+            return zu
+        cu, cp = status_cpre(game, zu, zp)
+        zu, zp = zu & cu, zp & cp
+    return None
 
 
 def variable_count(agent: AssignableAgent) -> int:
