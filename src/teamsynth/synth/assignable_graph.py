@@ -234,9 +234,10 @@ def winning(game: WaitGame, deadline: Budget) -> AssignableStrategy | None:
             pending = r[:-m].reshape(-1, m) < INF
             goal_states = states
             solved[j] = (z, r)
-            z = _same_for_every_status(game, z & u[states], z[None, :] & pending[:, states])
-            if z is None:
+            settled = _same_for_every_status(game, z & u[states], z[None, :] & pending[:, states])
+            if settled is None:
                 return None  # winning depends on the goal pending
+            z = settled
         rounds += 1
     ranks_at_w = []
     for entry in solved:
