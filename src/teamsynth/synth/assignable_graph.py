@@ -30,9 +30,11 @@ bisimilar), which halves a patrol's.
 Where it is exact. When Z is the same for every status (a state's winning does not depend on
 which goal is pending, because every goal can be reached from every winning state), the own
 guarantees' ranks do not depend on the status either and are solved on x alone; the goal
-guarantee's ranks are solved on (status, x) for every goal at once. `solve_assignable` checks
-that condition at every step of the outer loop and answers None where it fails (a goal that
-some winning state cannot reach, e.g. a pocket a walker can enter and never leave), where
+guarantee's ranks are solved on (status, x) for every goal at once. Where the goal guarantee
+makes Z depend on the goal pending, CPre over every status shrinks it until it is the same
+for every status again (a walker stuck in a corner is lost under every status once the
+environment may name another goal); `solve_assignable` answers None where that fails (a
+goal that winning states cannot reach, e.g. a pocket a walker can enter and never leave), where
 the spec has other inputs (a teammate observed, avoided or believed in), or where the
 objective is a visit: the caller then runs the fixpoints.
 """
