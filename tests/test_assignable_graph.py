@@ -30,7 +30,8 @@ from teamsynth.synth.assignable_ranks import INF
 from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
 from teamsynth.synth.result import SynthOptions, Verdict
 
-#: two loops joined in the middle; a flier and a walker, each patrolling across it
+#: two loops joined in the middle; a flier patrols across it (its walker's assignable spec is
+#: unrealizable, the fixpoints say, and only the flier is solved here)
 LOOPS = """\
 name: loops
 grid:
