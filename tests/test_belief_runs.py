@@ -162,13 +162,33 @@ def test_every_belief_scenario_strategy_passes_verification(path, agent):
     assert report.ok, report
 
 
-# scouting- and chain-belief too would add a minute (Digit's five specs each)
-@pytest.mark.parametrize("name", ["doorway_belief", "three_belief", "door-belief"])
-def test_every_spec_a_belief_run_synthesizes_has_a_strategy_that_passes_verification(
+#: every run in the registry that completes and whose agents model a teammate, seen or
+#: through belief (the corridor's true deadlock has no strategy to check)
+MODELLING_RUNS = [
+    r.name
+    for r in RUNS
+    if r.options.coordination == "resynthesis"
+    and r.expected is executor.Outcome.COMPLETED
+    and any(
+        a.model_of(b.name).sight is not Sight.IGNORE
+        for a in r.case.scenario().agents
+        for b in r.case.scenario().agents
+        if a is not b
+    )
+]
+
+
+def test_the_verified_runs_include_belief_and_collision_avoidance():
+    assert {"door-belief", "three_belief", "doorway_digits", "three_walkers"} <= set(MODELLING_RUNS)
+
+
+@pytest.mark.parametrize("name", MODELLING_RUNS)
+def test_every_spec_a_run_with_teammates_synthesizes_has_a_strategy_that_passes_verification(
     name, monkeypatch
 ):
-    """Not only the start: each spec the run compiles (resyntheses from where the agents
-    stand, with the teammates' cells seen or believed from there), solved with an explicit
+    """Not only the start: each spec the run compiles for an agent that models a teammate
+    (resyntheses from where the agents stand, with the teammates' cells seen or believed
+    from there, collision avoidance on where they can collide), solved with an explicit
     automaton and checked by the verifier."""
     compiled = []
 
@@ -179,10 +199,10 @@ def test_every_spec_a_belief_run_synthesizes_has_a_strategy_that_passes_verifica
     monkeypatch.setattr(resynthesis, "compile_agent", recording)
     case = scenario_run(name)
     simulate(case.case.scenario(), case.options)
-    believing = [c for c in compiled if c.encoding.beliefs]
-    assert believing, "the run synthesizes for a believing agent"
+    modelling = [c for c in compiled if c.encoding.other_cells]
+    assert modelling, "the run synthesizes for an agent that models a teammate"
     options = SynthOptions()
-    for c in believing:
+    for c in modelling:
         result = solve_agent(c, BuiltinBackend(), options)
         assert result.verdict is Verdict.REALIZABLE, c.source
         report = verify(c.spec(), result.strategy, options.semantics)
