@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import queue
 import random
 import subprocess
 import sys
@@ -194,3 +195,44 @@ def narrative(events: list[dict]) -> list[tuple]:
 
 def untimed(events: list[dict]) -> list[dict]:
     return [{k: v for k, v in e.items() if not k.endswith("_s")} for e in events]
+
+
+class QueueEnd:
+    """One end of an in-process connection (a `Transport`): what it sends goes into the
+    other end's inbox, and `sent` keeps it, decoded, for the test to read."""
+
+    def __init__(self):
+        self.inbox: queue.Queue[bytes] = queue.Queue()
+        self.peer: QueueEnd | None = None
+        self.sent: list[dict] = []
+        self._closed = threading.Event()
+
+    def receive(self, timeout: float) -> list[tuple[float, bytes]]:
+        out = []
+        try:
+            out.append((time.monotonic(), self.inbox.get(timeout=max(timeout, 0))))
+            while True:
+                out.append((time.monotonic(), self.inbox.get_nowait()))
+        except queue.Empty:
+            return out
+
+    def send(self, data: bytes) -> None:
+        assert self.peer is not None
+        self.sent.append(json.loads(data))
+        self.peer.inbox.put(data)
+
+    @property
+    def closed(self) -> bool:
+        return self._closed.is_set() and self.inbox.empty()
+
+    def close(self) -> None:
+        for end in (self, self.peer):
+            if end is not None:
+                end._closed.set()
+
+
+def queue_pair() -> tuple[QueueEnd, QueueEnd]:
+    """The service's end and the robots' end of one in-process connection."""
+    service, robots = QueueEnd(), QueueEnd()
+    service.peer, robots.peer = robots, service
+    return service, robots

@@ -19,6 +19,14 @@ done, and it is resolved then.
 
 A waypoint into a cell where a colliding teammate is, or is going, is held until that teammate
 has moved on (reported elsewhere); the robot holds meanwhile.
+
+A resynthesis never holds up the other agents (`live.pending`): a turn that needs one is put
+back, the synthesis is solved in a worker thread, and the agents it is for (and the one whose
+turn asked) hold while the others keep taking their turns. When it lands they take the turn
+again, and it decides what it would have decided in the tick. With robots of equal speeds
+nobody else is ready meanwhile when the synthesis is for the whole team (the case studies'),
+so the run still makes `simulate`'s decisions; a teammate that turns meanwhile goes ahead,
+as a faster robot does.
 """
 
 from __future__ import annotations
@@ -29,11 +37,13 @@ import logging
 import math
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 
 from teamsynth.errors import check
 from teamsynth.live.connect import End
 from teamsynth.live.messages import Command, MessageError, Observation
+from teamsynth.live.pending import SynthesisPending, WorkerResynthesis, restore, snapshot
 from teamsynth.live.record import latency_record
 from teamsynth.live.world import LiveWorld
 from teamsynth.runtime.events import Event, OperatorNeeded, Resolved, TickLimit
@@ -48,6 +58,11 @@ log = logging.getLogger(__name__)
 
 #: the trace's outcome when Ctrl-C stopped the run
 INTERRUPTED = "interrupted"
+#: a turn put off this many times in a row (its teammates' moves kept changing the synthesis
+#: it needs) is taken next with its synthesis in the tick, so it cannot starve
+STARVED = 2
+#: how often the service looks for landed syntheses while one is pending, seconds
+LANDING_POLL = 0.002
 
 
 @dataclass(frozen=True)
@@ -105,6 +120,8 @@ class LiveResult:
     #: messages that did not follow the schema or named no agent of the scenario
     rejected: int
     syntheses_s: tuple[float, ...]
+    #: the latencies of the commands sent while a synthesis was pending
+    pending_latencies: tuple[float, ...] = ()
 
 
 class LiveService:
@@ -128,6 +145,17 @@ class LiveService:
         self.known = dataclasses.replace(scenario, hidden=())
         self.run = _Run(self.known, self.options, on_tick)
         self.run.team = self.run.team.replace(world=LiveWorld(self.known, {}))
+        self.worker: WorkerResynthesis | None = None
+        if self.options.coordination == "resynthesis":
+            self.worker = WorkerResynthesis(self.known, self.run.backend, self.options.synth)
+            self.run.coordination = self.worker
+        #: agents held while syntheses they wait for are solved: those jobs, by agent
+        self.awaiting: dict[str, frozenset[Future]] = {}
+        #: resolutions reported done whose resynthesis is pending: (agent, cell acted from)
+        self.resolutions: list[tuple[Agent, int]] = []
+        #: how many times in a row each agent's decision was put off for a synthesis
+        self.deferred: dict[str, int] = {}
+        self.pending_latencies: list[float] = []
         started = clock()
         self.robots = {a.name: Robot(a.name, started) for a in scenario.agents}
         self.inbox: list[tuple[float, int, float, Observation]] = []  # (stamp, n, receipt, o)
@@ -155,35 +183,57 @@ class LiveService:
         """Serve until the run ends, or Ctrl-C; every robot is told to hold at the end."""
         run, outcome, message = self.run, None, ""
         try:
+            self.blocking(True)  # the first controllers: no robot is under way yet
             run.begin()
+            self.blocking(False)
+            self.commit()
             self.walls.append(self.wall())
             self.await_robots()
-            t = 0
             while outcome is None:
-                self.pump(0.0 if self.due() else 0.05)
+                self.land()
+                idle = LANDING_POLL if self.awaiting else 0.05
+                self.pump(0.0 if self.due() else idle)
                 silent = self.silent()
                 if silent is not None:
                     outcome, message = self.operator_needed(silent)
                     break
                 if not self.due():
                     continue
-                t += 1
-                outcome, message = self.take_turns(t)
+                outcome, message = self.take_turns(len(run.ticks))
         except KeyboardInterrupt:
             outcome = INTERRUPTED
             message = "interrupted (Ctrl-C): every robot told to hold"
         except _Ended as e:
             outcome, message = e.outcome, e.message
+        finally:
+            if self.worker is not None:
+                self.worker.close()
         self.stop_all(outcome)
         return self.result(outcome, message)
 
     def take_turns(self, t: int) -> tuple[str | None, str]:
-        """Tick `t` for the ready agents; their commands out."""
+        """Tick `t` for the ready agents; their commands out. A turn that needs a synthesis
+        not solved yet puts the tick back: the agents the synthesis is for, and the one whose
+        turn it was, hold (`defer`), and the tick is taken by the others (none: no tick)."""
+        ready = self.eligible()
+        while ready:
+            saved = snapshot(self.run)
+            self.blocking(any(self.deferred.get(a.name, 0) >= STARVED for a in ready))
+            try:
+                return self.tick(t, ready)
+            except _Deferred as d:
+                self.defer(saved, {d.agent.name})
+                ready = [a for a in ready if a.name not in self.awaiting]
+            finally:
+                self.blocking(False)
+        return None, ""
+
+    def tick(self, t: int, ready: list[Agent]) -> tuple[str | None, str]:
         run, steps, max_ticks = self.run, self.options.steps, self.options.max_ticks
         limit = max_ticks if steps is None else min(steps, max_ticks)
         by_steps = steps is not None and steps <= max_ticks
-        ready = self.eligible()
-        moving = frozenset(n for n, r in self.robots.items() if not r.ready)
+        # agents holding for a synthesis are under way too: they have a move to come
+        moving = frozenset(n for n, r in self.robots.items() if not r.ready or n in self.awaiting)
         before = dict(run.team.states)
         last = TickLimit(limit) if t == limit and not by_steps else None
         turned: list[Agent] = []
@@ -200,6 +250,11 @@ class LiveService:
             ended = run.tick(t, ready, moving, last, stop_after)
         except RunEnded as stop:  # the blocks' own ends (deadlock, operator needed)
             ended = run.stopped(stop)
+        except SynthesisPending:
+            raise _Deferred(ready[len(turned)]) from None  # the agent whose turn it was
+        self.commit()
+        for agent in turned:
+            self.deferred.pop(agent.name, None)
         self.walls.append(self.wall())
         events = run.ticks[-1].events
         for agent in turned:
@@ -215,6 +270,48 @@ class LiveService:
             return Outcome.TICK_LIMIT.value, message
         return None, ""
 
+    # ---- syntheses pending -----------------------------------------------------------
+    def blocking(self, on: bool) -> None:
+        """Whether syntheses are waited for in the tick (the start, a starved turn)."""
+        if self.worker is not None:
+            self.worker.blocking = on
+
+    def defer(self, saved: dict, names: set[str]) -> None:
+        """A decision put off: the run put back as `saved` had it, and `names` and the agents
+        whose syntheses it waits for held until those land."""
+        check(self.worker is not None, "only the worker's syntheses are pending")
+        assert self.worker is not None  # for mypy; check() above is the invariant
+        missed = self.worker.missed()
+        restore(self.run, saved)
+        jobs: frozenset[Future] = frozenset().union(*missed.values())
+        for name in names | missed.keys():
+            self.awaiting[name] = self.awaiting.get(name, frozenset()) | jobs
+            self.deferred[name] = self.deferred.get(name, 0) + 1
+            robot = self.robots[name]
+            if robot.ready and robot.last_kind != "hold":
+                self.send(robot, self.hold(name))
+
+    def land(self) -> None:
+        """The agents whose syntheses have all landed take their turns again (at the next
+        tick, their resolutions first); their commands' latency counts from now."""
+        landed = [n for n, jobs in self.awaiting.items() if all(j.done() for j in jobs)]
+        if not landed:
+            return
+        for name in landed:
+            del self.awaiting[name]
+        self.cause = self.clock()
+        resolutions, self.resolutions = self.resolutions, []
+        for agent, where in resolutions:
+            if agent.name in self.awaiting:
+                self.resolutions.append((agent, where))
+            else:
+                self.resolve(agent, where)
+
+    def commit(self) -> None:
+        """A decision stands: the syntheses it used are let go."""
+        if self.worker is not None:
+            self.worker.commit(set().union(*self.awaiting.values()))
+
     def eligible(self) -> list[Agent]:
         """The agents that take a turn at the next tick: those whose robots are ready, except
         that one told to hold waits for the teammates that have taken fewer turns (its next
@@ -224,7 +321,9 @@ class LiveService:
         ready = [
             a
             for a in self.scenario.agents
-            if (r := self.robots[a.name]).ready and (not r.stayed or r.turns <= least)
+            if (r := self.robots[a.name]).ready
+            and a.name not in self.awaiting
+            and (not r.stayed or r.turns <= least)
         ]
         # simulate's order: earlier turns first (an agent that waited in the last tick goes
         # before one that turned in it), then the scenario's order
@@ -319,12 +418,26 @@ class LiveService:
         obstacle = self.world.obstacles.get(cell)
         if where is None or obstacle is None or obstacle.status is not Status.KNOWN:
             return  # a door pushed open (resolved when commanded), or resolved since
-        agent = self.scenario.agent(robot.name)
-        try:  # resolved from where it acted; the events go to the next tick
+        self.resolve(self.scenario.agent(robot.name), where)
+
+    def resolve(self, agent: Agent, where: int) -> None:
+        """Resolved from where it acted; the events go to the next tick. A resynthesis it
+        needs that is pending puts it off, the agent holding, until that lands."""
+        saved = snapshot(self.run)
+        self.blocking(self.deferred.get(agent.name, 0) >= STARVED)
+        try:
             self.run.resolve_from(agent, where)
         except RunEnded as stop:
             outcome, message = self.run.stopped(stop)
             raise _Ended(outcome.value, message) from None
+        except SynthesisPending:
+            self.defer(saved, {agent.name})
+            self.resolutions.append((agent, where))
+            return
+        finally:
+            self.blocking(False)
+        self.commit()
+        self.deferred.pop(agent.name, None)
 
     def complete(
         self, robot: Robot, o: Observation, received: float, matches: Callable[[Command], bool]
@@ -426,6 +539,8 @@ class LiveService:
         robot.last_kind = c.kind
         if cause is not None:
             self.latencies.append(self.clock() - cause)
+            if self.awaiting:
+                self.pending_latencies.append(self.latencies[-1])
 
     def next_seq(self) -> int:
         self.seq += 1
@@ -492,6 +607,7 @@ class LiveService:
             "messages": self.received,
             "rejected": self.rejected,
             **latency_record(self.latencies),
+            **{f"pending_{k}": v for k, v in latency_record(self.pending_latencies).items()},
         }
         return LiveResult(
             outcome,
@@ -501,7 +617,16 @@ class LiveService:
             tuple(self.latencies),
             self.rejected,
             tuple(s.seconds for s in run.syntheses),
+            tuple(self.pending_latencies),
         )
+
+
+class _Deferred(Exception):
+    """A tick put back: `agent`'s turn needs a synthesis that is pending."""
+
+    def __init__(self, agent: Agent):
+        super().__init__(agent.name)
+        self.agent = agent
 
 
 class _Ended(Exception):

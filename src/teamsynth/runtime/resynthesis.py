@@ -253,14 +253,31 @@ class ResynthesisCoordination:
         before = self._start_order(name, objective)
         if options.reuse_order and before is not None:
             options = dataclasses.replace(options, start_order=before)
-        s = synthesize(
-            world, name, objective, team.states[name], scout, self.backend, options,
-            others=others, other_objectives=other_objectives,
-        )  # fmt: skip
+        s = self._solve(
+            world, name, objective, team.states[name], scout, options, others, other_objectives
+        )
         if keep and isinstance(s.result.symbolic, SymbolicStrategy):
             learned = merged(current_order(s.result.symbolic.spec.mgr), before or ())
             self._orders[(name, type(objective))] = self._latest[name] = learned
         return s
+
+    def _solve(
+        self,
+        world: World,
+        name: str,
+        objective: Objective,
+        state: State,
+        scout: bool,
+        options: SynthOptions,
+        others: Mapping[str, State],
+        other_objectives: Mapping[str, Objective],
+    ) -> Synthesis:
+        """One synthesis, here and now; the live service's coordination overrides it to
+        solve in a worker while the other agents keep their turns (live/pending.py)."""
+        return synthesize(
+            world, name, objective, state, scout, self.backend, options,
+            others=others, other_objectives=other_objectives,
+        )  # fmt: skip
 
     def start(self, team: Team) -> Update:
         return self.refresh(team)
@@ -287,12 +304,7 @@ class ResynthesisCoordination:
             current = team.controllers.get(name)
             objective = team.objectives[name]
             stale = name in team.stale
-            if (
-                current is not None
-                and not stale
-                and current.objective == objective
-                and tuple(sorted(current.avoided)) == team.world.avoided(agent)
-            ):
+            if self.up_to_date(team, agent):
                 continue
             try:
                 s = self._synthesize(team.world, name, team)
@@ -332,6 +344,16 @@ class ResynthesisCoordination:
                 )
             )
         return update()
+
+    def up_to_date(self, team: Team, agent: Agent) -> bool:
+        """Whether the agent's controller still serves its objective with what is known."""
+        current = team.controllers.get(agent.name)
+        return (
+            current is not None
+            and agent.name not in team.stale
+            and current.objective == team.objectives[agent.name]
+            and tuple(sorted(current.avoided)) == team.world.avoided(agent)
+        )
 
     def realizable(self, team: Team, agent: Agent, world: World) -> bool:
         """Whether the agent's objective is realizable from where it stands in `world` (a
