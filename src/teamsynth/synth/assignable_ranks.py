@@ -45,7 +45,9 @@ class _Ranks:
         self.goal_slice = game.goal_slice.astype(np.int32)
         choices = 1 + game.can_hold.astype(np.int32)
         self.rank = np.full(self.slices * n, INF, dtype=np.int32)
-        self.done = (np.zeros(self.slices * n, bool), np.zeros(self.slices * n, bool))
+        # a kind of move with at most one successor per state needs no record of answers
+        self.single = tuple(bool(np.all(np.diff(ptr) <= 1)) for ptr, _ in (game.go, game.hold))
+        self.done = tuple(np.zeros(0 if one else self.slices * n, bool) for one in self.single)
         self.stamp = np.empty(self.slices * n, dtype=np.int32)
         # P_g(x) answers its own choices; U(x) one per choice and status, and with a hold
         # that comes back to x (status U, or the goal it stands on) it stays in X
@@ -77,23 +79,27 @@ class _Ranks:
             x = gather(ptr, pred, t)
             s = np.repeat(slc, counts)
             ids = s * n + x
-            done = self.done[kind]
-            fresh = ~done[ids]
-            ids, s, x = ids[fresh], s[fresh], x[fresh]
             if ids.size == 0:
                 continue
-            # each system node once (np.unique sorts or hashes: 4/5 of the time here)
-            order = np.arange(len(ids), dtype=np.int32)
-            self.stamp[ids] = order
-            first = self.stamp[ids] == order
-            ids, s, x = ids[first], s[first], x[first]
-            done[ids] = True
+            if self.single[kind]:
+                # one successor per system node: answered once, when that one is ranked
+                pass
+            else:
+                done = self.done[kind]
+                fresh = ~done[ids]
+                ids, s, x = ids[fresh], s[fresh], x[fresh]
+                # each system node once (np.unique sorts or hashes: 4/5 of the time here)
+                order = np.arange(len(ids), dtype=np.int32)
+                self.stamp[ids] = order
+                first = self.stamp[ids] == order
+                ids, s, x = ids[first], s[first], x[first]
+                done[ids] = True
             looped = game.hold_self[x] if kind == 1 else np.zeros(len(x), dtype=bool)
             if self.product:
                 mine = (s != u) & (self.goal_slice[x] != s) & ~looped
                 p, ps, px = ids[mine], s[mine], x[mine]
                 self.count[p] -= 1
-                answered = (self.count[p] == 0) & (self.rank[p] == INF)
+                answered = self.count[p] == 0  # a P node is ranked only here, once
                 a, b = self._ranked(ps[answered], px[answered], k)
                 now.append(a)
                 later.append(b)
