@@ -35,6 +35,7 @@ import dataclasses
 import heapq
 import logging
 import math
+import sys
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future
@@ -63,6 +64,10 @@ INTERRUPTED = "interrupted"
 STARVED = 2
 #: how often the service looks for landed syntheses while one is pending, seconds
 LANDING_POLL = 0.002
+#: the interpreter's thread switch interval while the service runs, seconds: the service's
+#: thread gets the GIL back sooner from the synthesis worker's Python loops (Python's 5 ms
+#: default would be added to the latency of a command sent while a synthesis is pending)
+SWITCH_INTERVAL = 0.0005
 
 
 @dataclass(frozen=True)
@@ -182,6 +187,8 @@ class LiveService:
     def serve(self) -> LiveResult:
         """Serve until the run ends, or Ctrl-C; every robot is told to hold at the end."""
         run, outcome, message = self.run, None, ""
+        switch = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_INTERVAL)
         try:
             self.blocking(True)  # the first controllers: no robot is under way yet
             run.begin()
@@ -206,6 +213,7 @@ class LiveService:
         except _Ended as e:
             outcome, message = e.outcome, e.message
         finally:
+            sys.setswitchinterval(switch)
             if self.worker is not None:
                 self.worker.close()
         self.stop_all(outcome)
