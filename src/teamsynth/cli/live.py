@@ -173,9 +173,16 @@ def run(
     if as_json:
         click.echo(json.dumps(record), err=True)
     else:
+        pending = record.get("pending_commands", 0)
+        meanwhile = (
+            f" ({pending} sent while a synthesis was pending, median "
+            f"{1000 * record.get('pending_latency_median_s', 0):.1f} ms)"
+            if pending
+            else ""
+        )
         err.print(
             f"{result.outcome}: {result.message}; {record.get('commands', 0)} commands, "
-            f"median latency {1000 * record.get('latency_median_s', 0):.1f} ms, "
+            f"median latency {1000 * record.get('latency_median_s', 0):.1f} ms{meanwhile}, "
             f"{result.rejected} messages rejected",
             highlight=False,
         )
