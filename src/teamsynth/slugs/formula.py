@@ -43,18 +43,9 @@ def var(name: str) -> Formula:
     return Formula("var", name=name)
 
 
-def fold(
-    f: Formula,
-    leaf: Callable[[Formula], T],
-    node: Callable[[str, list[T]], T],
-    memo: dict[int, T] | None = None,
-) -> T:
-    """Bottom-up evaluation, each shared node computed once, without recursion limits.
-    `memo` (by node identity) may be shared by several folds, so that what formulas share
-    (the parser interns equal sub-formulas) is computed once for all of them; the caller
-    keeps the formulas alive while it does."""
-    if memo is None:
-        memo = {}
+def fold(f: Formula, leaf: Callable[[Formula], T], node: Callable[[str, list[T]], T]) -> T:
+    """Bottom-up evaluation, each shared node computed once, without recursion limits."""
+    memo: dict[int, T] = {}
     stack: list[tuple[Formula, bool]] = [(f, False)]
     while stack:
         g, expanded = stack.pop()

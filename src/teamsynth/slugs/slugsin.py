@@ -286,9 +286,10 @@ def _parse(text: str, source: str) -> Spec:
 
 
 def _node(op: str, args: tuple[Formula, ...], name: str | None = None) -> Formula:
-    """The one Formula of this shape: equal sub-formulas are one object, so that a fold
-    with a shared memo (the BDD build) computes each once for every clause that has it; a
-    belief spec's 75,000 nodes are 6,000 distinct ones."""
+    """The one Formula of this shape: equal sub-formulas are one object, so that a fold (the
+    BDD build, the static order's pass) computes each once per formula. (Sharing the BDDs of
+    sub-formulas across a spec's clauses too made the build 3x slower on a belief spec with
+    collisions: the many live BDDs slowed CUDD's reordering.)"""
     key = (op, name, *map(id, args))
     found = _INTERNED.get(key)
     if found is None:

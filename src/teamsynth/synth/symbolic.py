@@ -18,12 +18,9 @@ from teamsynth.synth import cudd, influence
 from teamsynth.synth.influence import Relations
 
 
-def formula_to_bdd(
-    mgr: cudd.BDD, f: Formula, memo: dict[int, cudd.Function] | None = None
-) -> cudd.Function:
+def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
     """The BDD of `f`, bottom up without recursion; the budget is checked at every operator
-    (one line may hold a whole spec's worth of them). `memo`: the BDDs of sub-formulas
-    already built on `mgr` (shared by a spec's clauses, see `fold`)."""
+    (one line may hold a whole spec's worth of them)."""
     checks = budget.current()
 
     def leaf(g: Formula) -> cudd.Function:
@@ -41,7 +38,7 @@ def formula_to_bdd(
             return args[0] | args[1]
         return mgr.apply("xor", args[0], args[1])  # dd.cudd.Function has no `^`
 
-    return fold(f, leaf, node, memo)
+    return fold(f, leaf, node)
 
 
 @dataclass(eq=False)
@@ -97,12 +94,10 @@ class SymbolicSpec:
         return self.mgr.let(names, u) if names else u
 
 
-def _conjoin(
-    mgr: cudd.BDD, clauses: tuple[Clause, ...], memo: dict[int, cudd.Function]
-) -> cudd.Function:
+def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
     u = mgr.true
     for c in clauses:
-        u &= _clause(mgr, c, memo)
+        u &= _clause(mgr, c)
     return u
 
 
@@ -138,15 +133,9 @@ def _parts(
     )
 
 
-def _clause(mgr: cudd.BDD, c: Clause, memo: dict[int, cudd.Function]) -> cudd.Function:
+def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
     budget.current().advance()
-    if len(memo) > _MEMO_KEPT:  # between clauses only: a fold reads back what it stored
-        memo.clear()
-    return formula_to_bdd(mgr, c.formula, memo)
-
-
-#: sub-formula BDDs a build keeps for the clauses after (a 64x64 map's spec has millions)
-_MEMO_KEPT = 1 << 17
+    return formula_to_bdd(mgr, c.formula)
 
 
 def build(spec: Spec, reorder: bool = True, order: list[str] | None = None) -> SymbolicSpec:
@@ -170,14 +159,13 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
         mgr.declare(v, v + "'")
     if order is not None:
         cudd.set_order(mgr, order)
-    memo: dict[int, cudd.Function] = {}  # what the clauses share is built once
-    env_liveness = tuple(_clause(mgr, c, memo) for c in spec.env_liveness)
-    sys_liveness = tuple(_clause(mgr, c, memo) for c in spec.sys_liveness)
+    env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
+    sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
     # only inputs are irrelevant in the specs teamsynth writes (a teammate's position):
     # without any, splitting is not worth holding every clause's BDD at once
     if spec.inputs:
-        env_clauses = [_clause(mgr, c, memo) for c in spec.env_trans]
-        sys_clauses = [_clause(mgr, c, memo) for c in spec.sys_trans]
+        env_clauses = [_clause(mgr, c) for c in spec.env_trans]
+        sys_clauses = [_clause(mgr, c) for c in spec.sys_trans]
         split = influence.split(
             *(
                 [frozenset(mgr.support(u)) for u in us]
@@ -189,14 +177,14 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
     else:
         parts = None
         env_trans, sys_trans = (
-            _conjoin(mgr, spec.env_trans, memo),
-            _conjoin(mgr, spec.sys_trans, memo),
+            _conjoin(mgr, spec.env_trans),
+            _conjoin(mgr, spec.sys_trans),
         )
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,
-        env_init=_conjoin(mgr, spec.env_init, memo),
-        sys_init=_conjoin(mgr, spec.sys_init, memo),
+        env_init=_conjoin(mgr, spec.env_init),
+        sys_init=_conjoin(mgr, spec.sys_init),
         env_trans=env_trans,
         sys_trans=sys_trans,
         env_liveness=env_liveness or (mgr.true,),
