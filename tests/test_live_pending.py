@@ -19,11 +19,16 @@ from support.live import narrative, queue_pair
 from teamsynth.live import pending
 from teamsynth.live.connect import End
 from teamsynth.live.messages import command_from_json, encode_json, observation_from_json
+from teamsynth.live.pending import WorkerResynthesis
 from teamsynth.live.robot_sim import RobotSimulator, SimOptions
 from teamsynth.live.service import LiveService
 from teamsynth.runtime.executor import simulate
+from teamsynth.runtime.world import World
 from teamsynth.scenario.load import load_scenario
 from teamsynth.scenario.model import Patrol
+from teamsynth.scenario.motion import start_state
+from teamsynth.synth.backend import get_backend
+from teamsynth.synth.result import SynthOptions
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the longest the test waits for anything (a bound on a hang, not a speed asserted)
@@ -112,3 +117,23 @@ def test_a_teammate_keeps_getting_waypoints_while_a_helpers_synthesis_is_pending
     assert helper in {"digit", "pusher"}
     assert story[-1] == ("resolved", helper, 47, "door", "opened")
     assert result.trace.end["pending_commands"] == len(result.pending_latencies) >= 5
+
+
+@pytest.mark.parametrize(("case", "solved"), [("door", 1), ("door-belief", 2)])
+def test_a_synthesis_is_known_by_the_teammates_its_agent_models(monkeypatch, case, solved):
+    """A turn taken again finds its synthesis solved when nothing it is made from changed:
+    where an ignored teammate stands is not part of it (door: Digit ignores the quadcopter),
+    where a modelled one stands is (door-belief: Digit models it through belief)."""
+    asked: list[str] = []
+    monkeypatch.setattr(pending, "synthesize", lambda world, name, *a, **k: asked.append(name))
+    scenario = load_scenario(ROOT / f"scenarios/{case}.yaml")
+    quad, digit = scenario.agent("quad"), scenario.agent("digit")
+    worker = WorkerResynthesis(scenario, get_backend("builtin"), SynthOptions())
+    worker.blocking = True
+    world = World.initial(scenario)
+    here = start_state(digit.motion, digit.start, digit.heading)
+    for cell in (14, 15):  # the quadcopter one cell further
+        quad_at = {"quad": start_state(quad.motion, cell, None)}
+        worker._solve(world, "digit", digit.objective, here, False, SynthOptions(), quad_at, {})
+    worker.close()
+    assert asked == ["digit"] * solved
