@@ -19,7 +19,7 @@ from teamsynth.compiler.gr1 import Origin
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec
 from teamsynth.synth import cudd
 from teamsynth.synth.fixpoint import realizable, winning_set
-from teamsynth.synth.order import static_order
+from teamsynth.synth.order import adopt_if_smaller, static_order
 from teamsynth.synth.symbolic import SymbolicSpec, formula_to_bdd
 
 GUARANTEES = ("SYS_INIT", "SYS_TRANS", "SYS_LIVENESS")
@@ -56,9 +56,6 @@ class ClauseGame:
         self.mgr = cudd.new_manager(reorder=True)
         for v in spec.inputs + spec.outputs:
             self.mgr.declare(v, v + "'")
-        # the engine's static order as the start (dynamic reordering stays on): from
-        # declaration order, building the moving-obstacle specs' BDDs costs more than solving
-        cudd.set_order(self.mgr, static_order(spec))
         with budget.current().running("building the clauses' BDDs"):
             self.bdds = tuple(
                 formula_to_bdd(self.mgr, spec.section(c.section)[c.index].formula)
@@ -71,6 +68,10 @@ class ClauseGame:
             i for i, c in enumerate(self.clauses) if not c.guarantee and not c.limit
         )
         self._limits = tuple(i for i, c in enumerate(self.clauses) if c.limit)
+        # the engine's own choice of order (builtin.py): built under dynamic reordering,
+        # then the static order, reordering off, where the whole spec's relations are not
+        # much larger under it (the moving-obstacle specs: the first solve 2.1 s -> 1.2 s)
+        adopt_if_smaller(self.symbolic(self.guarantees, self.assumptions), static_order(spec))
         self._known: list[tuple[frozenset[int], frozenset[int], bool]] = []
         self._bounds: list[tuple[frozenset[int], frozenset[int], cudd.Function]] = []
         self.solves = 0
