@@ -114,7 +114,7 @@ def test_delayed_messages_out_of_order_still_make_the_run(tmp_path):
 
 
 def test_ctrl_c_holds_every_robot_and_writes_the_trace(tmp_path):
-    run = live_run(DOOR, "jsonl", tmp_path, sim_args=("--speed", "3"), interrupt_after=3.0)
+    run = live_run(DOOR, "jsonl", tmp_path, sim_args=("--speed", "3"), interrupt_after=1.5)
     assert run.returncode == 130, run.stderr
     assert run.end["outcome"] == "interrupted"
     tail = [(c["kind"], c["agent"]) for c in run.commands[-3:]]

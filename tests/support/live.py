@@ -95,7 +95,8 @@ def live_run(
     interrupt_after: float | None = None,
     timeout: float = 60,
 ) -> LiveRun:
-    """One live run of `scenario` against the simulator; the trace read back."""
+    """One live run of `scenario` against the simulator; the trace read back. With
+    `interrupt_after`, Ctrl-C that many seconds after the service's first command."""
     trace = tmp / f"{Path(scenario).stem}-{transport}.jsonl"
     path = str(ROOT / scenario)
     cli = teamsynth_command()
@@ -131,6 +132,11 @@ def live_run(
         ]
     try:
         if interrupt_after is not None:
+            # counted from the service's first command (JSON lines: the relay keeps them), so
+            # that a loaded machine's slow start-up is not what Ctrl-C interrupts
+            deadline = time.monotonic() + timeout
+            while not commands and service.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.01)
             time.sleep(interrupt_after)
             service.send_signal(2)  # SIGINT, as Ctrl-C
         service.wait(timeout=timeout)
