@@ -11,6 +11,10 @@ changing the specification. On top of the agent's own spec (`compile_agent`):
   agent reaches the goal (ENV_TRANS), and a goal is a free cell; unassigned, `goal` keeps its
   value, so it adds no successors.
 
+The spec is written as text for any backend; for an agent with no other inputs the builtin
+engine solves the same game on explicit states instead (`synth/assignable_graph.py`), with
+the fixpoints' winning set and moves, in a fraction of their time.
+
 Limits (the README says them too): the spec never learns obstacles. A door is no obstacle to
 the agents that can open it and the others are held by `wait` until it is open; but a region
 sensed not traversable stays unknown to a spec synthesized before it: the runtime's safe
