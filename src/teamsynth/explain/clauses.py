@@ -20,7 +20,7 @@ from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec
 from teamsynth.synth import cudd
 from teamsynth.synth.fixpoint import realizable, winning_set
 from teamsynth.synth.order import adopt_if_smaller, static_order
-from teamsynth.synth.symbolic import SymbolicSpec, formula_to_bdd
+from teamsynth.synth.symbolic import SymbolicSpec, formula_to_bdd, memory_guard
 
 GUARANTEES = ("SYS_INIT", "SYS_TRANS", "SYS_LIVENESS")
 ASSUMPTIONS = ("ENV_INIT", "ENV_TRANS", "ENV_LIVENESS")
@@ -54,6 +54,9 @@ class ClauseGame:
         self.robotics = robotics
         self.clauses = tuple(clauses)
         self.mgr = cudd.new_manager(reorder=True)
+        ceiling = budget.headroom_bytes()  # as symbolic.build: CUDD refuses before the kernel
+        if ceiling is not None:
+            self.mgr.configure(max_memory=ceiling)
         for v in spec.inputs + spec.outputs:
             self.mgr.declare(v, v + "'")
         with budget.current().running("building the clauses' BDDs"):
@@ -110,15 +113,16 @@ class ClauseGame:
             return implied
         budget.current().check()
         self.solves += 1
-        sym = self.symbolic(g, a)
-        robotics = self.robotics
-        it = winning_set(
-            sym,
-            deadline=budget.current(),
-            lost=lambda z: not realizable(sym, z & sym.env_init, robotics),
-            start=self._bound(g, a),
-        )
-        ok = realizable(sym, it.winning, robotics)
+        with memory_guard(self.mgr):
+            sym = self.symbolic(g, a)
+            robotics = self.robotics
+            it = winning_set(
+                sym,
+                deadline=budget.current(),
+                lost=lambda z: not realizable(sym, z & sym.env_init, robotics),
+                start=self._bound(g, a),
+            )
+            ok = realizable(sym, it.winning, robotics)
         self._known.append((g, a, ok))
         self._bounds.append((g, a, it.winning))
         # the order CUDD settled on for the first game serves its subsets: reordering
