@@ -9,9 +9,16 @@ from typing import Any
 
 import click
 
+from teamsynth import budget
 from teamsynth.budget import Budget
 from teamsynth.cli.exits import reports_errors
-from teamsynth.cli.options import output_options, path_option, semantics_option
+from teamsynth.cli.options import (
+    at_least,
+    memory_option,
+    output_options,
+    path_option,
+    semantics_option,
+)
 from teamsynth.errors import TeamsynthError
 from teamsynth.explain.explanation import ExplainOptions, Explanation, explain, explain_agent
 from teamsynth.io import check_outputs
@@ -46,6 +53,7 @@ from teamsynth.view.terminal import consoles, progress
 @click.option("--timeout", type=float, help="Give up after this many seconds (exit 2).")
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @semantics_option
+@memory_option
 @output_options
 @reports_errors
 def explain_command(
@@ -59,6 +67,7 @@ def explain_command(
     timeout: float | None,
     as_json: bool,
     robotics_semantics: bool,
+    memory_limit: int | None,
     quiet: bool,
     no_color: bool,
 ) -> None:
@@ -75,9 +84,11 @@ def explain_command(
     if not scenario_input and (agent or known or trace):
         raise click.UsageError("--agent, --known and --trace take a scenario (.yaml)")
     check_outputs({"--trace": trace}, [spec])
+    at_least("--memory-limit", memory_limit, 1)
     options = ExplainOptions(robotics_semantics, not all_assumptions, not no_play, checks)
     out, err = consoles(no_color, quiet or as_json)
     with (
+        budget.memory_limit(memory_limit),
         progress(err, f"explaining {Path(spec).name}") as bar,
         Budget(timeout, bar.update).active(),
     ):
