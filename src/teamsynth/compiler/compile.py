@@ -62,6 +62,7 @@ value carried over).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
 
@@ -732,7 +733,7 @@ def _liveness_lines(
     return lines
 
 
-def _within(var: Var, cells: set[int], outside: set[int]) -> str:
+def _within(var: Var, cells: AbstractSet[int], outside: AbstractSet[int]) -> str:
     """`var` is one of `cells`, as few ranges as possible: a range covers no cell of
     `outside`, and may cover any cell in neither set (one `var` never takes)."""
     runs: list[list[int]] = []
