@@ -137,3 +137,52 @@ def test_a_synthesis_is_known_by_the_teammates_its_agent_models(monkeypatch, cas
         worker._solve(world, "digit", digit.objective, here, False, SynthOptions(), quad_at, {})
     worker.close()
     assert asked == ["digit"] * solved
+
+
+def test_a_synthesis_a_put_back_turn_had_found_solved_is_kept_for_the_turn_taken_again(
+    monkeypatch,
+):
+    """Digit's synthesis is solved, the quadcopter's is pending: the turn is put back. While
+    it waits another decision stands (a teammate's tick); the turn taken again still finds
+    Digit's solved, and asks for no synthesis a second time."""
+    asked: list[str] = []
+    gate = threading.Event()
+
+    def fake(world, name, *args, **kwargs):
+        asked.append(name)
+        if name == "quad":
+            gate.wait(PATIENCE)
+        return name
+
+    monkeypatch.setattr(pending, "synthesize", fake)
+    scenario = load_scenario(ROOT / "scenarios/door.yaml")
+    worker = WorkerResynthesis(scenario, get_backend("builtin"), SynthOptions())
+    world = World.initial(scenario)
+
+    def solve(name: str) -> object:
+        agent = scenario.agent(name)
+        here = start_state(agent.motion, agent.start, agent.heading)
+        return worker._solve(world, name, agent.objective, here, False, SynthOptions(), {}, {})
+
+    def solved(name: str) -> object:
+        deadline = time.monotonic() + PATIENCE
+        while time.monotonic() < deadline:
+            try:
+                return solve(name)
+            except pending.SynthesisPending:
+                time.sleep(0.005)
+        pytest.fail(f"{name}'s synthesis did not land")
+
+    try:
+        assert solved("digit") == "digit"
+        with pytest.raises(pending.SynthesisPending):
+            solve("quad")
+        waits = worker.missed()
+        assert set(waits) == {"quad"}
+        worker.commit(set().union(*waits.values()))  # another decision stands meanwhile
+        gate.set()
+        assert (solved("digit"), solved("quad")) == ("digit", "quad")
+        assert asked == ["digit", "quad"]
+    finally:
+        gate.set()
+        worker.close()

@@ -113,8 +113,11 @@ class WorkerResynthesis(ResynthesisCoordination):
         return super().refresh(team)
 
     def missed(self) -> dict[str, frozenset[Future[Synthesis]]]:
-        """The jobs the decision just abandoned waits for, by agent; forgotten here."""
-        missed = {name: frozenset(jobs) for name, jobs in self._missed.items()}
+        """The jobs the decision just abandoned waits for, by agent; forgotten here. Those it
+        had found solved come with them, so that they are kept for the decision taken again
+        (a job nobody waits for is let go when another decision stands)."""
+        solved = {self._jobs[key] for key in self._used if key in self._jobs}
+        missed = {name: frozenset(jobs | solved) for name, jobs in self._missed.items()}
         self._missed.clear()
         self._used.clear()
         return missed
