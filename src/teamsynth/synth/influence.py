@@ -163,7 +163,7 @@ def smaller_game(sym: SymbolicSpec) -> SmallerGame | None:
     it wins, its strategy wins the full game: it meets the guarantees outright, and its moves
     extend to the dropped bits by (b)."""
     parts = sym.parts
-    if parts is None:
+    if parts is None or not _worth_it(sym, parts):
         return None
     mgr = sym.mgr
     other_in = {b + "'" for b in sym.inputs if b not in parts.relevant}
@@ -212,6 +212,19 @@ def smaller_game(sym: SymbolicSpec) -> SmallerGame | None:
             break
         exact = meets(i, primed, anything) or meets(i, primed, legal)
     return SmallerGame(smaller, states, exact)
+
+
+#: the smaller game is solved only where its relations are at most this share of the full
+#: ones, or assumptions go: EvasionOnGrid drops three bits whose clauses are 2 of its 1,350
+#: nodes, and its solve took 63 s instead of 37 s, CUDD's reordering taking other turns
+SMALLER = 0.75
+
+
+def _worth_it(sym: SymbolicSpec, parts: Relations) -> bool:
+    if parts.dropped_assumptions:
+        return True
+    smaller = cudd.shared_size([parts.env_relevant, parts.sys_relevant])
+    return smaller <= SMALLER * cudd.shared_size([sym.env_trans, sym.sys_trans])
 
 
 def _attractor(
