@@ -11,7 +11,13 @@ from pathlib import Path
 import click
 
 from teamsynth.cli.exits import EXIT_INTERRUPTED, reports_errors
-from teamsynth.cli.options import FiniteFloatRange, backend_options, output_options, path_option
+from teamsynth.cli.options import (
+    FiniteFloatRange,
+    backend_options,
+    output_options,
+    path_option,
+    run_options,
+)
 from teamsynth.cli.runs import _run_options
 from teamsynth.errors import TeamsynthError
 from teamsynth.io import check_outputs, write_all_atomically
@@ -69,39 +75,7 @@ def _pairs(option: str, what: str, values: tuple[str, ...]) -> dict[str, float]:
     "lcm: LCM channels TEAMSYNTH_OBS (in) and TEAMSYNTH_CMD (out).",
 )
 @_lcm_url_option
-@click.option(
-    "--cycles", type=int, default=2, show_default=True, help="Patrol cycles, as simulate."
-)
-@click.option("--steps", type=int, help="End after N ticks (a step limit, exit 0).")
-@click.option(
-    "--sensing-range",
-    type=int,
-    default=0,
-    show_default=True,
-    help="Discover a reported obstacle up to N cells away (0: when about to enter it).",
-)
-@click.option(
-    "--assign",
-    type=click.Choice(["nearest", "first"]),
-    default="nearest",
-    show_default=True,
-    help="Helper choice, as simulate's.",
-)
-@click.option(
-    "--coordination",
-    type=click.Choice(["resynthesis", "assignable"]),
-    default="resynthesis",
-    show_default=True,
-    help="As simulate's: new controllers when objectives change, or specs synthesized "
-    "once whose wait and goal inputs the coordination layer sets.",
-)
-@click.option(
-    "--deadlock-ticks",
-    type=int,
-    default=20,
-    show_default=True,
-    help="Declare a deadlock after N ticks in which nothing moves or is resolved.",
-)
+@run_options(sensing="Discover a reported obstacle up to N cells away (0: when about to enter it).")
 @click.option(
     "--robot-timeout",
     type=FiniteFloatRange(min=0, min_open=True),

@@ -49,6 +49,57 @@ def output_options(
     return command
 
 
+def run_options(
+    command: Callable[..., Any] | None = None,
+    *,
+    sensing: str = "Discover a hidden obstacle up to N cells away (0: when about to enter it).",
+) -> Callable[..., Any]:
+    """The options of a run, simulated or live: --cycles, --steps, --sensing-range, --assign,
+    --coordination, --deadlock-ticks; `sensing` says what --sensing-range discovers."""
+    if command is None:
+        return functools.partial(run_options, sensing=sensing)
+    for option in reversed(
+        (
+            click.option(
+                "--cycles",
+                type=int,
+                default=2,
+                show_default=True,
+                help="Patrol cycles (A then B) every patrolling agent completes; then the run "
+                "ends.",
+            ),
+            click.option("--steps", type=int, help="End after N ticks (a step limit, exit 0)."),
+            click.option("--sensing-range", type=int, default=0, show_default=True, help=sensing),
+            click.option(
+                "--assign",
+                type=click.Choice(["nearest", "first"]),
+                default="nearest",
+                show_default=True,
+                help="Helper choice: shortest path to a resolution state (ties by name), or "
+                "the first capable agent in scenario order (Algorithm 1).",
+            ),
+            click.option(
+                "--coordination",
+                type=click.Choice(["resynthesis", "assignable"]),
+                default="resynthesis",
+                show_default=True,
+                help="resynthesis: new controllers when objectives change (Algorithm 1); "
+                "assignable: each spec synthesized once with wait and goal inputs the "
+                "coordination layer sets (builtin backend only).",
+            ),
+            click.option(
+                "--deadlock-ticks",
+                type=int,
+                default=20,
+                show_default=True,
+                help="Declare a deadlock after N ticks in which nothing moves or is resolved.",
+            ),
+        )
+    ):
+        command = option(command)
+    return command
+
+
 def semantics_option(command: Callable[..., Any]) -> Callable[..., Any]:
     return click.option(
         "--robotics-semantics",

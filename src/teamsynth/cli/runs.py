@@ -23,6 +23,7 @@ from teamsynth.cli.options import (
     memory_option,
     output_options,
     path_option,
+    run_options,
 )
 from teamsynth.io import check_outputs, write_all_atomically
 from teamsynth.synth.result import SynthOptions
@@ -37,45 +38,7 @@ if TYPE_CHECKING:
 
 @click.command()
 @click.argument("scenario", type=click.Path())
-@click.option(
-    "--cycles",
-    type=int,
-    default=2,
-    show_default=True,
-    help="Patrol cycles (A then B) every patrolling agent completes; then the run ends.",
-)
-@click.option("--steps", type=int, help="End after N ticks (a step limit, exit 0).")
-@click.option(
-    "--sensing-range",
-    type=int,
-    default=0,
-    show_default=True,
-    help="Discover a hidden obstacle up to N cells away (0: when about to enter it).",
-)
-@click.option(
-    "--assign",
-    type=click.Choice(["nearest", "first"]),
-    default="nearest",
-    show_default=True,
-    help="Helper choice: shortest path to a resolution state (ties by name), or the "
-    "first capable agent in scenario order (Algorithm 1).",
-)
-@click.option(
-    "--coordination",
-    type=click.Choice(["resynthesis", "assignable"]),
-    default="resynthesis",
-    show_default=True,
-    help="resynthesis: new controllers when objectives change (Algorithm 1); "
-    "assignable: each spec synthesized once with wait and goal inputs the "
-    "coordination layer sets (builtin backend only).",
-)
-@click.option(
-    "--deadlock-ticks",
-    type=int,
-    default=20,
-    show_default=True,
-    help="Declare a deadlock after N ticks in which nothing moves or is resolved.",
-)
+@run_options
 @click.option(
     "--max-ticks",
     type=int,
