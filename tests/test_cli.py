@@ -291,9 +291,9 @@ def test_compile_a_scenario_without_a_folder_is_a_usage_error():
 def test_check_prints_the_warnings_on_stderr_and_valid_on_stdout():
     result = run("check", DOOR)
     assert result.exit_code == 0, result.output
-    assert result.stdout == f"{DOOR}: valid (2 warnings)\n"
+    assert result.stdout == f"{DOOR}: valid (1 warning)\n"
     warnings = result.stderr.splitlines()
-    assert len(warnings) == 2
+    assert len(warnings) == 1
     assert all(w.startswith(f"warning: {DOOR}:") for w in warnings)
     assert any("capability 'grab' of agent 'digit'" in w for w in warnings)
 

@@ -673,11 +673,11 @@ def test_paper_scenario_matches_the_papers_facts(name):
 
 
 @pytest.mark.parametrize("name", PAPER)
-def test_paper_scenario_warns_only_about_fly_and_grab(name):
+def test_paper_scenario_warns_only_about_grab(name):
+    """'fly' resolves no obstacle either, but it is no action: it makes the quadcopter fly
+    above Digit (Scenario.collide), so it is not warned about."""
     s = load_scenario(SCENARIOS / f"{name}.yaml")
     assert [w.message for w in check_scenario(s)] == [
-        "capability 'fly' of agent 'quad' resolves no obstacle type; "
-        "obstacle types' actions are: push, sense",
         "capability 'grab' of agent 'digit' resolves no obstacle type; "
         "obstacle types' actions are: push, sense",
     ]

@@ -81,7 +81,8 @@ def check(scenario: str) -> None:
     warnings = check_scenario(load_scenario(scenario))
     for w in warnings:
         click.echo(f"warning: {w}", err=True)
-    click.echo(f"{scenario}: valid ({len(warnings)} warnings)")
+    n = len(warnings)
+    click.echo(f"{scenario}: valid ({n} warning{'' if n == 1 else 's'})")
 
 
 @click.command()

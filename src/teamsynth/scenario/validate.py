@@ -16,7 +16,7 @@ import numpy as np
 
 from teamsynth.errors import Location
 from teamsynth.graphs import distances
-from teamsynth.scenario.model import Grid, Motion, Scenario
+from teamsynth.scenario.model import FLY, Grid, Motion, Scenario
 from teamsynth.scenario.motion import MotionGraph, State, motion_graph, start_state
 
 
@@ -105,7 +105,8 @@ def check_scenario(scenario: Scenario) -> list[ScenarioWarning]:
         )
     for agent in scenario.agents:
         for capability in sorted(agent.capabilities):
-            if capability not in actions:
+            # flying is no action on an obstacle: it says which agents can collide
+            if capability not in actions and capability != FLY:
                 out.append(
                     ScenarioWarning(
                         agent.location or here,
