@@ -3,8 +3,9 @@ unrealizable and each one-clause-smaller subset is realizable.
 
 The judge is not the explainer's own clause game: each subset is written out as slugsin
 text and solved by the builtin backend from scratch (parse, build, solve), the way
-`synthesize` would. The largest moving-obstacle instances take minutes and are left to
-bench/ (`bench/run.py explain`), which also measures the time against realizability's.
+`synthesize` would. Every unrealizable spec is here, the large moving-obstacle instances
+included (about 100 s of the file's time); bench/ (`bench/run.py explain`) measures the time
+against realizability's.
 """
 
 from __future__ import annotations
@@ -21,13 +22,12 @@ from teamsynth.slugs.slugsin import Spec, parse_slugsin, write_slugsin
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict
 
-#: SLUGS's seconds for the check, beyond which a case is the bench's, not a unit test's
-QUICK_S = 0.5
-
+#: every unrealizable spec of the corpus, each semantics it has a verdict for (the three
+#: large moving-obstacle ones take about 100 s together: the issue asks for all)
 CASES = corpus_cases(
     pytest.param(r, id=f"{r.file}-{r.semantics}")
     for r in corpus_rows()
-    if r.verdict == "unrealizable" and (r.slugs_check_s or 0) < QUICK_S
+    if r.verdict == "unrealizable"
 )
 
 
