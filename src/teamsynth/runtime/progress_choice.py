@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from functools import lru_cache
+from types import MappingProxyType
 
 import numpy as np
 
@@ -56,16 +58,25 @@ def next_states(motion: Motion, grid: Grid, state: State) -> list[State]:
     return sorted(out, key=repr)
 
 
-def distances(grid: Grid, targets: Iterable[int], avoided: Iterable[int]) -> dict[int, int]:
+def distances(grid: Grid, targets: Iterable[int], avoided: Iterable[int]) -> Mapping[int, int]:
     """Steps from every cell connected to `targets` (N/E/S/W through free cells not avoided):
     the breadth-first search on the map's omni motion graph, whose moves are symmetric."""
+    return _distances(grid, frozenset(targets), frozenset(avoided))
+
+
+# Kept (read-only): every step of a controller that prefers progress asks for the same few
+# targets again, and the search was a fifth of a belief Digit's step
+@lru_cache(maxsize=256)
+def _distances(grid: Grid, targets: frozenset[int], avoided: frozenset[int]) -> Mapping[int, int]:
     g = mm.motion_graph(grid, Motion.OMNI)
     blocked = np.isin(g.cell, list(avoided))
     level = graph_distances(
         g.ptr, g.succ, np.isin(g.cell, list(targets)) & ~blocked, allowed=~blocked
     )
     reached = np.flatnonzero(level >= 0)
-    return dict(zip(g.cell[reached].tolist(), level[reached].tolist(), strict=True))
+    return MappingProxyType(
+        dict(zip(g.cell[reached].tolist(), level[reached].tolist(), strict=True))
+    )
 
 
 @dataclass(frozen=True)
