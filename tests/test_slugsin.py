@@ -390,3 +390,10 @@ def test_a_formula_read_before_is_reused_only_where_its_names_are_allowed():
         parse_slugsin("[INPUT]\na\n[OUTPUT]\nb\n[ENV_TRANS]\n| a' b'\n")
     with pytest.raises(SpecSyntaxError, match=r"<spec>:6:3: unknown variable 'a''"):
         parse_slugsin("[INPUT]\nc\n[OUTPUT]\nb\n[SYS_TRANS]\n| a' b'\n")
+
+
+def test_a_spec_keeps_the_whole_text_it_was_read_from():
+    """`Spec.text` is what backends hash for provenance and what the slugs backend hands
+    SLUGS: the whole text, never one of its lines."""
+    text = "[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n| a' b'\n[SYS_LIVENESS]\nb\n"
+    assert parse_slugsin(text).text == text

@@ -263,18 +263,18 @@ def _parse(text: str, source: str) -> Spec:
     allowed = {s: _allowed(s, ins + extra_vars, outs) for s in FORMULA_SECTIONS}
     for section, lineno, raw in pending:
         checks.advance()
-        text = raw.strip()
+        line = raw.strip()
         # a formula read before stands if the section allows every name in it: its line
         # number, and what else is declared, only show in errors, which are never kept
-        formula = _PARSED.get(text)
-        if formula is None or not allowed[section].issuperset(_names(text)):
+        formula = _PARSED.get(line)
+        if formula is None or not allowed[section].issuperset(_names(line)):
             parser = _FormulaParser(raw, lineno, source, allowed[section], section)
             parser.declared = declared
             formula = parser.parse()
             if len(_PARSED) >= _KEPT:
                 _PARSED.clear()
-            _PARSED[text] = formula
-        clauses[section].append(Clause(formula, text, lineno))
+            _PARSED[line] = formula
+        clauses[section].append(Clause(formula, line, lineno))
     return Spec(
         inputs=ins,
         outputs=outs,
