@@ -159,7 +159,7 @@ class _FormulaParser:
                     buffers.pop()
                     done = top.parts[-1]  # a buffer stands for its last entry
                 else:
-                    done = _node(top.op, tuple(top.parts))
+                    done = Formula(top.op, tuple(top.parts))
             else:
                 return done
 
@@ -186,7 +186,7 @@ class _FormulaParser:
                     col,
                 )
             raise self.error(f"unknown variable '{tok}'", col)
-        return _node("var", (), tok)
+        return Formula("var", name=tok)
 
 
 #: a line's formula checks the budget every so many tokens (a line may hold a whole spec)
@@ -267,7 +267,7 @@ def _parse(text: str, source: str) -> Spec:
         # a formula read before stands if the section allows every name in it: its line
         # number, and what else is declared, only show in errors, which are never kept
         formula = _PARSED.get(line)
-        if formula is None or not allowed[section].issuperset(_names(line)):
+        if formula is None or not allowed[section].issuperset(clause_names(line)):
             parser = _FormulaParser(raw, lineno, source, allowed[section], section)
             parser.declared = declared
             formula = parser.parse()
@@ -285,23 +285,6 @@ def _parse(text: str, source: str) -> Spec:
     )
 
 
-def _node(op: str, args: tuple[Formula, ...], name: str | None = None) -> Formula:
-    """The one Formula of this shape: equal sub-formulas are one object, so that a fold (the
-    BDD build, the static order's pass) computes each once per formula. (Sharing the BDDs of
-    sub-formulas across a spec's clauses too made the build 3x slower on a belief spec with
-    collisions: the many live BDDs slowed CUDD's reordering.)"""
-    key = (op, name, *map(id, args))
-    found = _INTERNED.get(key)
-    if found is None:
-        if len(_INTERNED) >= _INTERNED_KEPT:
-            _INTERNED.clear()  # the keys' ids stay valid: the values keep their args alive
-        found = _INTERNED[key] = Formula(op, args, name)
-    return found
-
-
-_INTERNED: dict[tuple, Formula] = {}
-_INTERNED_KEPT = 1 << 18
-
 #: formulas kept across parses: resynthesis parses specs that differ from the last in a few
 #: lines (formulas are immutable, so specs may share them)
 _PARSED: dict[str, Formula] = {}
@@ -309,7 +292,7 @@ _KEPT = 1 << 14
 
 
 @lru_cache(maxsize=1 << 14)
-def _names(text: str) -> frozenset[str]:
+def clause_names(text: str) -> frozenset[str]:
     """The variable names (primed ones with their prime) in a formula line."""
     return frozenset(t for t in text.split() if t not in _NOT_NAMES and not t.isdigit())
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from teamsynth import budget
 from teamsynth.slugs.formula import Formula, fold, variables
-from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Clause, Spec
+from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Clause, Spec, clause_names
 from teamsynth.synth import cudd, influence
 from teamsynth.synth.influence import Relations
 
@@ -101,35 +101,31 @@ def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
     return u
 
 
-def _and(mgr: cudd.BDD, us: list[cudd.Function]) -> cudd.Function:
-    out = mgr.true
-    for u in us:
-        out &= u
-    return out
+_SPLIT_SECTIONS = ("SYS_LIVENESS", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS")
 
 
-def _parts(
-    mgr: cudd.BDD,
-    split: influence.Split,
-    env_clauses: list[cudd.Function],
-    sys_clauses: list[cudd.Function],
-    spec: Spec,
-) -> Relations:
-    def side(us: list[cudd.Function], other: frozenset[int], want: bool) -> cudd.Function:
-        return _and(mgr, [u for i, u in enumerate(us) if (i in other) is want])
+def _parts(mgr: cudd.BDD, split: influence.Split, spec: Spec) -> Relations:
+    def side(clauses: tuple[Clause, ...], other: frozenset[int], want: bool) -> cudd.Function:
+        return _conjoin(mgr, tuple(c for i, c in enumerate(clauses) if (i in other) is want))
 
+    env_relevant = side(spec.env_trans, split.env_other, False)
+    env_other = side(spec.env_trans, split.env_other, True)
+    sys_relevant = side(spec.sys_trans, split.sys_other, False)
+    sys_other = side(spec.sys_trans, split.sys_other, True)
     return Relations(
         split.relevant,
-        env_relevant=side(env_clauses, split.env_other, False),
-        env_other=side(env_clauses, split.env_other, True),
-        sys_relevant=side(sys_clauses, split.sys_other, False),
-        sys_other=side(sys_clauses, split.sys_other, True),
+        env_relevant=env_relevant,
+        env_other=env_other,
+        sys_relevant=sys_relevant,
+        sys_other=sys_other,
         dropped_assumptions=split.dropped_assumptions,
         primed_assumptions=tuple(
             any(v.endswith("'") for v in variables(spec.env_liveness[i].formula))
             for i in split.dropped_assumptions
         ),
-        successors=influence.successors(mgr, env_clauses + sys_clauses, set(spec.variables)),
+        successors=influence.successors(
+            mgr, (_clause(mgr, c) for c in spec.env_trans + spec.sys_trans), set(spec.variables)
+        ),
     )
 
 
@@ -159,32 +155,25 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
         mgr.declare(v, v + "'")
     if order is not None:
         cudd.set_order(mgr, order)
+    env_init, sys_init = _conjoin(mgr, spec.env_init), _conjoin(mgr, spec.sys_init)
+    env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
     env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
     sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
-    # only inputs are irrelevant in the specs teamsynth writes (a teammate's position):
-    # without any, splitting is not worth holding every clause's BDD at once
+    parts = None
+    # only inputs are irrelevant in the specs teamsynth writes (a teammate's position). The
+    # split reads each clause's names off its text: asking CUDD for supports while building
+    # changes when it reorders, and with it the solve (Belief_Evasion 33 s to over 400 s)
     if spec.inputs:
-        env_clauses = [_clause(mgr, c) for c in spec.env_trans]
-        sys_clauses = [_clause(mgr, c) for c in spec.sys_trans]
         split = influence.split(
-            *(
-                [frozenset(mgr.support(u)) for u in us]
-                for us in (sys_liveness, env_clauses, sys_clauses, env_liveness)
-            )
+            *([clause_names(c.text) for c in spec.section(s)] for s in _SPLIT_SECTIONS)
         )
-        parts = None if split.trivial else _parts(mgr, split, env_clauses, sys_clauses, spec)
-        env_trans, sys_trans = _and(mgr, env_clauses), _and(mgr, sys_clauses)
-    else:
-        parts = None
-        env_trans, sys_trans = (
-            _conjoin(mgr, spec.env_trans),
-            _conjoin(mgr, spec.sys_trans),
-        )
+        if not split.trivial:  # the two sides built apart (small specs, so far)
+            parts = _parts(mgr, split, spec)
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,
-        env_init=_conjoin(mgr, spec.env_init),
-        sys_init=_conjoin(mgr, spec.sys_init),
+        env_init=env_init,
+        sys_init=sys_init,
         env_trans=env_trans,
         sys_trans=sys_trans,
         env_liveness=env_liveness or (mgr.true,),
