@@ -12,7 +12,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from teamsynth import budget
-from teamsynth.slugs.formula import Formula, fold, variables
+from teamsynth.slugs.formula import Formula, fold
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Clause, Spec, clause_names
 from teamsynth.synth import cudd, influence
 from teamsynth.synth.influence import Relations
@@ -105,27 +105,30 @@ _SPLIT_SECTIONS = ("SYS_LIVENESS", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS")
 
 
 def _parts(mgr: cudd.BDD, split: influence.Split, spec: Spec) -> Relations:
-    def side(clauses: tuple[Clause, ...], other: frozenset[int], want: bool) -> cudd.Function:
-        return _conjoin(mgr, tuple(c for i, c in enumerate(clauses) if (i in other) is want))
+    """The two sides of each transition relation, and the successors superset, from one BDD
+    per clause (the relations themselves were built before, clause by clause)."""
+    env = [_clause(mgr, c) for c in spec.env_trans]
+    system = [_clause(mgr, c) for c in spec.sys_trans]
 
-    env_relevant = side(spec.env_trans, split.env_other, False)
-    env_other = side(spec.env_trans, split.env_other, True)
-    sys_relevant = side(spec.sys_trans, split.sys_other, False)
-    sys_other = side(spec.sys_trans, split.sys_other, True)
+    def side(us: list[cudd.Function], other: frozenset[int], want: bool) -> cudd.Function:
+        out = mgr.true
+        for i, u in enumerate(us):
+            if (i in other) is want:
+                out &= u
+        return out
+
     return Relations(
         split.relevant,
-        env_relevant=env_relevant,
-        env_other=env_other,
-        sys_relevant=sys_relevant,
-        sys_other=sys_other,
+        env_relevant=side(env, split.env_other, False),
+        env_other=side(env, split.env_other, True),
+        sys_relevant=side(system, split.sys_other, False),
+        sys_other=side(system, split.sys_other, True),
         dropped_assumptions=split.dropped_assumptions,
         primed_assumptions=tuple(
-            any(v.endswith("'") for v in variables(spec.env_liveness[i].formula))
+            any(v.endswith("'") for v in clause_names(spec.env_liveness[i].text))
             for i in split.dropped_assumptions
         ),
-        successors=influence.successors(
-            mgr, (_clause(mgr, c) for c in spec.env_trans + spec.sys_trans), set(spec.variables)
-        ),
+        successors=influence.successors(mgr, env + system, set(spec.variables)),
     )
 
 
