@@ -119,10 +119,15 @@ def _interleaved(groups: list[list[str]]) -> list[str]:
 
 #: the static order is kept (and dynamic reordering switched off) when the transition
 #: relations under it take at most KEEP times the nodes they take in the order CUDD built
-#: them in: on the moving-obstacle specs that ratio is 0.4-1.3, and the fixpoints then run
-#: 2-4x faster; on specs the static order does not fit (EvasionOnGrid 4.6, Belief_Evasion 7,
-#: Cinderella 26) CUDD's own order and dynamic reordering stay
-KEEP = 1.5
+#: them in. Measured 2026-12-24 (solve CPU s, CUDD's order with reordering -> the static
+#: order): the moving-obstacle specs, ratio 0.5-1.9, run 1.1-6x faster under it (24x24_8
+#: 5.9 -> 1.1 s at 1.64, 32x32_11 6.2 -> 1.9 s at 1.65, 16x16_3 0.41 -> 0.07 s at 1.88);
+#: a belief Digit's spec (ratio 2.3) runs about as fast either way (0.6-0.9 s); where the
+#: static order does not fit, the ratio is 4.6 or more (EvasionOnGrid 4.6, Belief_Evasion 7:
+#: 144 s under it against 25 s, Cinderella 26). The ratio moves with CUDD's build-time
+#: reordering (32x32_11 was 0.98 before the build changed in e8d4826, now 1.65), which is
+#: why KEEP is no longer 1.5
+KEEP = 2.0
 
 
 def adopt_if_smaller(sym: SymbolicSpec, order: list[str]) -> bool:
