@@ -105,8 +105,10 @@ TEST_CASES: tuple[ScenarioCase, ...] = (
     # three agents that all avoid each other: walkers at a doorway, fliers in an open room
     ScenarioCase("three_walkers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     ScenarioCase("three_fliers", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
-    # two Digits (heading motion) crossing at a doorway
+    # two Digits (heading motion) crossing at a doorway between 5x5 rooms
     ScenarioCase("doorway_digits", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
+    # between 3x3 rooms: one held still while the other passes it (deadlock_hold.py)
+    ScenarioCase("doorway_digits_small", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),
     # through belief: a walker and a low flier crossing at a doorway; two walkers believing
     # each other, a flier, a door and an uncertain region
     ScenarioCase("doorway_belief", _completes(RESYNTHESIS), folder=TEST_SCENARIOS),

@@ -29,7 +29,7 @@ deadlock. The decisions are plain values; the executor applies them.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -177,13 +177,35 @@ def deadlock_resolution(
     if chosen is not None:
         other, (pocket, first) = chosen
         moved = controller.accepts(first, inputs)
-        if moved is not None and moved.state == first:
+        if (
+            moved is not None
+            and moved.state == first
+            and not stranded(crossing, name, first, pocket, moved, inputs)
+        ):
             return Yield(first, moved, GaveWay(name, other, pocket, cell_of(first)))
     if crossing.presses_on(name):
         step = press_on(crossing, name, state, controller, inputs)
         if step is not None:
             return PressOn(*step, PressedOn(name, cell_of(step[0])))
     return None
+
+
+def stranded(
+    crossing: Crossing,
+    name: str,
+    first: State,
+    pocket: int,
+    moved: Controller,
+    inputs: Mapping[str, int | bool],
+) -> bool:
+    """Whether a first step towards a pocket would leave heading agent `name` nose to nose
+    with a teammate with no next step there its winning set accepts (the teammates where
+    they stand): it would stop there, and two stopped Digits facing each other never move
+    again."""
+    if not crossing.head_on(name, first):
+        return False
+    there = replace(crossing, states={**crossing.states, name: first})
+    return towards(there, name, pocket, moved, inputs) is None
 
 
 def press_on(

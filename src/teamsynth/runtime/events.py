@@ -327,6 +327,41 @@ class PressedOn(Event):
 
 
 @dataclass(frozen=True, eq=False)
+class Held(Event):
+    """Deadlock resolution's last resort (runtime/deadlock_hold.py): where no move the
+    strategies allow parts two agents standing still, the agent is resynthesized to wait
+    where it stands, and the teammate to pass it as a blocked cell."""
+
+    kind = "held"
+    agent: str
+    #: the teammate that passes it
+    to: str
+    #: where the agent waits
+    cell: int
+
+    def describe(self) -> str:
+        return f"holds still at {self.cell} for {self.to} to pass"
+
+
+@dataclass(frozen=True, eq=False)
+class Released(Event):
+    """The end of a hold: the held agent and the teammate that passed it are resynthesized
+    for their own objectives, modelling each other again."""
+
+    kind = "released"
+    agent: str
+    #: the teammate that passed it
+    to: str
+    #: where the agent waited
+    cell: int
+    #: where the teammate stands
+    at: int
+
+    def describe(self) -> str:
+        return f"released at {self.cell}: {self.to} passed, at {self.at}"
+
+
+@dataclass(frozen=True, eq=False)
 class TickLimit(Event):
     """--max-ticks reached before the run ended by itself."""
 
@@ -353,6 +388,8 @@ EVENTS: dict[str, type[Event]] = {
         GoalReached,
         GaveWay,
         PressedOn,
+        Held,
+        Released,
         OperatorNeeded,
         Deadlock,
         Livelock,

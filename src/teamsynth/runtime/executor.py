@@ -23,6 +23,7 @@ livelock, or at the tick limit.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
@@ -30,6 +31,16 @@ from dataclasses import dataclass, field
 from teamsynth import __version__
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import Controller, ControllerError
+from teamsynth.runtime.deadlock_hold import (
+    HOLD_AFTER,
+    RELEASE_TRIES,
+    Engaged,
+    Hold,
+    engage,
+    passed,
+    release,
+    swap,
+)
 from teamsynth.runtime.deadlock_resolution import (
     Crossing,
     Yield,
@@ -48,6 +59,7 @@ from teamsynth.runtime.events import (
     Livelock,
     MoveReplaced,
     OperatorNeeded,
+    Released,
     Resolved,
     TickLimit,
 )
@@ -57,6 +69,7 @@ from teamsynth.runtime.progress_choice import targets_of
 from teamsynth.runtime.resynthesis import (
     Coordination,
     ResynthesisCoordination,
+    Synthesis,
     SynthesisRecord,
     Update,
 )
@@ -201,6 +214,10 @@ class _Run:
         self.holding: dict[str, tuple[str, int]] = {}
         #: deadlock resolution: the agents going first, on their way to their targets
         self.going_first: set[str] = set()
+        #: deadlock resolution's last resort: the agent held still while a teammate passes
+        self.hold: Hold | None = None
+        #: the (passer, held) pairs tried since an agent last reached a goal
+        self.tried: frozenset[tuple[str, str]] = frozenset()
         self.ticks: list[Tick] = []
         self.syntheses: list[SynthesisRecord] = []
         #: ticks in a row in which no agent moved and nothing was resolved
@@ -256,6 +273,7 @@ class _Run:
         standing still. `last` is noted when the tick ends nothing (the tick limit). When
         `stop_after(agent)` says so after a turn, the agents after it wait for the next tick
         (a live robot's action whose outcome they would see): they count as under way."""
+        self.resolve_hold()
         before, syntheses = self.team, len(self.syntheses)
         for i, agent in enumerate(agents):
             self.turn(agent)
@@ -270,7 +288,10 @@ class _Run:
             before.world.obstacles,
         )
         self.quiet = 0 if moved else self.quiet + 1
-        if self.progressed(before) or len(self.syntheses) != syntheses:
+        progressed = self.progressed(before)
+        if progressed:
+            self.tried = frozenset()  # every pair may be held again
+        if progressed or len(self.syntheses) != syntheses:
             self.seen.clear()
         # agents under way are part of where the team is: their waypoints are not reached yet
         again = self.seen.setdefault((self.configuration(), moving), t)
@@ -323,6 +344,8 @@ class _Run:
             self.still,
             tuple(sorted(self.holding.items())),
             tuple(sorted(self.going_first)),
+            None if self.hold is None else (self.hold.passer, self.hold.held),
+            tuple(sorted(self.tried)),
         )
 
     def progressed(self, before: Team) -> bool:
@@ -477,6 +500,73 @@ class _Run:
         self.note(given.event)
         return given.state, given.controller
 
+    def resolve_hold(self) -> None:
+        """Deadlock resolution's last resort (runtime/deadlock_hold.py), before a tick's
+        turns: after `HOLD_AFTER` ticks in which no agent moved, one agent is held still and
+        a teammate resynthesized to pass it; each goal the passer reaches, both are
+        resynthesized back to their own specs, and the hold ends where both are realizable.
+        With an objective stack (a conflict being resolved) or specs synthesized once, the
+        deadlock bound decides as before."""
+        coordination, team = self.coordination, self.team
+        if not isinstance(coordination, ResynthesisCoordination):
+            return
+        backend, options = coordination.backend, coordination.options
+        hold = self.hold
+        engaged: Engaged | None = None
+        if hold is not None:
+            if not passed(hold, team.progress):
+                if hold.tries and hold.reach:  # at its target, not released: swap roles
+                    engaged = swap(team, hold, backend, options)
+                if engaged is None:
+                    return
+                cells = (cell_of(team.states[hold.held]), cell_of(team.states[hold.passer]))
+                self.note(Released(hold.held, hold.passer, *cells))
+                swapped = dataclasses.replace(engaged.hold, tries=hold.tries)
+                engaged = dataclasses.replace(engaged, hold=swapped)
+            else:
+                released = release(team, hold, backend, options)
+                if released is None:
+                    tries = hold.tries + 1
+                    if tries >= RELEASE_TRIES:
+                        raise _Deadlocked(
+                            f"{hold.held}, held at {hold.cell} for {hold.passer} to pass, "
+                            f"could not be released: {tries} times one of them could not "
+                            "meet its objective while keeping clear of the other"
+                        )
+                    progress = team.progress[hold.passer]
+                    self.hold = dataclasses.replace(hold, progress=progress, tries=tries)
+                    return
+                self.hold = None
+                self.adopt(released.syntheses)
+                self.note(released.event)
+                return
+        elif self.quiet >= HOLD_AFTER and not team.stack.depth:
+            engaged, self.tried = engage(team, self.crossing(), self.tried, backend, options)
+        if engaged is None:
+            return
+        self.hold = engaged.hold
+        for name in (engaged.hold.passer, engaged.hold.held):
+            self.holding.pop(name, None)
+            self.going_first.discard(name)
+        self.adopt(engaged.syntheses)
+        self.note(engaged.event)
+
+    def adopt(self, syntheses: Sequence[Synthesis]) -> None:
+        """Controllers synthesized outside the coordination mode's refresh, in place."""
+        controllers = {s.agent: s.controller for s in syntheses if s.controller is not None}
+        self.apply(Update(controllers, tuple(syntheses), frozenset(controllers)))
+
+    def end_hold(self) -> None:
+        """A hold ends at any resynthesis: the two are resynthesized for their own
+        objectives, modelling each other again."""
+        hold, team = self.hold, self.team
+        if hold is None:
+            return
+        self.hold = None
+        cells = (cell_of(team.states[hold.held]), cell_of(team.states[hold.passer]))
+        self.note(Released(hold.held, hold.passer, *cells))
+        self.team = team.replace(stale=team.stale | {hold.held, hold.passer})
+
     def crossing(self) -> Crossing:
         """What deadlock resolution looks at, now."""
         team, controllers = self.team, self.team.controllers.items()
@@ -620,7 +710,8 @@ class _Run:
 
     def refresh(self) -> None:
         """Task replanning's last step, by the coordination mode: resynthesize what changed,
-        or set the inputs of specs synthesized once."""
+        or set the inputs of specs synthesized once. A hold ends here (`end_hold`)."""
+        self.end_hold()
         self.apply(self.coordination.refresh(self.team))
 
     def apply(self, update: Update) -> None:
