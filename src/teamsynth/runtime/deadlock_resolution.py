@@ -17,7 +17,9 @@ rules, for an agent that stood still in the last tick and would again:
   heading teammate in the next cell; it stops where it is instead. Two stopped Digits
   facing each other restart only straight ahead, into each other, and each spec allows it
   because it takes the teammate's motion for omni (it could back off); stopped one cell
-  short, they leave room for one to give way by turning off the other's way.
+  short, they leave room for one to give way by turning off the other's way; nor does it
+  give way by a step that leaves it nose to nose where its winning set accepts no next step
+  towards the pocket (it would stop there for good, `stranded`).
 
 Every step taken is one the agent's controller accepts (its winning set, its liveness goal
 kept), and each detour from its strategy is finite, so its objective stays guaranteed; an
