@@ -22,8 +22,10 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 ## Figures (JSON, CSV, a picture) go to build/bench/; TEAMSYNTH_SLUGS=PATH runs SLUGS beside.
+## The corpus again under robotics semantics (issue 9's targets hold for both), in build/bench/robotics/.
 bench: $(STAMP)
 	$(BIN)/python bench/run.py
+	$(BIN)/python bench/run.py --semantics robotics --no-grid --no-scale --no-campaign --no-explain --out-dir build/bench/robotics
 
 ## A representative subset of `make bench` in under 3 minutes.
 bench-quick: $(STAMP)
