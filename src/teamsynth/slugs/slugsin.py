@@ -87,44 +87,50 @@ def _describe(section: str) -> str:
 
 
 class _FormulaParser:
-    """Reads one prefix formula from whitespace-separated tokens, column-aware."""
+    """Reads one prefix formula from whitespace-separated tokens. Columns are found only for
+    an error message: working them out for every token took a third of parsing a large spec
+    (Belief_Evasion, 613 K tokens)."""
 
     def __init__(self, text: str, line: int, source: str, allowed: set[str], section: str):
-        self.tokens: list[tuple[str, int]] = []
-        col = 0
-        for tok in text.split():
-            col = text.index(tok, col)
-            self.tokens.append((tok, col + 1))
-            col += len(tok)
+        self.text = text
+        self.tokens = text.split()
         self.pos = 0
         self.line = line
         self.source = source
         self.allowed = allowed
         self.section = section
         self.declared: set[str] = set()
-        self.end_col = len(text) + 1
 
-    def error(self, message: str, col: int) -> SpecSyntaxError:
-        return SpecSyntaxError(message, Location(self.source, self.line, col))
+    def column(self, index: int) -> int:
+        """The 1-based column of token `index` (one past the text's end for a missing one)."""
+        if index >= len(self.tokens):
+            return len(self.text) + 1
+        col = 0
+        for tok in self.tokens[: index + 1]:
+            col = self.text.index(tok, col) + len(tok)
+        return col - len(self.tokens[index]) + 1
+
+    def error(self, message: str, index: int) -> SpecSyntaxError:
+        """An error at token `index`."""
+        return SpecSyntaxError(message, Location(self.source, self.line, self.column(index)))
 
     def parse(self) -> Formula:
         f = self.formula()
         if self.pos < len(self.tokens):
-            tok, col = self.tokens[self.pos]
-            raise self.error(f"stray characters after the end of the formula: '{tok}'", col)
+            tok = self.tokens[self.pos]
+            raise self.error(f"stray characters after the end of the formula: '{tok}'", self.pos)
         return f
 
-    def next_token(self, what: str) -> tuple[str, int]:
+    def next_token(self, what: str) -> str:
         if self.pos >= len(self.tokens):
-            raise self.error(f"premature end of formula: expected {what}", self.end_col)
-        tok = self.tokens[self.pos]
+            raise self.error(f"premature end of formula: expected {what}", self.pos)
         self.pos += 1
-        return tok
+        return self.tokens[self.pos - 1]
 
     def number(self, what: str) -> int:
-        tok, col = self.next_token(what)
+        tok = self.next_token(what)
         if not tok.isdigit():
-            raise self.error(f"expected {what}, found '{tok}'", col)
+            raise self.error(f"expected {what}, found '{tok}'", self.pos - 1)
         return int(tok)
 
     def formula(self) -> Formula:
@@ -133,21 +139,29 @@ class _FormulaParser:
         unfinished: list[_Unfinished] = []
         buffers: list[_Unfinished] = []  # the buffers among them, innermost last
         checks = current()
+        tokens, allowed = self.tokens, self.allowed
         while True:
             if self.pos % _TOKENS_PER_CHECK == 0:
                 checks.check()
-            tok, col = self.next_token("a formula")
-            if tok in BINARY or tok in UNARY:
-                unfinished.append(_Unfinished(tok, 2 if tok in BINARY else 1))
+            if self.pos >= len(tokens):
+                raise self.error("premature end of formula: expected a formula", self.pos)
+            tok = tokens[self.pos]
+            self.pos += 1
+            arity = _ARITY.get(tok)
+            if arity is not None:
+                unfinished.append(_Unfinished(tok, arity))
                 continue
             if tok == "$":
                 n = self.number("the size of a memory buffer")
                 if n == 0:
-                    raise self.error("a memory buffer '$ 0' holds no formula", col)
+                    raise self.error("a memory buffer '$ 0' holds no formula", self.pos - 2)
                 buffers.append(_Unfinished("$", n))
                 unfinished.append(buffers[-1])
                 continue
-            done = self.leaf(tok, col, buffers[-1].parts if buffers else None)
+            if tok in allowed:  # the common case first: a variable
+                done = Formula("var", name=tok)
+            else:
+                done = self.leaf(tok, self.pos - 1, buffers[-1].parts if buffers else None)
             # hand the finished formula up; each operator or buffer it completes finishes too
             while unfinished:
                 top = unfinished[-1]
@@ -163,8 +177,9 @@ class _FormulaParser:
             else:
                 return done
 
-    def leaf(self, tok: str, col: int, memory: list[Formula] | None) -> Formula:
-        """A constant, a variable or a recall `? i` (of the innermost buffer's `memory`)."""
+    def leaf(self, tok: str, index: int, memory: list[Formula] | None) -> Formula:
+        """A constant, a recall `? i` (of the innermost buffer's `memory`) or a variable the
+        section does not allow (an error)."""
         if tok == "1":
             return TRUE
         if tok == "0":
@@ -172,21 +187,22 @@ class _FormulaParser:
         if tok == "?":
             i = self.number("a memory index")
             if memory is None:
-                raise self.error(f"bad recall '? {i}' outside any memory buffer '$ N'", col)
+                raise self.error(f"bad recall '? {i}' outside any memory buffer '$ N'", index)
             if i >= len(memory):
                 held = f"0..{len(memory) - 1}" if memory else "none yet"
-                raise self.error(f"bad recall '? {i}': the buffer holds entries {held}", col)
+                raise self.error(f"bad recall '? {i}': the buffer holds entries {held}", index)
             return memory[i]
-        if tok not in self.allowed:
-            base = tok[:-1] if tok.endswith("'") else tok
-            if base in self.declared:
-                raise self.error(
-                    f"variable '{tok}' is not allowed in {self.section} "
-                    f"({_describe(self.section)})",
-                    col,
-                )
-            raise self.error(f"unknown variable '{tok}'", col)
-        return Formula("var", name=tok)
+        base = tok[:-1] if tok.endswith("'") else tok
+        if base in self.declared:
+            raise self.error(
+                f"variable '{tok}' is not allowed in {self.section} ({_describe(self.section)})",
+                index,
+            )
+        raise self.error(f"unknown variable '{tok}'", index)
+
+
+#: operands of each operator
+_ARITY = {**{op: 2 for op in BINARY}, **{op: 1 for op in UNARY}}
 
 
 #: a line's formula checks the budget every so many tokens (a line may hold a whole spec)
