@@ -182,7 +182,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 show_default=True,
                 help="Start from a variable order read off the formulas (integers compared "
                 "with each other interleaved) and keep it, without reordering, where it "
-                "makes the transition relations no bigger than 1.5x CUDD's (builtin).",
+                "makes the transition relations no bigger than 2x CUDD's (builtin).",
             ),
             click.option(
                 "--graph/--no-graph",
