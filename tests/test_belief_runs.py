@@ -216,14 +216,14 @@ def test_the_run_feeds_a_believing_controller_what_its_agent_sees_before_its_mov
     the cell it stands on, sees it, else the value of the belief region holding it (the
     values after the cells, in the regions' order)."""
     fed = []
-    inputs = executor._Run.inputs
+    inputs = executor.Execution.inputs
 
     def recording(run, agent):
         got = inputs(run, agent)
         fed.append((agent.name, dict(run.team.states), got))
         return got
 
-    monkeypatch.setattr(executor._Run, "inputs", recording)
+    monkeypatch.setattr(executor.Execution, "inputs", recording)
     case = scenario_run("doorway_belief")
     scenario = case.case.scenario()
     simulate(scenario, case.options)

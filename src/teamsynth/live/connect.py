@@ -35,13 +35,7 @@ def service_end(
     writer: BinaryIO | None = None,
 ) -> End:
     """The service's end: observations in, commands out (JSON lines on stdin/stdout)."""
-    if kind == "jsonl":
-        lines = JsonLines(reader or sys.stdin.buffer, writer or sys.stdout.buffer)
-        return End(lines, m.encode_json, m.observation_from_json)
-    if kind == "lcm":
-        bus = Lcm(url, COMMANDS_CHANNEL, OBSERVATIONS_CHANNEL)
-        return End(bus, m.command_to_lcm, m.observation_from_lcm)
-    raise ValueError(f"unknown transport '{kind}'; transports are: {', '.join(TRANSPORTS)}")
+    return _end(kind, url, reader, writer, robot=False)
 
 
 def robot_end(
@@ -51,10 +45,19 @@ def robot_end(
     writer: BinaryIO | None = None,
 ) -> End:
     """A robot's end: commands in, observations out."""
+    return _end(kind, url, reader, writer, robot=True)
+
+
+def _end(
+    kind: str, url: str | None, reader: BinaryIO | None, writer: BinaryIO | None, robot: bool
+) -> End:
     if kind == "jsonl":
         lines = JsonLines(reader or sys.stdin.buffer, writer or sys.stdout.buffer)
-        return End(lines, m.encode_json, m.command_from_json)
+        return End(lines, m.encode_json, m.command_from_json if robot else m.observation_from_json)
     if kind == "lcm":
-        bus = Lcm(url, OBSERVATIONS_CHANNEL, COMMANDS_CHANNEL)
-        return End(bus, m.observation_to_lcm, m.command_from_lcm)
+        if robot:
+            bus = Lcm(url, OBSERVATIONS_CHANNEL, COMMANDS_CHANNEL)
+            return End(bus, m.observation_to_lcm, m.command_from_lcm)
+        bus = Lcm(url, COMMANDS_CHANNEL, OBSERVATIONS_CHANNEL)
+        return End(bus, m.command_to_lcm, m.observation_from_lcm)
     raise ValueError(f"unknown transport '{kind}'; transports are: {', '.join(TRANSPORTS)}")

@@ -48,7 +48,7 @@ from teamsynth.live.pending import SynthesisPending, WorkerResynthesis, restore,
 from teamsynth.live.record import latency_record
 from teamsynth.live.world import LiveWorld
 from teamsynth.runtime.events import Event, OperatorNeeded, Resolved, TickLimit
-from teamsynth.runtime.executor import Outcome, RunEnded, RunOptions, _Run
+from teamsynth.runtime.executor import Execution, Outcome, RunEnded, RunOptions
 from teamsynth.runtime.trace import Tick, Trace, world_record
 from teamsynth.runtime.waypoints import cell_centre
 from teamsynth.runtime.world import Status, World
@@ -148,7 +148,7 @@ class LiveService:
         self.clock, self.wall = clock, wall
         # the team knows the map and the obstacle types, not where the hidden obstacles are
         self.known = dataclasses.replace(scenario, hidden=())
-        self.run = _Run(self.known, self.options, on_tick)
+        self.run = Execution(self.known, self.options, on_tick)
         self.run.team = self.run.team.replace(world=LiveWorld(self.known, {}))
         self.worker: WorkerResynthesis | None = None
         if self.options.coordination == "resynthesis":

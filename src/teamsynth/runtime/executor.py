@@ -3,7 +3,7 @@ its move (the paper's Fig. 2 and Algorithm 1).
 
 The run holds one immutable team state (`team.Team`) and replaces it as the blocks decide.
 In a tick the agents move one after another in the scenario's order, each seeing the others'
-current cells. An agent's turn (`_Run.turn`), block by block:
+current cells. An agent's turn (`Execution.turn`), block by block:
 
 - its controller proposes the next state;
 - environment characterization (`environment_characterization`) discovers hidden obstacles
@@ -157,7 +157,7 @@ class RunResult:
 
 
 class RunEnded(Exception):
-    """A block's decision that ends the run, from within a tick (`_Run.stopped` records it)."""
+    """A block's decision that ends the run, from within a tick (`Execution.stopped` records it)."""
 
 
 class _Deadlocked(RunEnded):
@@ -182,18 +182,20 @@ def simulate(
     on_tick: Callable[[Tick, World], None] | None = None,
 ) -> RunResult:
     """Run `scenario` until it completes, needs an operator, deadlocks or hits the step limit."""
-    if options.assign not in RULES:
-        raise ValueError(f"unknown assignment rule '{options.assign}'")
-    if options.coordination not in COORDINATION:
-        raise ValueError(f"unknown coordination '{options.coordination}'")
-    return _Run(scenario, options, on_tick).run()
+    return Execution(scenario, options, on_tick).run()
 
 
-class _Run:
+class Execution:
     """A run: the team state of the moment, the events of the tick, and what is recorded.
-    The paper's blocks decide; the methods here apply their decisions to the team."""
+    The paper's blocks decide; the methods here apply their decisions to the team. `run`
+    goes to the end at once (simulate); the live service steps it instead (`begin`, `tick`,
+    `stopped`, `result`), one tick per round of robot reports."""
 
     def __init__(self, scenario: Scenario, options: RunOptions, on_tick):
+        if options.assign not in RULES:
+            raise ValueError(f"unknown assignment rule '{options.assign}'")
+        if options.coordination not in COORDINATION:
+            raise ValueError(f"unknown coordination '{options.coordination}'")
         self.scenario = scenario
         self.options = options
         self.on_tick = on_tick
