@@ -104,11 +104,15 @@ def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
 _SPLIT_SECTIONS = ("SYS_LIVENESS", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS")
 
 
-def _parts(mgr: cudd.BDD, split: influence.Split, spec: Spec) -> Relations:
-    """The two sides of each transition relation, and the successors superset, from one BDD
-    per clause (the relations themselves were built before, clause by clause)."""
-    env = [_clause(mgr, c) for c in spec.env_trans]
-    system = [_clause(mgr, c) for c in spec.sys_trans]
+def _parts(
+    mgr: cudd.BDD,
+    split: influence.Split,
+    spec: Spec,
+    env: list[cudd.Function],
+    system: list[cudd.Function],
+) -> Relations:
+    """The two sides of each transition relation, and the successors superset, from the
+    transition clauses' BDDs (`env`, `system`: one per clause, in the spec's order)."""
 
     def side(us: list[cudd.Function], other: frozenset[int], want: bool) -> cudd.Function:
         out = mgr.true
@@ -130,6 +134,13 @@ def _parts(mgr: cudd.BDD, split: influence.Split, spec: Spec) -> Relations:
         ),
         successors=influence.successors(mgr, env + system, set(spec.variables)),
     )
+
+
+def _and(mgr: cudd.BDD, us: list[cudd.Function]) -> cudd.Function:
+    out = mgr.true
+    for u in us:
+        out &= u
+    return out
 
 
 def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
@@ -158,20 +169,26 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
         mgr.declare(v, v + "'")
     if order is not None:
         cudd.set_order(mgr, order)
-    env_init, sys_init = _conjoin(mgr, spec.env_init), _conjoin(mgr, spec.sys_init)
-    env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
-    env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
-    sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
-    parts = None
     # only inputs are irrelevant in the specs teamsynth writes (a teammate's position). The
     # split reads each clause's names off its text: asking CUDD for supports while building
     # changes when it reorders, and with it the solve (Belief_Evasion 33 s to over 400 s)
+    split = None
     if spec.inputs:
         split = influence.split(
             *([clause_names(c.text) for c in spec.section(s)] for s in _SPLIT_SECTIONS)
         )
-        if not split.trivial:  # the two sides built apart (small specs, so far)
-            parts = _parts(mgr, split, spec)
+    env_init, sys_init = _conjoin(mgr, spec.env_init), _conjoin(mgr, spec.sys_init)
+    parts = None
+    if split is None or split.trivial:
+        env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
+    else:  # the two sides built apart (small specs, so far), from one BDD per clause
+        env = [_clause(mgr, c) for c in spec.env_trans]
+        system = [_clause(mgr, c) for c in spec.sys_trans]
+        env_trans, sys_trans = _and(mgr, env), _and(mgr, system)
+    env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
+    sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
+    if split is not None and not split.trivial:
+        parts = _parts(mgr, split, spec, env, system)
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,
