@@ -174,8 +174,13 @@ def release(team: Team, hold: Hold, backend: Backend, options: SynthOptions) -> 
         if s.controller is None:
             return None
         made.append(s)
-    cells = (cell_of(team.states[hold.held]), cell_of(team.states[hold.passer]))
-    return Release(tuple(made), Released(hold.held, hold.passer, *cells))
+    return Release(tuple(made), released(team, hold))
+
+
+def released(team: Team, hold: Hold) -> Released:
+    """The event of `hold`'s end, the two agents where they stand now."""
+    held, passer = cell_of(team.states[hold.held]), cell_of(team.states[hold.passer])
+    return Released(hold.held, hold.passer, held, passer)
 
 
 def _synthesis(

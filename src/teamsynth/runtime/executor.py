@@ -39,6 +39,7 @@ from teamsynth.runtime.deadlock_hold import (
     engage,
     passed,
     release,
+    released,
     swap,
 )
 from teamsynth.runtime.deadlock_resolution import (
@@ -59,7 +60,6 @@ from teamsynth.runtime.events import (
     Livelock,
     MoveReplaced,
     OperatorNeeded,
-    Released,
     Resolved,
     TickLimit,
 )
@@ -521,13 +521,12 @@ class Execution:
                     engaged = swap(team, hold, backend, options)
                 if engaged is None:
                     return
-                cells = (cell_of(team.states[hold.held]), cell_of(team.states[hold.passer]))
-                self.note(Released(hold.held, hold.passer, *cells))
+                self.note(released(team, hold))
                 swapped = dataclasses.replace(engaged.hold, tries=hold.tries)
                 engaged = dataclasses.replace(engaged, hold=swapped)
             else:
-                released = release(team, hold, backend, options)
-                if released is None:
+                ended = release(team, hold, backend, options)
+                if ended is None:
                     tries = hold.tries + 1
                     if tries >= RELEASE_TRIES:
                         raise _Deadlocked(
@@ -539,8 +538,8 @@ class Execution:
                     self.hold = dataclasses.replace(hold, progress=progress, tries=tries)
                     return
                 self.hold = None
-                self.adopt(released.syntheses)
-                self.note(released.event)
+                self.adopt(ended.syntheses)
+                self.note(ended.event)
                 return
         elif self.quiet >= HOLD_AFTER and not team.stack.depth:
             engaged, self.tried = engage(team, self.crossing(), self.tried, backend, options)
@@ -565,8 +564,7 @@ class Execution:
         if hold is None:
             return
         self.hold = None
-        cells = (cell_of(team.states[hold.held]), cell_of(team.states[hold.passer]))
-        self.note(Released(hold.held, hold.passer, *cells))
+        self.note(released(team, hold))
         self.team = team.replace(stale=team.stale | {hold.held, hold.passer})
 
     def crossing(self) -> Crossing:
