@@ -59,16 +59,16 @@ class Grid:
         """Free N/E/S/W neighbours, in that order."""
         if 0 <= cell < self.rows * self.cols:
             return self._neighbours[cell]
-        return tuple(n for h in Heading if (n := self.neighbour(cell, h)) is not None)
+        return self._around(cell)
 
     @cached_property
     def _neighbours(self) -> tuple[tuple[int, ...], ...]:
         """Every cell's free N/E/S/W neighbours, worked out once per grid: compiling a
         belief spec asks for them thousands of times (0.3 s of a 2 s first synthesis)."""
-        return tuple(
-            tuple(n for h in Heading if (n := self.neighbour(c, h)) is not None)
-            for c in range(self.rows * self.cols)
-        )
+        return tuple(self._around(c) for c in range(self.rows * self.cols))
+
+    def _around(self, cell: int) -> tuple[int, ...]:
+        return tuple(n for h in Heading if (n := self.neighbour(cell, h)) is not None)
 
 
 #: a heading's step as (rows, columns)
