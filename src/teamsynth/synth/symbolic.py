@@ -115,11 +115,7 @@ def _parts(
     transition clauses' BDDs (`env`, `system`: one per clause, in the spec's order)."""
 
     def side(us: list[cudd.Function], other: frozenset[int], want: bool) -> cudd.Function:
-        out = mgr.true
-        for i, u in enumerate(us):
-            if (i in other) is want:
-                out &= u
-        return out
+        return _and(mgr, [u for i, u in enumerate(us) if (i in other) is want])
 
     return Relations(
         split.relevant,
@@ -172,23 +168,22 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
     # only inputs are irrelevant in the specs teamsynth writes (a teammate's position). The
     # split reads each clause's names off its text: asking CUDD for supports while building
     # changes when it reorders, and with it the solve (Belief_Evasion 33 s to over 400 s)
-    split = None
+    split = None  # where it is not trivial: the two sides are built apart
     if spec.inputs:
         split = influence.split(
             *([clause_names(c.text) for c in spec.section(s)] for s in _SPLIT_SECTIONS)
         )
+        split = None if split.trivial else split
     env_init, sys_init = _conjoin(mgr, spec.env_init), _conjoin(mgr, spec.sys_init)
-    parts = None
-    if split is None or split.trivial:
+    if split is None:
         env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
-    else:  # the two sides built apart (small specs, so far), from one BDD per clause
+    else:  # one BDD per clause, for the relations and the sides (small specs, so far)
         env = [_clause(mgr, c) for c in spec.env_trans]
         system = [_clause(mgr, c) for c in spec.sys_trans]
         env_trans, sys_trans = _and(mgr, env), _and(mgr, system)
     env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
     sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
-    if split is not None and not split.trivial:
-        parts = _parts(mgr, split, spec, env, system)
+    parts = None if split is None else _parts(mgr, split, spec, env, system)
     return SymbolicSpec(
         spec=spec,
         mgr=mgr,
