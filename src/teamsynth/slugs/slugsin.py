@@ -139,14 +139,11 @@ class _FormulaParser:
         unfinished: list[_Unfinished] = []
         buffers: list[_Unfinished] = []  # the buffers among them, innermost last
         checks = current()
-        tokens, allowed = self.tokens, self.allowed
+        allowed = self.allowed
         while True:
             if self.pos % _TOKENS_PER_CHECK == 0:
                 checks.check()
-            if self.pos >= len(tokens):
-                raise self.error("premature end of formula: expected a formula", self.pos)
-            tok = tokens[self.pos]
-            self.pos += 1
+            tok = self.next_token("a formula")
             arity = _ARITY.get(tok)
             if arity is not None:
                 unfinished.append(_Unfinished(tok, arity))
