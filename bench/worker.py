@@ -14,8 +14,9 @@ spec. Prints one JSON object on stdout:
 - `realizability_s`, `extraction_s`: the result's own wall-clock timings;
 - sizes: `variables`, `winning_bdd_nodes`, `strategy_nodes`, `json_bytes`.
 
-MODE is `check` (explicit=False), `explicit` (explicit=True) or `baseline` (imports only: the
-interpreter's own footprint). KIND is `slugsin` or `structured`.
+MODE is `check` (explicit=False, verdict_only=True, as `synthesize --check-only` solves),
+`explicit` (explicit=True) or `baseline` (imports only: the interpreter's own footprint).
+KIND is `slugsin` or `structured`.
 """
 
 from __future__ import annotations
@@ -50,7 +51,10 @@ def measure(mode: str, kind: str, path: Path, semantics: str, timeout: float | N
         parsed = time.process_time()
         out["parse_cpu_s"] = parsed - start
         options = SynthOptions(
-            semantics=Semantics(semantics), explicit=mode == "explicit", timeout=timeout
+            semantics=Semantics(semantics),
+            explicit=mode == "explicit",
+            verdict_only=mode == "check",
+            timeout=timeout,
         )
         result = BuiltinBackend().solve(spec, options)
         if result.strategy is not None:

@@ -30,10 +30,13 @@ def test_corpus_has_rows_for_both_semantics() -> None:
     assert len(ROWS) >= 50
 
 
+@pytest.mark.parametrize("route", ["strategy", "verdict-only"])
 @pytest.mark.parametrize("row", corpus_cases(ROWS), ids=_id)
-def test_verdict_equals_slugs(row) -> None:
+def test_verdict_equals_slugs(row, route: str) -> None:
+    # both routes to W: the iterates a strategy needs, and a realizability check's own
     spec = load_spec(row.path)
-    options = SynthOptions(semantics=Semantics(row.semantics), explicit=False)
+    semantics = Semantics(row.semantics)
+    options = SynthOptions(semantics, explicit=False, verdict_only=route == "verdict-only")
     result = BuiltinBackend().solve(spec, options)
     assert result.verdict is Verdict(row.verdict), f"{row.path} under {row.semantics} semantics"
 

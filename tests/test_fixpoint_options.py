@@ -16,6 +16,7 @@ from support.randspec import random_spec
 from support.registry import EXAMPLES
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
+from teamsynth.slugs.structured import compile_structured
 from teamsynth.synth import fixpoint
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.fixpoint import realizable, winning_set
@@ -64,6 +65,57 @@ def test_each_heuristic_gives_the_plain_winning_set(name: str, spec: Spec) -> No
     for heuristic, kwargs in HEURISTICS.items():
         got = winning_set(sym, **kwargs).winning
         assert got == plain, f"{heuristic} on {name}:\n{spec.text}"
+
+
+@pytest.mark.parametrize(("name", "spec"), SPECS, ids=[n for n, _ in SPECS])
+def test_the_verdict_only_route_gives_the_plain_winning_set(name: str, spec: Spec) -> None:
+    sym = build(spec)
+    plain = winning_set(sym, **PLAIN).winning
+    for heuristic, kwargs in {"plain": PLAIN, **HEURISTICS}.items():
+        got = winning_set(sym, **kwargs, layers=False)
+        assert got.winning == plain, f"verdict only, {heuristic} on {name}:\n{spec.text}"
+        assert not any(got.layers)
+
+
+def countdown(n: int) -> Spec:
+    """The system counts d up to n, while the environment's timer t counts down to 0, the
+    state its assumption asks for: a play may keep t above 0 for up to n steps, so each νX
+    needs ~n steps from TRUE, and the strategy route computes one at each of ~n Y-steps."""
+    lines = ["[INPUT]", f"t:0...{n}", "[OUTPUT]", f"d:0...{n}", "[ENV_TRANS]"]
+    lines += [f"t = {k} -> t' = {k - 1}" for k in range(1, n + 1)]
+    lines += ["[ENV_LIVENESS]", "t = 0", "[SYS_TRANS]"]
+    lines += [f"d = {k} -> d' = {k} \\/ d' = {k + 1}" for k in range(n)]
+    lines += [f"d = {n} -> d' = 0", "[SYS_LIVENESS]", f"d = {n}"]
+    return parse_slugsin(compile_structured("\n".join(lines) + "\n", "<countdown>"))
+
+
+def test_the_verdict_only_route_saves_the_x_loops_at_each_y_step(monkeypatch) -> None:
+    calls = []
+    real = fixpoint.cpre
+    monkeypatch.setattr(fixpoint, "cpre", lambda s, t: calls.append(1) or real(s, t))
+    sym = build(countdown(15))
+    counts, found = {}, {}
+    for layers in (True, False):
+        calls[:] = []
+        found[layers] = winning_set(sym, layers=layers).winning
+        counts[layers] = len(calls)
+    assert found[False] == found[True]
+    # measured: 137 CPre steps against 17 (n Y-steps of one CPre, one νX at the end)
+    assert counts[False] * 4 < counts[True], counts
+
+
+@pytest.mark.parametrize("semantics", tuple(Semantics))
+@pytest.mark.parametrize(("name", "spec"), SPECS[:40], ids=[n for n, _ in SPECS[:40]])
+def test_a_verdict_only_solve_keeps_the_verdict_and_gives_no_strategy(name, spec, semantics):
+    full = BuiltinBackend().solve(spec, SynthOptions(semantics=semantics, explicit=False))
+    options = SynthOptions(semantics=semantics, explicit=False, verdict_only=True)
+    quick = BuiltinBackend().solve(spec, options)
+    assert quick.verdict is full.verdict, f"{name}:\n{spec.text}"
+    assert quick.strategy is None and quick.symbolic is None
+    # asked for an explicit strategy as well, the solve ignores verdict_only
+    both = BuiltinBackend().solve(spec, dataclasses.replace(options, explicit=True))
+    assert both.verdict is full.verdict
+    assert (both.strategy is None) == (full.verdict.value != "realizable")
 
 
 @pytest.mark.parametrize(("name", "spec"), SPECS, ids=[n for n, _ in SPECS])

@@ -136,7 +136,10 @@ def synthesize(
     at_least("--memory-limit", memory_limit, 1)
     out, err = consoles(no_color, quiet or as_json)
     options = dataclasses.replace(
-        synth, explicit=not check_only, counterstrategy=counterstrategy is not None
+        synth,
+        explicit=not check_only,
+        verdict_only=check_only,
+        counterstrategy=counterstrategy is not None,
     )
     with budget.memory_limit(memory_limit):
         if is_scenario_path(spec):

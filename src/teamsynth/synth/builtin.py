@@ -125,8 +125,10 @@ class BuiltinBackend(CheckedBackend):
             sizes,
             Timings(solved - start, time.monotonic() - solved),
             strategy=strategy,
-            symbolic=SymbolicStrategy(sym, it),
+            # the verdict-only route leaves no layers to step a controller by
+            symbolic=None if _verdict_only(options) else SymbolicStrategy(sym, it),
             log=log,
+            verdict_only=_verdict_only(options),
         )
 
     def _winning(
@@ -142,7 +144,12 @@ class BuiltinBackend(CheckedBackend):
             early=options.early_fixpoints,
             per_goal=options.z_per_goal,
             lost=_lost(sym, robotics) if options.stop_when_lost else None,
+            layers=not _verdict_only(options),
         )
+
+
+def _verdict_only(options: SynthOptions) -> bool:
+    return options.verdict_only and not options.explicit
 
 
 def _lost(sym: SymbolicSpec, robotics: bool) -> Callable[[cudd.Function], bool]:

@@ -10,7 +10,8 @@ controllable predecessor with the environment's move quantified first:
 
 so a state whose environment has no legal move is winning (SLUGS treats the environment's
 safety as an implication). The sets of transitions found in the last outer iteration are
-what strategy extraction needs; they come back in `WinningIterates`.
+what strategy extraction needs; they come back in `WinningIterates`. A realizability check
+needs only W, and takes a route with fewer CPre steps to it (`_middle_verdict`).
 """
 
 from __future__ import annotations
@@ -65,6 +66,33 @@ class _Budget:
             self.progress(what)
 
 
+class _Bounds:
+    """Sets known to contain the X-fixpoints of one guarantee, from its last solve.
+
+    Each entry is a Y and, per assumption i, the νX found with Y' in the target. Z only
+    shrinks, and νX grows with Z and with Y, so a new νX at some Y inside an entry's Y lies
+    inside that entry's X: the iteration may start there instead of TRUE (same fixpoint,
+    fewer steps). The entries' Ys grow along the list, so the first entry that contains Y
+    is found by bisection and holds the smallest such bound.
+    """
+
+    def __init__(self) -> None:
+        self.entries: list[tuple[cudd.Function, tuple[cudd.Function, ...]]] = []
+
+    def add(self, y: cudd.Function, xs: tuple[cudd.Function, ...]) -> None:
+        self.entries.append((y, xs))
+
+    def above(self, y: cudd.Function, i: int, mgr: cudd.BDD) -> cudd.Function:
+        lo, hi = 0, len(self.entries)
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if (y & ~self.entries[mid][0]) == mgr.false:
+                hi = mid
+            else:
+                lo = mid + 1
+        return self.entries[lo][1][i] if lo < len(self.entries) else mgr.true
+
+
 def cpre(sym: SymbolicSpec, target: cudd.Function) -> cudd.Function:
     """∀ in'. (ENV_TRANS → ∃ out'. SYS_TRANS ∧ T), the input quantified before the output.
 
@@ -113,11 +141,11 @@ def _middle(
     sym: SymbolicSpec,
     goal: cudd.Function,
     z: cudd.Function,
-    warm: dict[tuple[int, int], cudd.Function],
+    bounds: _Bounds,
     budget: _Budget,
     early: bool,
     prime: Callable[[cudd.Function], cudd.Function],
-) -> tuple[cudd.Function, list[cudd.Function], dict[tuple[int, int], cudd.Function]]:
+) -> tuple[cudd.Function, list[cudd.Function], _Bounds]:
     """μY. ⋁_i νX. CPre((J ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')); also the strategy layers for J.
 
     With `early`, the loop ends as soon as `towards_goal` repeats (Y's growth fell inside
@@ -130,8 +158,7 @@ def _middle(
     y = mgr.false
     towards_goal: cudd.Function | None = None
     layers: list[cudd.Function] = []
-    found: dict[tuple[int, int], cudd.Function] = {}
-    k = 0
+    found = _Bounds()
     while y != y_old:
         budget.tick("Y")
         y_old = y
@@ -139,14 +166,91 @@ def _middle(
         towards_goal = reach_goal | prime(y_old)
         if early and towards_goal == towards_old:
             break
+        xs = []
         for i, assumption in enumerate(sym.env_liveness):
-            start = warm.get((k, i), mgr.true)
+            start = bounds.above(y_old, i, mgr)
             x, paths = _innermost(sym, towards_goal, assumption, start, budget, early, prime)
-            found[(k, i)] = x
+            xs.append(x)
             layers.append(paths)
             y = y | x
-        k += 1
+        found.add(y_old, tuple(xs))
     return y, layers, found
+
+
+def _middle_verdict(
+    sym: SymbolicSpec,
+    goal: cudd.Function,
+    z: cudd.Function,
+    bounds: _Bounds,
+    budget: _Budget,
+    prime: Callable[[cudd.Function], cudd.Function],
+) -> tuple[cudd.Function, _Bounds]:
+    """`_middle`'s Y within Z (Z ∧ Y_j(Z), all W needs), in fewer CPre steps and no layers.
+
+    `_middle` computes each νX anew at every Y-step (a dozen CPre steps from TRUE on
+    Belief_Evasion). Here Y grows by one CPre per assumption and step instead: X_i =
+    CPre(T ∨ (¬A_i ∧ X_i')), from X_i = FALSE, only ever grows and stays inside the νX of
+    the current Y (an X inside νX(Y) is inside its image, and νX(Y) grows with Y), so Y
+    stays inside μY too. Only where that stalls is νX computed (from `bounds`), which either
+    adds states (the play kept in ¬A_i) or shows Y to be the fixpoint. Every set is taken
+    within Z: the Z-iteration keeps only Z ∧ Y anyway, and W stays a fixpoint, a winning
+    play never leaving W; the bounds left for the next round are tighter for it. CPre steps
+    to W: Belief_Evasion 614 instead of 1005, EvasionOnGrid 2044 instead of 5467. Where
+    every νX takes one or two steps the extra Y-steps cost more than they save (the 80
+    random specs of tests/test_fixpoint_options.py: 562 against 474 in all).
+    """
+    mgr = sym.mgr
+    reach_goal = goal & prime(z)
+    leave = [~a for a in sym.env_liveness]
+    y = mgr.false
+    below = [mgr.false for _ in leave]
+    targets: list[cudd.Function | None] = [None for _ in leave]
+    found = _Bounds()
+    while True:
+        budget.tick("Y")
+        towards_goal = reach_goal | prime(y)
+        grown = y
+        for i in range(len(leave)):
+            target = towards_goal | (prime(below[i]) & leave[i])
+            if target != targets[i]:  # else the CPre would give below[i] again
+                budget.tick("X")
+                targets[i] = target
+                below[i] = z & cpre(sym, target)
+            grown = grown | below[i]
+        if grown != y:
+            y = grown
+            continue
+        for i in range(len(leave)):
+            if leave[i] != mgr.false:  # else below[i], X's one CPre, is νX already
+                start = z & bounds.above(y, i, mgr)
+                below[i] = _greatest(sym, z, towards_goal, leave[i], start, below[i], budget, prime)
+            grown = grown | below[i]
+        found.add(y, tuple(below))
+        if grown == y:
+            return y, found
+        y = grown
+
+
+def _greatest(
+    sym: SymbolicSpec,
+    z: cudd.Function,
+    towards_goal: cudd.Function,
+    leave: cudd.Function,
+    start: cudd.Function,
+    floor: cudd.Function,
+    budget: _Budget,
+    prime: Callable[[cudd.Function], cudd.Function],
+) -> cudd.Function:
+    """νX. Z ∧ CPre(towards_goal ∨ (¬A_i ∧ X')), known to lie between `floor` and `start`:
+    an iterate equal to the floor is the fixpoint, one CPre before it would repeat."""
+    x = start
+    while x != floor:
+        budget.tick("X")
+        x_new = z & cpre(sym, towards_goal | (prime(x) & leave))
+        if x_new == x:
+            break
+        x = x_new
+    return x
 
 
 def winning_set(
@@ -159,12 +263,14 @@ def winning_set(
     per_goal: bool = True,
     lost: Callable[[cudd.Function], bool] | None = None,
     start: cudd.Function | None = None,
+    layers: bool = True,
 ) -> WinningIterates:
     """νZ. ⋀_j μY. ⋁_i νX. CPre((J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')), with its strategy layers.
 
-    With `recycle`, each X-fixpoint starts from its value in the previous Z-iteration instead
-    of TRUE: Z only shrinks, so by monotonicity that value contains the new greatest fixpoint
-    and the iteration reaches the same set in fewer steps. With `per_goal`, Z shrinks after
+    With `recycle`, each X-fixpoint starts from a set found in the previous Z-iteration
+    instead of TRUE (see `_Bounds`): Z only shrinks, so by monotonicity that set contains
+    the new greatest fixpoint and the iteration reaches the same set in fewer steps. With
+    `per_goal`, Z shrinks after
     each guarantee instead of after all of them: Z ∧ Y_j(Z) still contains W (W ⊆ Y_j(W) ⊆
     Y_j(Z)), and a round that changes nothing has seen every j at Z = W, so the last round's
     layers are the plain loop's; a guarantee whose Z has not changed since it was last
@@ -174,39 +280,45 @@ def winning_set(
     `start`, a set known to contain W (a looser game's winning set: explain/clauses.py), is
     where Z starts instead of TRUE: each iterate still contains W, and the loop ends at a Z
     with Z ⊆ Y_j(Z) for every j, which lies inside the greatest fixpoint W, so it is W.
+    Without `layers` (a realizability check), the Y-fixpoints take `_middle_verdict`'s
+    route to the same W and no layers come back.
     """
     budget = _Budget(deadline, progress)
     mgr = sym.mgr
     # the same sets come back to be primed (Y of one round is often Z of the next)
     prime = functools.lru_cache(maxsize=2)(sym.prime) if early else sym.prime
-    warm: list[dict[tuple[int, int], cudd.Function]] = [{} for _ in sym.sys_liveness]
+    warm = [_Bounds() for _ in sym.sys_liveness]
     solved: list[tuple[cudd.Function, cudd.Function, list[cudd.Function]] | None]
     solved = [None] * len(sym.sys_liveness)  # per guarantee: the Z it was solved at, Y, layers
     z_old = None
     z = mgr.true if start is None else start
-    layers: list[list[cudd.Function]] = []
+    goal_layers: list[cudd.Function] = []
+    found_layers: list[list[cudd.Function]] = []
     rounds = 0
     while z != z_old:
         budget.tick(f"Z iteration {rounds + 1}")
         z_old = z
-        layers = []
+        found_layers = []
         for j, goal in enumerate(sym.sys_liveness):
             at = z if per_goal else z_old
             last = solved[j]
             if per_goal and last is not None and last[0] == at:
                 _, y, goal_layers = last  # the same Z as last time: the same Y and layers
             else:
-                y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
+                if layers:
+                    y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
+                else:
+                    y, found = _middle_verdict(sym, goal, at, warm[j], budget, prime)
                 if recycle:
                     warm[j] = found
                 solved[j] = (at, y, goal_layers)
-            layers.append(goal_layers)
+            found_layers.append(goal_layers)
             z = z & y
         rounds += 1
         if lost is not None and z != z_old and lost(z):
-            return WinningIterates(z, tuple(tuple(g) for g in layers), rounds, complete=False)
+            return WinningIterates(z, tuple(tuple(g) for g in found_layers), rounds, complete=False)
     check(z == z_old, "Z reached its fixpoint")
-    return WinningIterates(z, tuple(tuple(g) for g in layers), rounds)
+    return WinningIterates(z, tuple(tuple(g) for g in found_layers), rounds)
 
 
 def realizable(sym: SymbolicSpec, winning: cudd.Function, robotics: bool) -> bool:

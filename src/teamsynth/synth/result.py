@@ -51,6 +51,10 @@ class SynthOptions:
     z_per_goal: bool = True
     #: stop the outer loop once the initial states are lost (same verdict; no winning set)
     stop_when_lost: bool = True
+    #: only the verdict is wanted (a realizability check): the fixpoints find W by a route
+    #: with fewer steps that yields no strategy layers (synth/fixpoint.py, `_middle_verdict`),
+    #: and the result carries no strategy. Ignored where `explicit` asks for one
+    verdict_only: bool = False
     #: solve a spec without inputs by explicit graph search where one is at hand (same
     #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
     graph: bool = True
@@ -94,7 +98,8 @@ class Timings:
 
 @dataclass(frozen=True)
 class SynthResult:
-    """Verdict plus evidence. Realizable means a strategy is attached (explicit or symbolic)."""
+    """Verdict plus evidence. Realizable means a strategy is attached (explicit or symbolic),
+    unless only the verdict was asked for (`verdict_only`)."""
 
     verdict: Verdict
     backend: str
@@ -109,9 +114,12 @@ class SynthResult:
     counterstrategy: Automaton | None = None
     log: str = ""
     message: str = ""
+    #: solved for the verdict alone (SynthOptions.verdict_only): no strategy, though realizable
+    verdict_only: bool = False
 
     def __post_init__(self) -> None:
-        if self.verdict is Verdict.REALIZABLE and self.strategy is None and self.symbolic is None:
+        proof = self.strategy is not None or self.symbolic is not None or self.verdict_only
+        if self.verdict is Verdict.REALIZABLE and not proof:
             raise InvariantViolation("a realizable result must carry a strategy")
         if self.verdict is not Verdict.REALIZABLE and self.strategy is not None:
             raise InvariantViolation(f"a {self.verdict.value} result cannot carry a strategy")
