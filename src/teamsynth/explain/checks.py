@@ -90,5 +90,5 @@ def can_force_violation(game: ClauseGame, assumptions: Sequence[int]) -> bool:
     sym = game.symbolic(safety, assumptions)
     mgr = sym.mgr
     sym.sys_liveness = (mgr.false,)
-    it = winning_set(sym)
+    it = winning_set(sym, layers=False)
     return realizable(sym, it.winning, game.robotics)

@@ -121,6 +121,7 @@ class ClauseGame:
                 deadline=budget.current(),
                 lost=lambda z: not realizable(sym, z & sym.env_init, robotics),
                 start=self._bound(g, a),
+                layers=False,  # only the verdict and W are wanted: the faster route
             )
             ok = realizable(sym, it.winning, robotics)
         self._known.append((g, a, ok))
