@@ -95,7 +95,7 @@ def check(scenario: str) -> None:
 @click.option(
     "--check-only",
     is_flag=True,
-    help="Decide realizability only; skip building the explicit strategy.",
+    help="Decide realizability only, by a faster route than a strategy's (no strategy built).",
 )
 @click.option("--json", "as_json", is_flag=True, help="One JSON object on stdout.")
 @click.option(
