@@ -188,44 +188,41 @@ def _middle_verdict(
     """`_middle`'s Y within Z (Z ∧ Y_j(Z), all W needs), in fewer CPre steps and no layers.
 
     `_middle` computes each νX anew at every Y-step (a dozen CPre steps from TRUE on
-    Belief_Evasion). Here Y grows by one CPre per assumption and step instead: X_i =
-    CPre(T ∨ (¬A_i ∧ X_i')), from X_i = FALSE, only ever grows and stays inside the νX of
-    the current Y (an X inside νX(Y) is inside its image, and νX(Y) grows with Y), so Y
-    stays inside μY too. Only where that stalls is νX computed (from `bounds`), which either
-    adds states (the play kept in ¬A_i) or shows Y to be the fixpoint. Every set is taken
-    within Z: the Z-iteration keeps only Z ∧ Y anyway, and W stays a fixpoint, a winning
-    play never leaving W; the bounds left for the next round are tighter for it. CPre steps
-    to W: Belief_Evasion 614 instead of 1005, EvasionOnGrid 2044 instead of 5467. Where
-    every νX takes one or two steps the extra Y-steps cost more than they save (the 80
-    random specs of tests/test_fixpoint_options.py: 562 against 474 in all).
+    Belief_Evasion). Here Y grows by attractor steps, Z ∧ CPre((J ∧ Z') ∨ Y'), one CPre
+    each: that is every νX's first step from FALSE, so inside every νX of the current Y,
+    and Y stays inside μY. Only where the attractor stalls is each νX computed (from
+    `bounds`, down to the stalled step at most), which either adds states (plays kept in
+    ¬A_i) or shows Y to be the fixpoint. Every set is taken within Z: the Z-iteration keeps
+    only Z ∧ Y anyway, and W stays a fixpoint, a winning play never leaving W; the bounds
+    left for the next round are tighter for it.
     """
     mgr = sym.mgr
     reach_goal = goal & prime(z)
     leave = [~a for a in sym.env_liveness]
     y = mgr.false
-    below = [mgr.false for _ in leave]
-    targets: list[cudd.Function | None] = [None for _ in leave]
+    towards_goal: cudd.Function | None = None
+    step = mgr.false
     found = _Bounds()
     while True:
         budget.tick("Y")
-        towards_goal = reach_goal | prime(y)
-        grown = y
-        for i in range(len(leave)):
-            target = towards_goal | (prime(below[i]) & leave[i])
-            if target != targets[i]:  # else the CPre would give below[i] again
-                budget.tick("X")
-                targets[i] = target
-                below[i] = z & cpre(sym, target)
-            grown = grown | below[i]
-        if grown != y:
-            y = grown
+        towards_old, towards_goal = towards_goal, reach_goal | prime(y)
+        if towards_goal != towards_old:  # else the step would come out as it is
+            budget.tick("X")
+            step = z & cpre(sym, towards_goal)
+        if (step & ~y) != mgr.false:
+            y = y | step
             continue
-        for i in range(len(leave)):
-            if leave[i] != mgr.false:  # else below[i], X's one CPre, is νX already
-                start = z & bounds.above(y, i, mgr)
-                below[i] = _greatest(sym, z, towards_goal, leave[i], start, below[i], budget, prime)
-            grown = grown | below[i]
-        found.add(y, tuple(below))
+        # with A_i = TRUE, νX is the step itself
+        xs = tuple(
+            step
+            if out == mgr.false
+            else _greatest(
+                sym, z, towards_goal, out, z & bounds.above(y, i, mgr), step, budget, prime
+            )
+            for i, out in enumerate(leave)
+        )
+        found.add(y, xs)
+        grown = functools.reduce(lambda u, v: u | v, xs, y)
         if grown == y:
             return y, found
         y = grown
