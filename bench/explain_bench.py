@@ -3,8 +3,9 @@ time of `teamsynth explain` (core, the assumptions it needs, the environment's p
 the builtin engine's realizability check of the same spec, with the issue's target of 20x.
 
 Each spec is measured in a fresh process (`python bench/explain_bench.py --one PATH
-SEMANTICS`): the child times, by process_time, the check (BuiltinBackend, explicit off) and
-then the explanation, each from the parsed spec, and prints them as JSON; the parent runs it
+SEMANTICS`): the child times, by process_time, the check (BuiltinBackend as `synthesize
+--check-only` solves: explicit off, verdict only) and then the explanation, each from the
+parsed spec, and prints them as JSON; the parent runs it
 through bench/child.py like every other part. The figures are medians over `repeat` children.
 
     .venv/bin/python bench/explain_bench.py                 # every unrealizable spec
@@ -40,7 +41,7 @@ def one(path: Path, semantics: str) -> dict:
 
     subject = spec_subject(path)
     robotics = semantics == "robotics"
-    options = SynthOptions(semantics=Semantics(semantics), explicit=False)
+    options = SynthOptions(semantics=Semantics(semantics), explicit=False, verdict_only=True)
     start = time.process_time()
     verdict = BuiltinBackend().solve(subject.spec, options).verdict.value
     check_s = time.process_time() - start
