@@ -106,9 +106,19 @@ def corridor_team(cells: dict[str, int]) -> tuple[Team, Crossing]:
 def test_no_hold_parts_two_walkers_that_must_pass_each_other_in_a_corridor():
     team, crossing = corridor_team({"west": 12, "east": 13})
     assert pairs(crossing, team.progress, frozenset()) == [("west", "east"), ("east", "west")]
-    engaged, tried = engage(team, crossing, frozenset(), get_backend("builtin"), SynthOptions())
+    engaged, tried, spent = engage(
+        team, crossing, frozenset(), get_backend("builtin"), SynthOptions()
+    )
     # each passer's objective, and its next target alone, is unrealizable past the other
     assert engaged is None and tried == {("west", "east"), ("east", "west")}
+    # those four syntheses are handed back for the trace, none of them adopted
+    assert [(s.agent, s.objective.kind) for s in spent] == [
+        ("west", "patrol"),
+        ("west", "reach"),
+        ("east", "patrol"),
+        ("east", "reach"),
+    ]
+    assert all(s.controller is None for s in spent)
     # and a pair tried once is not tried again until someone reaches a goal
     assert pairs(crossing, team.progress, tried) == []
 
@@ -129,12 +139,14 @@ def test_a_passer_whose_objective_is_blocked_by_the_held_agent_reaches_its_next_
         {},
     )
     team = team.replace(progress={n: Progress() for n in ("west", "east")})
-    engaged, _ = engage(team, crossing, frozenset(), get_backend("builtin"), SynthOptions())
+    engaged, _, spent = engage(team, crossing, frozenset(), get_backend("builtin"), SynthOptions())
     # west passes first (fewest goals, then the scenario's order), for its next target only
-    assert engaged is not None
+    assert engaged is not None and spent == ()
     hold = engaged.hold
     assert (hold.passer, hold.held, hold.cell, hold.reach) == ("west", "east", 13, True)
-    passing, waiting = engaged.syntheses
+    # its own objective first, unrealizable past east: recorded with the two adopted
+    own, passing, waiting = engaged.syntheses
+    assert own.objective == team.objectives["west"] and own.controller is None
     assert passing.objective == Reach((10,)) and passing.controller is not None
     # the held agent a blocked cell, not a teammate: no input for it
     assert 13 in passing.controller.avoided and not passing.controller.encoding.other_cells
@@ -144,7 +156,7 @@ def test_a_passer_whose_objective_is_blocked_by_the_held_agent_reaches_its_next_
 def test_a_hold_that_is_never_released_ends_the_run_in_a_deadlock(monkeypatch):
     """A bound on the releases tried, so a pair that cannot be resumed ends as a deadlock,
     never a hang nor the tick limit."""
-    monkeypatch.setattr("teamsynth.runtime.executor.release", lambda *a: None)
+    monkeypatch.setattr("teamsynth.runtime.executor.release", lambda *a: (None, ()))
     run = scenario_run("doorway_digits_small")
     result = simulate(run.case.scenario(), RunOptions())
     assert result.outcome is Outcome.DEADLOCK, result.message

@@ -69,9 +69,16 @@ class Hold:
     reach: bool = False
 
 
+#: syntheses made in vain (a hold that could not start, a release that failed): not
+#: adopted, but the trace records them with the others
+Spent = tuple[Synthesis, ...]
+
+
 @dataclass(frozen=True)
 class Engaged:
-    """A hold's start: the pair's new controllers, the syntheses made, and its event."""
+    """A hold's start: the pair's new controllers, the syntheses made (an unrealizable one
+    for the passer's own objective among them, where it passes to its target only), and its
+    event."""
 
     hold: Hold
     syntheses: tuple[Synthesis, ...]
@@ -118,63 +125,72 @@ def engage(
     tried: frozenset[tuple[str, str]],
     backend: Backend,
     options: SynthOptions,
-) -> tuple[Engaged | None, frozenset[tuple[str, str]]]:
-    """The first pair whose passer can pass its held teammate standing still, and the pairs
-    tried so far (this one among them); None where no pair can."""
+) -> tuple[Engaged | None, frozenset[tuple[str, str]], Spent]:
+    """The first pair whose passer can pass its held teammate standing still, the pairs
+    tried so far (this one among them) and the syntheses of the pairs that could not; None
+    where no pair can."""
+    spent: Spent = ()
     for passer, held in pairs(crossing, team.progress, tried):
         tried = tried | {(passer, held)}
-        engaged = _held(team, passer, held, backend, options)
+        engaged, vain = _held(team, passer, held, backend, options)
+        spent += vain
         if engaged is not None:
-            return engaged, tried
-    return None, tried
+            return engaged, tried, spent
+    return None, tried, spent
 
 
-def swap(team: Team, hold: Hold, backend: Backend, options: SynthOptions) -> Engaged | None:
+def swap(
+    team: Team, hold: Hold, backend: Backend, options: SynthOptions
+) -> tuple[Engaged | None, Spent]:
     """The held agent passes in turn, the passer (at its target, where it cannot be
     released) held where it is now; None where it cannot be held there (a Digit stopped
-    facing a wall would never move again) or the other cannot pass it."""
+    facing a wall would never move again) or the other cannot pass it, with the syntheses
+    made in vain."""
     state, grid = team.states[hold.passer], team.world.scenario.grid
     if isinstance(state, Pose):
         ahead = grid.neighbour(state.cell, state.heading)
         if ahead is None or ahead in team.world.avoided(team.world.scenario.agent(hold.passer)):
-            return None
+            return None, ()
     return _held(team, hold.held, hold.passer, backend, options)
 
 
 def _held(
     team: Team, passer: str, held: str, backend: Backend, options: SynthOptions
-) -> Engaged | None:
+) -> tuple[Engaged | None, Spent]:
     """`held` waiting where it stands and `passer` passing it: its own objective where that
-    is realizable with the held agent's cell blocked, else its next target only."""
+    is realizable with the held agent's cell blocked, else its next target only; where
+    neither can be, None and the syntheses made in vain."""
     cell = cell_of(team.states[held])
     past = _past(team.world, passer, held, cell)
     own = team.objectives[passer]
-    passing = _synthesis(team, passer, own, past, backend, options)
-    reach = passing.controller is None
+    made = [_synthesis(team, passer, own, past, backend, options)]
+    reach = made[-1].controller is None
     if reach:
         target = heading_for(own, vars(team.progress[passer]), "scout", "visited")
         if not target:
-            return None
-        passing = _synthesis(team, passer, Reach(tuple(sorted(target))), past, backend, options)
-        if passing.controller is None:
-            return None
-    waiting = _synthesis(team, held, WAIT, _world_alone(team.world, held), backend, options)
-    if waiting.controller is None:
-        return None
+            return None, tuple(made)
+        made.append(_synthesis(team, passer, Reach(tuple(sorted(target))), past, backend, options))
+        if made[-1].controller is None:
+            return None, tuple(made)
+    made.append(_synthesis(team, held, WAIT, _world_alone(team.world, held), backend, options))
+    if made[-1].controller is None:
+        return None, tuple(made)
     hold = Hold(held, passer, cell, team.progress[passer], reach=reach)
-    return Engaged(hold, (passing, waiting), Held(held, passer, cell))
+    return Engaged(hold, tuple(made), Held(held, passer, cell)), ()
 
 
-def release(team: Team, hold: Hold, backend: Backend, options: SynthOptions) -> Release | None:
+def release(
+    team: Team, hold: Hold, backend: Backend, options: SynthOptions
+) -> tuple[Release | None, Spent]:
     """Both agents' own controllers, modelling each other again, where both are realizable
-    from where they stand now; None otherwise (the hold goes on)."""
+    from where they stand now; None otherwise (the hold goes on), with the syntheses made
+    in vain."""
     made = []
     for name in (hold.passer, hold.held):
-        s = _synthesis(team, name, team.objectives[name], team.world, backend, options)
-        if s.controller is None:
-            return None
-        made.append(s)
-    return Release(tuple(made), released(team, hold))
+        made.append(_synthesis(team, name, team.objectives[name], team.world, backend, options))
+        if made[-1].controller is None:
+            return None, tuple(made)
+    return Release(tuple(made), released(team, hold)), ()
 
 
 def released(team: Team, hold: Hold) -> Released:

@@ -518,14 +518,16 @@ class Execution:
         if hold is not None:
             if not passed(hold, team.progress):
                 if hold.tries and hold.reach:  # at its target, not released: swap roles
-                    engaged = swap(team, hold, backend, options)
+                    engaged, spent = swap(team, hold, backend, options)
+                    self.apply(Update(syntheses=spent))
                 if engaged is None:
                     return
                 self.note(released(team, hold))
                 swapped = dataclasses.replace(engaged.hold, tries=hold.tries)
                 engaged = dataclasses.replace(engaged, hold=swapped)
             else:
-                ended = release(team, hold, backend, options)
+                ended, spent = release(team, hold, backend, options)
+                self.apply(Update(syntheses=spent))
                 if ended is None:
                     tries = hold.tries + 1
                     if tries >= RELEASE_TRIES:
@@ -542,7 +544,8 @@ class Execution:
                 self.note(ended.event)
                 return
         elif self.quiet >= HOLD_AFTER and not team.stack.depth:
-            engaged, self.tried = engage(team, self.crossing(), self.tried, backend, options)
+            engaged, self.tried, spent = engage(team, self.crossing(), self.tried, backend, options)
+            self.apply(Update(syntheses=spent))
         if engaged is None:
             return
         self.hold = engaged.hold
