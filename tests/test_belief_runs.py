@@ -149,13 +149,17 @@ def test_replay_accepts_the_observed_record_it_wrote():
 
 # ---- verification ------------------------------------------------------------------------
 SPECS = sorted({(r.case.path, a.name) for r in BELIEF_RUNS for a in r.case.scenario().agents})
+#: SLUGS's layers, and the attractor route's (`--layers attractor`), each read off as an
+#: automaton for the verifier
+LAYERINGS = {"slugs": SynthOptions(), "attractor": SynthOptions(slugs_layers=False)}
 
 
+@pytest.mark.parametrize("layering", LAYERINGS)
 @pytest.mark.parametrize(("path", "agent"), SPECS, ids=lambda x: getattr(x, "stem", x))
-def test_every_belief_scenario_strategy_passes_verification(path, agent):
+def test_every_belief_scenario_strategy_passes_verification(path, agent, layering):
     scenario = load_scenario(path)
     compiled = compile_agent(scenario, agent)
-    options = SynthOptions()
+    options = LAYERINGS[layering]
     result = solve_agent(compiled, BuiltinBackend(), options)
     assert result.verdict is Verdict.REALIZABLE
     report = verify(compiled.spec(), result.strategy, options.semantics)

@@ -491,3 +491,11 @@ def test_the_installed_script_reports_a_syntax_error_in_one_line_without_traceba
     assert proc.returncode == 2, proc.stderr
     assert proc.stdout == ""
     assert proc.stderr == f"error: {path}:9:4: premature end of formula: expected a formula\n"
+
+
+def test_synthesize_with_the_attractor_layers_writes_a_strategy_verify_accepts(tmp_path):
+    out = tmp_path / "attractor.json"
+    result = run("synthesize", CORRIDOR, "--layers", "attractor", "-o", out)
+    assert result.exit_code == 0, result.output
+    checked = run("verify", CORRIDOR, out, "--json")
+    assert json.loads(checked.stdout) == {"ok": True, "semantics": "standard", "problems": []}

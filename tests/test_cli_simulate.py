@@ -351,3 +351,14 @@ def test_agents_get_distinct_letters_even_with_one_initial():
         "drone": "R",
         "dd": "A",
     }
+
+
+def test_layers_attractor_runs_a_belief_case_study_to_the_same_discovery_and_outcome(tmp_path):
+    """The attractor route's strategy (a belief Digit's, stepped on its BDDs): the same
+    discoveries and outcome as with SLUGS's layers, the moves its own."""
+    trace = tmp_path / "run.jsonl"
+    study = ROOT / "scenarios" / "door-belief.yaml"
+    result = run("simulate", study, "--layers", "attractor", "--json", "--trace", trace)
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["outcome"] == "completed"
+    assert [e.cell for _, e in read_trace(trace).events("discovered")] == [47]

@@ -9,27 +9,33 @@ from __future__ import annotations
 
 import dataclasses
 import random
+from pathlib import Path
 
 import pytest
 
 from support.randspec import random_spec
 from support.registry import EXAMPLES
+from teamsynth.compiler.compile import compile_agent
+from teamsynth.scenario.load import load_scenario
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.slugsin import Spec, parse_slugsin
 from teamsynth.slugs.structured import compile_structured
 from teamsynth.synth import fixpoint
-from teamsynth.synth.builtin import BuiltinBackend
-from teamsynth.synth.fixpoint import realizable, winning_set
+from teamsynth.synth.builtin import BuiltinBackend, SymbolicStrategy
+from teamsynth.synth.fixpoint import Layers, realizable, winning_set
 from teamsynth.synth.order import (
     adopt_if_smaller,
     current_order,
     entanglement,
     following,
+    formula_orders,
     merged,
+    split_order,
     static_order,
 )
 from teamsynth.synth.result import Semantics, SynthOptions
 from teamsynth.synth.symbolic import build
+from teamsynth.synth.verify import verify
 
 PLAIN = dict(recycle=False, early=False, per_goal=False)
 #: each heuristic of `winning_set` alone, then all of them
@@ -44,6 +50,7 @@ OPTION_NAMES = ("recycle", "early_fixpoints", "z_per_goal", "stop_when_lost", "s
 ALL_OFF = SynthOptions(**{name: False for name in OPTION_NAMES})
 
 RANDOM_SEEDS = range(80)
+SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
 
 
 def specs() -> list[tuple[str, Spec]]:
@@ -72,9 +79,25 @@ def test_the_verdict_only_route_gives_the_plain_winning_set(name: str, spec: Spe
     sym = build(spec)
     plain = winning_set(sym, **PLAIN).winning
     for heuristic, kwargs in {"plain": PLAIN, **HEURISTICS}.items():
-        got = winning_set(sym, **kwargs, layers=False)
+        got = winning_set(sym, **kwargs, layers=Layers.NONE)
         assert got.winning == plain, f"verdict only, {heuristic} on {name}:\n{spec.text}"
         assert not any(got.layers)
+        attractor = winning_set(sym, **kwargs, layers=Layers.ATTRACTOR)
+        assert attractor.winning == plain, f"attractor layers, {heuristic} on {name}"
+
+
+@pytest.mark.parametrize("semantics", tuple(Semantics))
+@pytest.mark.parametrize(("name", "spec"), SPECS, ids=[n for n, _ in SPECS])
+def test_a_strategy_read_from_the_attractor_layers_passes_verification(name, spec, semantics):
+    """The runtime's controllers step these layers: the automaton extraction reads off them
+    (the same first-layer rule) must satisfy the spec, as SLUGS's layers' automaton does."""
+    options = SynthOptions(semantics=semantics, graph=False)
+    slugs = BuiltinBackend().solve(spec, options)
+    ours = BuiltinBackend().solve(spec, dataclasses.replace(options, slugs_layers=False))
+    assert ours.verdict is slugs.verdict, f"{name}:\n{spec.text}"
+    if ours.strategy is not None:
+        report = verify(spec, ours.strategy, semantics)
+        assert report.ok, (name, report)
 
 
 def countdown(n: int) -> Spec:
@@ -95,13 +118,15 @@ def test_the_verdict_only_route_saves_the_x_loops_at_each_y_step(monkeypatch) ->
     monkeypatch.setattr(fixpoint, "cpre", lambda s, t: calls.append(1) or real(s, t))
     sym = build(countdown(15))
     counts, found = {}, {}
-    for layers in (True, False):
+    for layers in Layers:
         calls[:] = []
         found[layers] = winning_set(sym, layers=layers).winning
         counts[layers] = len(calls)
-    assert found[False] == found[True]
-    # measured: 137 CPre steps against 17 (n Y-steps of one CPre, one νX at the end)
-    assert counts[False] * 4 < counts[True], counts
+    assert found[Layers.NONE] == found[Layers.ATTRACTOR] == found[Layers.SLUGS]
+    # measured: 137 CPre steps against 17 (n Y-steps of one CPre, one νX at the end); the
+    # attractor route's layers cost no step more than its verdict
+    assert counts[Layers.NONE] * 4 < counts[Layers.SLUGS], counts
+    assert counts[Layers.ATTRACTOR] == counts[Layers.NONE], counts
 
 
 @pytest.mark.parametrize("semantics", tuple(Semantics))
@@ -184,7 +209,7 @@ def test_entangled_integers_are_interleaved_below_the_flags_high_bits_first() ->
     ]  # fmt: skip
 
 
-def test_the_static_order_is_adopted_only_where_the_relations_stay_small() -> None:
+def test_an_order_is_adopted_only_where_the_relations_stay_small() -> None:
     # p_i' = q_i for i = 1..3: small with each p_i' next to q_i, exponential with the p's
     # (declaration order) above the q's
     spec = parse_slugsin(
@@ -206,6 +231,36 @@ def test_the_static_order_is_adopted_only_where_the_relations_stay_small() -> No
     assert adopt_if_smaller(sym, paired)
     assert levels(sym) == paired
     assert not sym.mgr.configure()["reordering"]
+    # of several orders that fit, the one with the smaller relations (nodes: paired 9,
+    # half 12, declared 21), except that one no larger than now is taken at once
+    half = paired[:4] + ["p2", "p2'", "p3", "p3'", "q2", "q2'", "q3", "q3'", "x", "x'"]
+    for orders, taken in (([declared, paired], paired), ([half, paired], half)):
+        sym = build(spec, order=half)
+        assert adopt_if_smaller(sym, *orders)
+        assert levels(sym) == taken
+
+
+def test_the_split_order_puts_what_the_liveness_reads_above_the_next_state() -> None:
+    # `pos` is read by the guarantee, `prev` (where the system stood) only by the relations
+    spec = parse_slugsin(
+        "[INPUT]\ne\n[OUTPUT]\npos\nprev\n[SYS_TRANS]\n& ! ^ prev' pos | pos' e'\n"
+        "[ENV_LIVENESS]\ne\n[SYS_LIVENESS]\npos\n"
+    )
+    static = static_order(spec)
+    assert split_order(spec, static) == ["e", "pos", "e'", "pos'", "prev'", "prev"]
+    assert formula_orders(spec) == [static, split_order(spec, static)]
+
+
+def test_a_belief_digit_spec_is_solved_in_the_split_order() -> None:
+    """Where CUDD's reordering ends in the split shape (a belief Digit's spec: 1.3 s with
+    reordering against 0.9 s in that order without), the engine starts there."""
+    scenario = load_scenario(SCENARIOS / "door-belief.yaml")
+    spec = compile_agent(scenario, "digit").spec()
+    result = BuiltinBackend().solve(spec, SynthOptions(explicit=False, slugs_layers=False))
+    assert isinstance(result.symbolic, SymbolicStrategy)
+    mgr = result.symbolic.spec.mgr
+    assert list(current_order(mgr)) == split_order(spec, static_order(spec))
+    assert not mgr.configure()["reordering"]
 
 
 @pytest.mark.parametrize("semantics", tuple(Semantics))

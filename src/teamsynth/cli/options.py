@@ -24,6 +24,13 @@ class FiniteFloatRange(click.FloatRange):
         return number
 
 
+def one_of(flag: str, choices: list[str], help: str) -> Callable[..., Any]:
+    """An option taking one of `choices`, the first its default (shown in --help)."""
+    return click.option(
+        flag, type=click.Choice(choices), default=choices[0], show_default=True, help=help
+    )
+
+
 def at_least(option: str, value: int | None, minimum: int) -> None:
     """Range checks in the command, not in click, so a bad value is one `error:` line."""
     if value is not None and value < minimum:
@@ -70,19 +77,15 @@ def run_options(
             ),
             click.option("--steps", type=int, help="End after N ticks (a step limit, exit 0)."),
             click.option("--sensing-range", type=int, default=0, show_default=True, help=sensing),
-            click.option(
+            one_of(
                 "--assign",
-                type=click.Choice(["nearest", "first"]),
-                default="nearest",
-                show_default=True,
+                ["nearest", "first"],
                 help="Helper choice: shortest path to a resolution state (ties by name), or "
                 "the first capable agent in scenario order (Algorithm 1).",
             ),
-            click.option(
+            one_of(
                 "--coordination",
-                type=click.Choice(["resynthesis", "assignable"]),
-                default="resynthesis",
-                show_default=True,
+                ["resynthesis", "assignable"],
                 help="resynthesis: new controllers when objectives change (Algorithm 1); "
                 "assignable: each spec synthesized once with wait and goal inputs the "
                 "coordination layer sets (builtin backend only).",
@@ -128,6 +131,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
         reorder: bool,
         static_order: bool,
         graph: bool,
+        layers: str,
         robotics_semantics: bool,
         **kwargs: Any,
     ) -> Any:
@@ -137,6 +141,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
             reorder=reorder,
             static_order=static_order,
             graph=graph,
+            slugs_layers=layers == "slugs",
             timeout=timeout,
             slugs_path=slugs_path,
         )
@@ -144,11 +149,9 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
 
     for option in reversed(
         [
-            click.option(
+            one_of(
                 "--backend",
-                type=click.Choice(["builtin", "slugs"]),
-                default="builtin",
-                show_default=True,
+                ["builtin", "slugs"],
                 help="builtin: teamsynth's engine on CUDD; slugs: an external SLUGS binary.",
             ),
             click.option(
@@ -181,7 +184,8 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 default=True,
                 show_default=True,
                 help="Start from a variable order read off the formulas (integers compared "
-                "with each other interleaved) and keep it, without reordering, where it "
+                "with each other interleaved; or the state the liveness conditions read "
+                "above the next state) and keep the smaller, without reordering, where it "
                 "makes the transition relations no bigger than 2x CUDD's (builtin).",
             ),
             click.option(
@@ -190,6 +194,13 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 show_default=True,
                 help="Solve a scenario agent without inputs (others: ignore) by graph search "
                 "on its states instead of BDD fixpoints: the same strategy (builtin).",
+            ),
+            one_of(
+                "--layers",
+                ["slugs", "attractor"],
+                help="The strategy the fixpoints yield (builtin): slugs, SLUGS's own (the "
+                "same automaton); attractor, a winning strategy in fewer fixpoint steps "
+                "(the realizability check's route), whose moves may differ from SLUGS's.",
             ),
         ]
     ):

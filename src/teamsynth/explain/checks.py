@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from teamsynth.explain.clauses import ClauseGame
 from teamsynth.explain.ddmin import ddmin
 from teamsynth.synth import cudd
-from teamsynth.synth.fixpoint import realizable, winning_set
+from teamsynth.synth.fixpoint import Layers, realizable, winning_set
 
 
 @dataclass(frozen=True)
@@ -90,5 +90,5 @@ def can_force_violation(game: ClauseGame, assumptions: Sequence[int]) -> bool:
     sym = game.symbolic(safety, assumptions)
     mgr = sym.mgr
     sym.sys_liveness = (mgr.false,)
-    it = winning_set(sym, layers=False)
+    it = winning_set(sym, layers=Layers.NONE)
     return realizable(sym, it.winning, game.robotics)

@@ -18,8 +18,8 @@ from teamsynth import budget
 from teamsynth.compiler.gr1 import Origin
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec
 from teamsynth.synth import cudd
-from teamsynth.synth.fixpoint import realizable, winning_set
-from teamsynth.synth.order import adopt_if_smaller, static_order
+from teamsynth.synth.fixpoint import Layers, realizable, winning_set
+from teamsynth.synth.order import adopt_if_smaller, formula_orders
 from teamsynth.synth.symbolic import SymbolicSpec, formula_to_bdd, memory_guard
 
 GUARANTEES = ("SYS_INIT", "SYS_TRANS", "SYS_LIVENESS")
@@ -72,9 +72,10 @@ class ClauseGame:
         )
         self._limits = tuple(i for i, c in enumerate(self.clauses) if c.limit)
         # the engine's own choice of order (builtin.py): built under dynamic reordering,
-        # then the static order, reordering off, where the whole spec's relations are not
-        # much larger under it (the moving-obstacle specs: the first solve 2.1 s -> 1.2 s)
-        adopt_if_smaller(self.symbolic(self.guarantees, self.assumptions), static_order(spec))
+        # then an order read off the formulas, reordering off, where the whole spec's
+        # relations are not much larger under it (the moving-obstacle specs: the first
+        # solve 2.1 s -> 1.2 s)
+        adopt_if_smaller(self.symbolic(self.guarantees, self.assumptions), *formula_orders(spec))
         self._known: list[tuple[frozenset[int], frozenset[int], bool]] = []
         self._bounds: list[tuple[frozenset[int], frozenset[int], cudd.Function]] = []
         self.solves = 0
@@ -121,7 +122,7 @@ class ClauseGame:
                 deadline=budget.current(),
                 lost=lambda z: not realizable(sym, z & sym.env_init, robotics),
                 start=self._bound(g, a),
-                layers=False,  # only the verdict and W are wanted: the faster route
+                layers=Layers.NONE,  # only the verdict and W are wanted: the faster route
             )
             ok = realizable(sym, it.winning, robotics)
         self._known.append((g, a, ok))

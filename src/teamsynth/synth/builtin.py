@@ -15,8 +15,8 @@ from teamsynth.slugs.automaton import Automaton
 from teamsynth.slugs.slugsin import Spec
 from teamsynth.synth import cudd, influence
 from teamsynth.synth.backend import Capabilities, CheckedBackend
-from teamsynth.synth.fixpoint import WinningIterates, realizable, winning_set
-from teamsynth.synth.order import adopt_if_smaller, following, static_order
+from teamsynth.synth.fixpoint import Layers, WinningIterates, realizable, winning_set
+from teamsynth.synth.order import adopt_if_smaller, following, formula_orders
 from teamsynth.synth.result import Semantics, Sizes, SynthOptions, SynthResult, Timings, Verdict
 from teamsynth.synth.strategy import extract
 from teamsynth.synth.symbolic import SymbolicSpec, build, memory_guard
@@ -60,11 +60,13 @@ class BuiltinBackend(CheckedBackend):
             # more than the solve (Digit's belief spec 13 s instead of 1.6 s)
             sym = build(spec, reorder=False, order=following(options.start_order, spec))
         else:
-            order = static_order(spec) if options.static_order else None
-            # with reordering on, the static order must first prove itself (order.KEEP)
-            sym = build(spec, reorder=options.reorder, order=None if options.reorder else order)
-            if order is not None and options.reorder:
-                adopt_if_smaller(sym, order)
+            orders = formula_orders(spec) if options.static_order else []
+            # with reordering on, an order read off the formulas must first prove itself
+            # (order.KEEP); with it off, the static order is the one to start from
+            fixed = orders[0] if orders and not options.reorder else None
+            sym = build(spec, reorder=options.reorder, order=fixed)
+            if orders and options.reorder:
+                adopt_if_smaller(sym, *orders)
         with memory_guard(sym.mgr):
             return self._decide(sym, spec, options, sizes, start, deadline)
 
@@ -144,12 +146,18 @@ class BuiltinBackend(CheckedBackend):
             early=options.early_fixpoints,
             per_goal=options.z_per_goal,
             lost=_lost(sym, robotics) if options.stop_when_lost else None,
-            layers=not _verdict_only(options),
+            layers=_layers(options),
         )
 
 
 def _verdict_only(options: SynthOptions) -> bool:
     return options.verdict_only and not options.explicit
+
+
+def _layers(options: SynthOptions) -> Layers:
+    if _verdict_only(options):
+        return Layers.NONE
+    return Layers.SLUGS if options.slugs_layers else Layers.ATTRACTOR
 
 
 def _lost(sym: SymbolicSpec, robotics: bool) -> Callable[[cudd.Function], bool]:

@@ -10,12 +10,14 @@ controllable predecessor with the environment's move quantified first:
 
 so a state whose environment has no legal move is winning (SLUGS treats the environment's
 safety as an implication). The sets of transitions found in the last outer iteration are
-what strategy extraction needs; they come back in `WinningIterates`. A realizability check
-needs only W, and takes a route with fewer CPre steps to it (`_middle_verdict`).
+what strategy extraction needs; they come back in `WinningIterates`. A route with fewer
+CPre steps to the same W (`_middle_attractor`) serves a realizability check, and a strategy
+of its own where it need not be SLUGS's (`Layers`).
 """
 
 from __future__ import annotations
 
+import enum
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -31,11 +33,11 @@ class WinningIterates:
     """The winning states and, per guarantee j, its strategy layers in order of discovery.
 
     `layers[j]` lists the transition sets `(J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')` (SYS_TRANS not yet
-    conjoined) at
-    the innermost fixpoint, for every Y-iteration and assumption i, in the order computed:
-    earlier layers lead closer to J_j. `outer_iterations` counts Z-iterations. `complete` is
-    False when the outer loop stopped because the initial states were lost (`lost`): then
-    `winning` only contains the winning set, and the layers are of no use.
+    conjoined) at the innermost fixpoint, for every Y-iteration and assumption i (SLUGS's
+    layers; the attractor route's are of the same form, see `Layers`), in the order
+    computed: earlier layers lead closer to J_j. `outer_iterations` counts Z-iterations.
+    `complete` is False when the outer loop stopped because the initial states were lost
+    (`lost`): then `winning` only contains the winning set, and the layers are of no use.
     """
 
     winning: cudd.Function
@@ -50,6 +52,18 @@ class WinningIterates:
     #: there without the assumptions it dropped (synth/influence.py), and where it does not,
     #: the engine solved the full game instead
     within: bool = False
+
+
+class Layers(enum.Enum):
+    """Which strategy layers the fixpoints find (every choice finds the same W)."""
+
+    #: SLUGS's, per Y-step and assumption: an automaton extracted from them is SLUGS's own
+    SLUGS = "slugs"
+    #: the attractor route's (`_middle_attractor`), in fewer CPre steps: a winning strategy,
+    #: whose moves may differ from SLUGS's (a controller stepped in memory has no need of them)
+    ATTRACTOR = "attractor"
+    #: none: a realizability check, by the attractor route
+    NONE = "none"
 
 
 class _Budget:
@@ -177,15 +191,17 @@ def _middle(
     return y, layers, found
 
 
-def _middle_verdict(
+def _middle_attractor(
     sym: SymbolicSpec,
     goal: cudd.Function,
     z: cudd.Function,
     bounds: _Bounds,
     budget: _Budget,
     prime: Callable[[cudd.Function], cudd.Function],
-) -> tuple[cudd.Function, _Bounds]:
-    """`_middle`'s Y within Z (Z ∧ Y_j(Z), all W needs), in fewer CPre steps and no layers.
+    record: bool,
+) -> tuple[cudd.Function, list[cudd.Function], _Bounds]:
+    """`_middle`'s Y within Z (Z ∧ Y_j(Z), all W needs), in fewer CPre steps; with `record`,
+    also layers a strategy can be read from as from `_middle`'s.
 
     `_middle` computes each νX anew at every Y-step (a dozen CPre steps from TRUE on
     Belief_Evasion). Here Y grows by attractor steps, Z ∧ CPre((J ∧ Z') ∨ Y'), one CPre
@@ -195,6 +211,12 @@ def _middle_verdict(
     ¬A_i) or shows Y to be the fixpoint. Every set is taken within Z: the Z-iteration keeps
     only Z ∧ Y anyway, and W stays a fixpoint, a winning play never leaving W; the bounds
     left for the next round are tighter for it.
+
+    The layers are the targets in the order found: each attractor step's (J ∧ Z') ∨ Y', and
+    at a stall each νX's (J ∧ Z') ∨ Y' ∨ (¬A_i ∧ X'). Every state of a step has, for every
+    input, a move into its target, and every state of a νX a move into its own: towards J
+    through earlier layers, or staying in X while the environment keeps out of A_i. So the
+    rule extraction follows (the first layer with a move) wins, as it does on SLUGS's layers.
     """
     mgr = sym.mgr
     reach_goal = goal & prime(z)
@@ -203,12 +225,15 @@ def _middle_verdict(
     towards_goal: cudd.Function | None = None
     step = mgr.false
     found = _Bounds()
+    layers: list[cudd.Function] = []
     while True:
         budget.tick("Y")
         towards_old, towards_goal = towards_goal, reach_goal | prime(y)
         if towards_goal != towards_old:  # else the step would come out as it is
             budget.tick("X")
             step = z & cpre(sym, towards_goal)
+            if record:
+                layers.append(towards_goal)
         if (step & ~y) != mgr.false:
             y = y | step
             continue
@@ -224,7 +249,10 @@ def _middle_verdict(
         found.add(y, xs)
         grown = functools.reduce(lambda u, v: u | v, xs, y)
         if grown == y:
-            return y, found
+            return y, layers, found
+        if record:  # (a stall that adds no state adds no layer a state of Y would take)
+            stays = zip(xs, leave, strict=True)
+            layers += [towards_goal | (prime(x) & o) for x, o in stays if o != mgr.false]
         y = grown
 
 
@@ -260,7 +288,7 @@ def winning_set(
     per_goal: bool = True,
     lost: Callable[[cudd.Function], bool] | None = None,
     start: cudd.Function | None = None,
-    layers: bool = True,
+    layers: Layers = Layers.SLUGS,
 ) -> WinningIterates:
     """νZ. ⋀_j μY. ⋁_i νX. CPre((J_j ∧ Z') ∨ Y' ∨ (¬A_i ∧ X')), with its strategy layers.
 
@@ -277,8 +305,8 @@ def winning_set(
     `start`, a set known to contain W (a looser game's winning set: explain/clauses.py), is
     where Z starts instead of TRUE: each iterate still contains W, and the loop ends at a Z
     with Z ⊆ Y_j(Z) for every j, which lies inside the greatest fixpoint W, so it is W.
-    Without `layers` (a realizability check), the Y-fixpoints take `_middle_verdict`'s
-    route to the same W and no layers come back.
+    `layers` says which strategy layers come back: SLUGS's, or the attractor route's
+    (`_middle_attractor`), which reaches the same W in fewer steps, or none (that route).
     """
     budget = _Budget(deadline, progress)
     mgr = sym.mgr
@@ -302,10 +330,12 @@ def winning_set(
             if per_goal and last is not None and last[0] == at:
                 _, y, goal_layers = last  # the same Z as last time: the same Y and layers
             else:
-                if layers:
+                if layers is Layers.SLUGS:
                     y, goal_layers, found = _middle(sym, goal, at, warm[j], budget, early, prime)
                 else:
-                    y, found = _middle_verdict(sym, goal, at, warm[j], budget, prime)
+                    y, goal_layers, found = _middle_attractor(
+                        sym, goal, at, warm[j], budget, prime, layers is Layers.ATTRACTOR
+                    )
                 if recycle:
                     warm[j] = found
                 solved[j] = (at, y, goal_layers)

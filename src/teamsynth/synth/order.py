@@ -10,15 +10,20 @@ Boolean variables. Two units are *entangled* where a sub-formula mixes them in b
 operands (a comparison's carry chain does; `a = a' & b = b'` does not). Strongly entangled
 units form blocks; units in no block go on top, then the blocks, each with the bits of its
 equally wide integers interleaved.
+
+Where CUDD's sifting settles on another shape (a teammate seen through belief: the state
+the liveness conditions read on top, the next state below it, the agent's memory of where
+it stood at the bottom), `split_order` builds that one, and the smaller of the two is kept.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections import Counter
 from collections.abc import Iterable, Iterator
 
 from teamsynth.slugs.formula import Formula, fold
-from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec
+from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec, clause_names
 from teamsynth.synth import cudd
 from teamsynth.synth.symbolic import SymbolicSpec
 
@@ -80,6 +85,31 @@ def static_order(spec: Spec) -> list[str]:
     return order
 
 
+def split_order(spec: Spec, static: list[str]) -> list[str]:
+    """`static` (the spec's `static_order`) cut in three, each part in its sequence: the
+    unprimed bits of the units the liveness conditions read, then every primed bit, then the
+    other unprimed bits. It is the shape CUDD's reordering ends in on a belief Digit's spec
+    (measured 2026-12-24: the door's with collisions on solves in 0.9 s under it without
+    reordering, 1.3 s with reordering from CUDD's build order, 45 s under `static`), where
+    the liveness conditions read positions and the transitions also the agent's heading and
+    where it stood a step ago: the sets the fixpoints compute stay small with those last."""
+    read = {
+        unit_of(name)
+        for clause in spec.env_liveness + spec.sys_liveness
+        for name in clause_names(clause.text)
+    }
+    pre = [v for v in static if not v.endswith("'")]
+    top = [v for v in pre if unit_of(v) in read]
+    bottom = [v for v in pre if unit_of(v) not in read]
+    return top + [v + "'" for v in pre] + bottom
+
+
+def formula_orders(spec: Spec) -> list[list[str]]:
+    """The orders read off the formulas, `static_order`'s first."""
+    static = static_order(spec)
+    return [static, split_order(spec, static)]
+
+
 def spec_formulas(spec: Spec) -> Iterator[Formula]:
     return (c.formula for s in FORMULA_SECTIONS for c in spec.section(s))
 
@@ -130,23 +160,58 @@ def _interleaved(groups: list[list[str]]) -> list[str]:
 KEEP = 2.0
 
 
-def adopt_if_smaller(sym: SymbolicSpec, order: list[str]) -> bool:
-    """Switch `sym` to `order` without dynamic reordering if its transition relations are
-    at most KEEP times larger under it; else leave the built order and reordering as they were.
-    Returns whether `order` was adopted. The relations are sized under `order` on a scratch
-    manager: shuffling `sym`'s own to find out, and back, cost Belief_Evasion 0.8 s (a copy
-    0.2 s) and left CUDD's reordering on a different, slower course."""
+def adopt_if_smaller(sym: SymbolicSpec, *orders: list[str]) -> bool:
+    """Switch `sym` to the one of `orders` under which its transition relations are
+    smallest, without dynamic reordering, if they are at most KEEP times larger there than
+    now; else leave the built order and reordering as they were. Of equal sizes the first
+    order wins, and one no larger than now is taken without sizing those after it (the
+    moving-obstacle specs' static order: sizing the split one as well cost 0.08 s of a 2 s
+    solve). Returns whether an order was adopted. The relations are sized under each order
+    on a scratch manager: shuffling `sym`'s own to find out, and back, cost Belief_Evasion
+    0.8 s (a copy 0.2 s) and left CUDD's reordering on a different, slower course."""
     relations = [sym.env_trans, sym.sys_trans]
+    now = cudd.shared_size(relations)
+    best: tuple[int, list[str]] | None = None
+    for order in orders:
+        allowed = int(KEEP * now) if best is None else best[0] - 1
+        size = _size_under(sym, relations, order, allowed)
+        if size is not None and size <= allowed:
+            best = (size, order)
+            if size <= now:  # no larger than CUDD's own: taken without sizing the others
+                break
+    if best is None:
+        return False
+    cudd.set_reordering(sym.mgr, False)
+    cudd.set_order(sym.mgr, best[1])
+    return True
+
+
+#: bytes the scratch manager may take per node `adopt_if_smaller` allows, over what it takes
+#: empty: measured, a copy takes 250 bytes or less per node of its result (its intermediate
+#: nodes peak at 5-20x; Belief_Evasion's static order: 107,036 nodes, 26.5 MiB), so an order
+#: that fits is never refused, and one that does not is given up at a few tens of MiB
+SCRATCH_BYTES_PER_NODE = 1024
+
+
+def _size_under(
+    sym: SymbolicSpec, relations: list[cudd.Function], order: list[str], allowed: int
+) -> int | None:
+    """The relations' nodes under `order`, or None where they would be far more than
+    `allowed`: the copy is refused once the scratch manager's memory passes a cap made for
+    that many (an order that does not fit can take 26,000x the nodes: on 32x32_11 the split
+    order's copy, unbounded, held 7 GiB)."""
     scratch = cudd.new_manager(reorder=False)
     for v in sym.pre:
         scratch.declare(v, v + "'")
     cudd.set_order(scratch, order)
-    size = cudd.shared_size([sym.mgr.copy(r, scratch) for r in relations])
-    if size > KEEP * cudd.shared_size(relations):
-        return False
-    cudd.set_reordering(sym.mgr, False)
-    cudd.set_order(sym.mgr, order)
-    return True
+    with warnings.catch_warnings():  # dd warns that 'mem' is in bytes since 0.5.7: we know
+        warnings.simplefilter("ignore", UserWarning)
+        empty = scratch.statistics()["mem"]
+    scratch.configure(max_memory=empty + allowed * SCRATCH_BYTES_PER_NODE)
+    try:
+        return cudd.shared_size([sym.mgr.copy(r, scratch) for r in relations])
+    except (ValueError, RuntimeError):  # CUDD's NULL at the cap, as dd raises it
+        return None
 
 
 def current_order(mgr: cudd.BDD) -> tuple[str, ...]:

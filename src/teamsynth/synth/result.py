@@ -52,9 +52,13 @@ class SynthOptions:
     #: stop the outer loop once the initial states are lost (same verdict; no winning set)
     stop_when_lost: bool = True
     #: only the verdict is wanted (a realizability check): the fixpoints find W by a route
-    #: with fewer steps that yields no strategy layers (synth/fixpoint.py, `_middle_verdict`),
+    #: with fewer steps (synth/fixpoint.py, `_middle_attractor`) and keep no strategy layers,
     #: and the result carries no strategy. Ignored where `explicit` asks for one
     verdict_only: bool = False
+    #: strategy layers as SLUGS's, so that an extracted automaton is SLUGS's own; False: the
+    #: layers of that faster route, a winning strategy whose moves may differ (the runtime's
+    #: controllers stepped on BDDs take them: synth/fixpoint.py, `Layers`)
+    slugs_layers: bool = True
     #: solve a spec without inputs by explicit graph search where one is at hand (same
     #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
     graph: bool = True
