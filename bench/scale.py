@@ -66,6 +66,10 @@ class ScaleCase:
     #: grid side, for the picture (None: a case study)
     size: int | None = None
     quick: bool = False
+    #: every pair of agents can collide (scale_worker.py --collide)
+    collide: bool = False
+    #: the strategy layers (`--layers`)
+    layers: str = "slugs"
 
 
 def _generated(rows: int, agents: int, seed: int = 0, open_: bool = False) -> tuple:
@@ -116,6 +120,20 @@ CASES: tuple[ScaleCase, ...] = (
             f"{s} through belief", path=_study(f"{s}-belief"), limit_s=300, targets=STUDY_BELIEF
         )
         for s in ("door", "scouting", "chain")
+    ),
+    # the door with collision avoidance forced on between Digit and the quadcopter: SLUGS's
+    # route takes 904 CPre steps there, the attractor route 337 (the run ends in a deadlock
+    # at the door, where the waiting quadcopter stands in Digit's only way)
+    *(
+        ScaleCase(
+            f"door through belief, collisions on{note}",
+            path=_study("door-belief"),
+            limit_s=300,
+            targets=STUDY_BELIEF,
+            collide=True,
+            layers=layers,
+        )
+        for layers, note in (("slugs", ""), ("attractor", ", --layers attractor"))
     ),
     ScaleCase("15x15 4 agents", _generated(15, 4), limit_s=180, size=15),
     ScaleCase(
@@ -213,6 +231,7 @@ def run_once(case: ScaleCase, scenario: Path, limit_s: float) -> ScaleRun:
     cmd = [sys.executable, str(WORKER), str(scenario), "--coordination", case.coordination]
     if case.steps is not None:
         cmd += ["--steps", str(case.steps)]
+    cmd += ["--collide"] * case.collide + ["--layers", case.layers]
     child = run_child(cmd, limit_s, cwd=ROOT)
     syntheses, end = parse_worker_output(child.stdout)
     if child.killed:

@@ -1,9 +1,10 @@
 """One scale run in a fresh process: load a scenario and simulate it, as `teamsynth simulate`.
 
 Run by bench/scale.py as `python bench/scale_worker.py SCENARIO.yaml [--coordination MODE]
-[--cycles N] [--steps N]`, so that peak memory (read by the parent from this process's rusage)
-belongs to one run. The synthesis times come from the trace's `synthesis` events (`time_s`),
-the interface that stays put while the runtime's internals change. Prints JSON Lines:
+[--cycles N] [--steps N] [--collide] [--layers attractor]`, so that peak memory (read by the
+parent from this process's rusage) belongs to one run. The synthesis times come from the
+trace's `synthesis` events (`time_s`), the interface that stays put while the runtime's
+internals change. Prints JSON Lines:
 
 - `{"type": "synthesis", "tick", "agent", "objective", "verdict", "time_s"}` for each
   synthesis, as soon as its tick is recorded (so a run killed at its time limit still tells
@@ -16,6 +17,7 @@ the interface that stays put while the runtime's internals change. Prints JSON L
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -42,16 +44,36 @@ def _synthesis_lines(tick, _world) -> None:
             )
 
 
-def run(path: Path, coordination: str, cycles: int, steps: int | None) -> dict:
-    """Simulate, streaming synthesis lines; returns the end line."""
+def run(
+    path: Path,
+    coordination: str,
+    cycles: int,
+    steps: int | None,
+    collide: bool = False,
+    layers: str = "slugs",
+) -> dict:
+    """Simulate, streaming synthesis lines; returns the end line. `collide`: every pair of
+    agents can collide, whatever the scenario says (a scenario's `collisions:` for each)."""
     from teamsynth.errors import TeamsynthError
     from teamsynth.runtime.executor import RunOptions, simulate
     from teamsynth.scenario.load import load_scenario
+    from teamsynth.scenario.model import CollisionRule
+    from teamsynth.synth.result import SynthOptions
 
     start = time.perf_counter()
-    options = RunOptions(cycles=cycles, steps=steps, coordination=coordination)
+    synth = SynthOptions(slugs_layers=layers == "slugs")
+    options = RunOptions(cycles=cycles, steps=steps, coordination=coordination, synth=synth)
     try:
-        result = simulate(load_scenario(path), options, on_tick=_synthesis_lines)
+        scenario = load_scenario(path)
+        if collide:
+            names = [a.name for a in scenario.agents]
+            rules = tuple(
+                CollisionRule(frozenset((a, b)), True)
+                for i, a in enumerate(names)
+                for b in names[i + 1 :]
+            )
+            scenario = dataclasses.replace(scenario, collisions=rules)
+        result = simulate(scenario, options, on_tick=_synthesis_lines)
     except TeamsynthError as e:
         return {"type": "end", "outcome": "error", "message": str(e),
                 "run_s": time.perf_counter() - start}  # fmt: skip
@@ -70,8 +92,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--coordination", default="resynthesis", choices=("resynthesis", "assignable"))
     p.add_argument("--cycles", type=int, default=2)
     p.add_argument("--steps", type=int, default=None)
+    p.add_argument("--collide", action="store_true", help="every pair of agents can collide")
+    p.add_argument("--layers", default="slugs", choices=("slugs", "attractor"))
     args = p.parse_args(argv)
-    _emit(run(args.scenario, args.coordination, args.cycles, args.steps))
+    _emit(run(args.scenario, args.coordination, args.cycles, args.steps, args.collide, args.layers))
     return 0
 
 
