@@ -68,8 +68,8 @@ class ScaleCase:
     quick: bool = False
     #: every pair of agents can collide (scale_worker.py --collide)
     collide: bool = False
-    #: the strategy layers (`--layers`)
-    layers: str = "slugs"
+    #: the strategy layers (`--layers`; None: the runtime's own choice)
+    layers: str | None = None
 
 
 def _generated(rows: int, agents: int, seed: int = 0, open_: bool = False) -> tuple:
@@ -133,7 +133,7 @@ CASES: tuple[ScaleCase, ...] = (
             collide=True,
             layers=layers,
         )
-        for layers, note in (("slugs", ""), ("attractor", ", --layers attractor"))
+        for layers, note in ((None, ""), ("slugs", ", --layers slugs"))
     ),
     ScaleCase("15x15 4 agents", _generated(15, 4), limit_s=180, size=15),
     ScaleCase(
@@ -231,7 +231,7 @@ def run_once(case: ScaleCase, scenario: Path, limit_s: float) -> ScaleRun:
     cmd = [sys.executable, str(WORKER), str(scenario), "--coordination", case.coordination]
     if case.steps is not None:
         cmd += ["--steps", str(case.steps)]
-    cmd += ["--collide"] * case.collide + ["--layers", case.layers]
+    cmd += ["--collide"] * case.collide + ([] if case.layers is None else ["--layers", case.layers])
     child = run_child(cmd, limit_s, cwd=ROOT)
     syntheses, end = parse_worker_output(child.stdout)
     if child.killed:

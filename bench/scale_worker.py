@@ -50,7 +50,7 @@ def run(
     cycles: int,
     steps: int | None,
     collide: bool = False,
-    layers: str = "slugs",
+    layers: str | None = None,
 ) -> dict:
     """Simulate, streaming synthesis lines; returns the end line. `collide`: every pair of
     agents can collide, whatever the scenario says (a scenario's `collisions:` for each)."""
@@ -61,7 +61,7 @@ def run(
     from teamsynth.synth.result import SynthOptions
 
     start = time.perf_counter()
-    synth = SynthOptions(slugs_layers=layers == "slugs")
+    synth = SynthOptions(strategy_layers=layers)  # type: ignore[arg-type]
     options = RunOptions(cycles=cycles, steps=steps, coordination=coordination, synth=synth)
     try:
         scenario = load_scenario(path)
@@ -93,7 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--cycles", type=int, default=2)
     p.add_argument("--steps", type=int, default=None)
     p.add_argument("--collide", action="store_true", help="every pair of agents can collide")
-    p.add_argument("--layers", default="slugs", choices=("slugs", "attractor"))
+    p.add_argument("--layers", default=None, choices=("slugs", "attractor"))
     args = p.parse_args(argv)
     _emit(run(args.scenario, args.coordination, args.cycles, args.steps, args.collide, args.layers))
     return 0

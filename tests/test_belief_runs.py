@@ -151,7 +151,7 @@ def test_replay_accepts_the_observed_record_it_wrote():
 SPECS = sorted({(r.case.path, a.name) for r in BELIEF_RUNS for a in r.case.scenario().agents})
 #: SLUGS's layers, and the attractor route's (`--layers attractor`), each read off as an
 #: automaton for the verifier
-LAYERINGS = {"slugs": SynthOptions(), "attractor": SynthOptions(slugs_layers=False)}
+LAYERINGS = {n: SynthOptions(strategy_layers=n) for n in ("slugs", "attractor")}
 
 
 @pytest.mark.parametrize("layering", LAYERINGS)

@@ -222,11 +222,16 @@ def test_two_fliers_whose_patrols_never_meet_complete_without_any_resolution():
     assert not events(result.trace, "gave_way") and not events(result.trace, "pressed_on")
 
 
-def test_walkers_crossing_in_a_corridor_with_a_bay_both_complete_west_giving_way_into_it():
+def test_walkers_crossing_in_a_corridor_with_a_bay_both_complete_one_stepping_into_it():
+    """The bay is cell 13, above corridor cell 22: each passes the other there. (With the
+    attractor route's strategies they step into it by their own moves; with SLUGS's, west
+    gives way into it.)"""
     result = scenario_run("corridor_bay").run()
     assert result.outcome is Outcome.COMPLETED, result.message
+    cells = [{s.cell for s in t.agents.values()} for t in result.trace.ticks]
+    assert {13, 22} in cells
     gave = [e for _, e in events(result.trace, "gave_way")]
-    assert gave and all(e["pocket"] == 13 and e["agent"] == "west" for e in gave)
+    assert all(e["pocket"] == 13 for e in gave)
 
 
 @pytest.mark.parametrize("name", ["doorway", "doorway_three"])
@@ -274,12 +279,8 @@ def test_three_agents_that_all_avoid_each_other_complete(name):
     result = run.run()
     assert result.outcome is Outcome.COMPLETED, result.message
     check_trace(run.case.scenario(), result.trace)
-    if name == "three_walkers":
-        assert {e["agent"] for _, e in events(result.trace, "gave_way")} == {
-            "west",
-            "east",
-            "north",
-        }
+    if name == "three_walkers":  # (one that left its pocket keeps off the other's way)
+        assert len({e["agent"] for _, e in events(result.trace, "gave_way")}) >= 2
 
 
 def env_liveness(text: str) -> list[str]:

@@ -93,7 +93,7 @@ def test_a_strategy_read_from_the_attractor_layers_passes_verification(name, spe
     (the same first-layer rule) must satisfy the spec, as SLUGS's layers' automaton does."""
     options = SynthOptions(semantics=semantics, graph=False)
     slugs = BuiltinBackend().solve(spec, options)
-    ours = BuiltinBackend().solve(spec, dataclasses.replace(options, slugs_layers=False))
+    ours = BuiltinBackend().solve(spec, dataclasses.replace(options, strategy_layers="attractor"))
     assert ours.verdict is slugs.verdict, f"{name}:\n{spec.text}"
     if ours.strategy is not None:
         report = verify(spec, ours.strategy, semantics)
@@ -256,7 +256,7 @@ def test_a_belief_digit_spec_is_solved_in_the_split_order() -> None:
     reordering against 0.9 s in that order without), the engine starts there."""
     scenario = load_scenario(SCENARIOS / "door-belief.yaml")
     spec = compile_agent(scenario, "digit").spec()
-    result = BuiltinBackend().solve(spec, SynthOptions(explicit=False, slugs_layers=False))
+    result = BuiltinBackend().solve(spec, SynthOptions(explicit=False, strategy_layers="attractor"))
     assert isinstance(result.symbolic, SymbolicStrategy)
     mgr = result.symbolic.spec.mgr
     assert list(current_order(mgr)) == split_order(spec, static_order(spec))

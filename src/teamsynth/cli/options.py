@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Literal
 
 import click
 
@@ -131,7 +131,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
         reorder: bool,
         static_order: bool,
         graph: bool,
-        layers: str,
+        layers: Literal["slugs", "attractor"] | None,
         robotics_semantics: bool,
         **kwargs: Any,
     ) -> Any:
@@ -141,7 +141,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
             reorder=reorder,
             static_order=static_order,
             graph=graph,
-            slugs_layers=layers == "slugs",
+            strategy_layers=layers,
             timeout=timeout,
             slugs_path=slugs_path,
         )
@@ -195,12 +195,14 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
                 help="Solve a scenario agent without inputs (others: ignore) by graph search "
                 "on its states instead of BDD fixpoints: the same strategy (builtin).",
             ),
-            one_of(
+            click.option(
                 "--layers",
-                ["slugs", "attractor"],
+                type=click.Choice(["slugs", "attractor"]),
                 help="The strategy the fixpoints yield (builtin): slugs, SLUGS's own (the "
                 "same automaton); attractor, a winning strategy in fewer fixpoint steps "
-                "(the realizability check's route), whose moves may differ from SLUGS's.",
+                "(the realizability check's route), whose moves may differ from SLUGS's. "
+                "Default: slugs for an automaton (-o), attractor for a run's controllers "
+                "that model teammates.",
             ),
         ]
     ):

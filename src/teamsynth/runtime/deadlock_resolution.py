@@ -7,7 +7,9 @@ rules, for an agent that stood still in the last tick and would again:
 - *give way*: when a teammate that also stood still, and whose spec keeps clear of this
   agent (one that ignores it flies above), has this agent on a shortest way to the cell it
   heads for, this agent goes to the nearest cell its motion model reaches off that way (the
-  pocket), and holds it until the teammate has passed. Right of way goes to the earlier agent
+  pocket), and holds it until the teammate has passed; one that cannot stay in the pocket (a
+  moving Digit in one that faces a wall) goes on, but keeps off the teammate's way until it
+  has passed (the executor's `keeping_off`). Right of way goes to the earlier agent
   in the scenario, unless the later one has no pocket (a corridor whose only bay is behind
   the earlier agent): then the earlier one gives way;
 - *go first*: the earliest of the agents that stood still, not holding a pocket, steps

@@ -214,6 +214,9 @@ class Execution:
         self.still: frozenset[str] = frozenset()
         #: deadlock resolution: the agents giving way, to which teammate and into which pocket
         self.holding: dict[str, tuple[str, int]] = {}
+        #: agents that left the pocket they gave way into, and the teammate whose way they
+        #: keep off until it has passed
+        self.keeping_off: dict[str, str] = {}
         #: deadlock resolution: the agents going first, on their way to their targets
         self.going_first: set[str] = set()
         #: deadlock resolution's last resort: the agent held still while a teammate passes
@@ -468,7 +471,9 @@ class Execution:
     def give_way(self, agent: Agent, planned: State, moved: Controller) -> tuple[State, Controller]:
         """Deadlock resolution (runtime/deadlock_resolution.py): an agent giving way goes on
         to its pocket, then stays there while its plan would step back onto the way of the
-        teammate it gives way to; one that stood still and would again gives way, or goes
+        teammate it gives way to, and once it has left it (`keeping_off`) stops rather than
+        step onto that way until the teammate has passed; one that stood still and would
+        again gives way, or goes
         first; any other follows its plan, unless that plan faces a teammate nose to nose.
         One going first keeps on towards its target while it can."""
         team, name = self.team, agent.name
@@ -481,7 +486,16 @@ class Execution:
             if crossing.keeps_waiting(name, cell_of(planned)):
                 held = hold(state, planned, controller, inputs)
                 return (planned, moved) if held is None else held
-            del self.holding[name]
+            self.keeping_off[name] = self.holding.pop(name)[0]
+        if name in self.keeping_off:
+            other = self.keeping_off[name]
+            way = crossing.way(other) | {crossing.cells[other]}
+            if crossing.cells[other] in crossing.targets[other]:
+                del self.keeping_off[name]
+            elif cell_of(planned) in way and cell_of(state) not in way:
+                held = hold(state, planned, controller, inputs)
+                if held is not None:
+                    return held
         if name in self.going_first:
             step = press_on(crossing, name, state, controller, inputs)
             if step is not None:

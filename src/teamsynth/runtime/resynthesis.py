@@ -100,8 +100,11 @@ def synthesize(
     stepped = compiled.encoding.other_cells and isinstance(backend, BuiltinBackend)
     if stepped:
         # stepped on its BDDs (`_progressing`): an explicit automaton would be built only to
-        # be thrown away, and on a belief spec it costs as much as the solve
-        options = dataclasses.replace(options, explicit=False)
+        # be thrown away, and on a belief spec it costs as much as the solve. Its moves need
+        # not be SLUGS's: unless asked for those, the attractor route's layers (a belief
+        # Digit's door spec with collisions on: 337 CPre steps against 904)
+        layers = options.strategy_layers or "attractor"
+        options = dataclasses.replace(options, explicit=False, strategy_layers=layers)
     result = solve_agent(compiled, backend, options)
     controller: Controller | None = None
     if result.verdict is Verdict.REALIZABLE and stepped:

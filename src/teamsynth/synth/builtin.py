@@ -157,7 +157,7 @@ def _verdict_only(options: SynthOptions) -> bool:
 def _layers(options: SynthOptions) -> Layers:
     if _verdict_only(options):
         return Layers.NONE
-    return Layers.SLUGS if options.slugs_layers else Layers.ATTRACTOR
+    return Layers(options.strategy_layers or Layers.SLUGS.value)
 
 
 def _lost(sym: SymbolicSpec, robotics: bool) -> Callable[[cudd.Function], bool]:

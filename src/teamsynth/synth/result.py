@@ -5,7 +5,7 @@ from __future__ import annotations
 import enum
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 from teamsynth.errors import InvariantViolation
 from teamsynth.slugs.automaton import Automaton
@@ -55,10 +55,11 @@ class SynthOptions:
     #: with fewer steps (synth/fixpoint.py, `_middle_attractor`) and keep no strategy layers,
     #: and the result carries no strategy. Ignored where `explicit` asks for one
     verdict_only: bool = False
-    #: strategy layers as SLUGS's, so that an extracted automaton is SLUGS's own; False: the
-    #: layers of that faster route, a winning strategy whose moves may differ (the runtime's
-    #: controllers stepped on BDDs take them: synth/fixpoint.py, `Layers`)
-    slugs_layers: bool = True
+    #: the strategy layers: "slugs", SLUGS's, so that an extracted automaton is SLUGS's own;
+    #: "attractor", that faster route's, a winning strategy whose moves may differ
+    #: (synth/fixpoint.py, `Layers`); None, SLUGS's, unless the use has a default of its own
+    #: (a run's controllers stepped on BDDs take the attractor route's: runtime/resynthesis.py)
+    strategy_layers: Literal["slugs", "attractor"] | None = None
     #: solve a spec without inputs by explicit graph search where one is at hand (same
     #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
     graph: bool = True
