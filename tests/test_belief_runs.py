@@ -5,6 +5,7 @@ malformed `observed` record, and every belief strategy checked by the verifier."
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -247,3 +248,14 @@ def test_the_run_feeds_a_believing_controller_what_its_agent_sees_before_its_mov
         assert got["cell_flier"] == expected, (here, there, got)
         forms.add(expected >= first)
     assert forms == {True, False}
+
+
+def test_a_held_believing_agent_still_records_what_it_sees():
+    """With SLUGS's layers the doorway's walker is held while the flier passes (its wait
+    models no teammate); its trace still says, each tick, where it sees or believes the
+    flier."""
+    case = scenario_run("doorway_belief")
+    options = dataclasses.replace(case.options, synth=SynthOptions(strategy_layers="slugs"))
+    run = simulate(case.case.scenario(), options)
+    assert [e.agent for _, e in run.trace.events("held")] == ["walker"]
+    assert check_observed(case.case.scenario(), run.trace) == {int, str}

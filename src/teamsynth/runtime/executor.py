@@ -29,6 +29,7 @@ from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
 
 from teamsynth import __version__
+from teamsynth.compiler.compile import AgentEncoding
 from teamsynth.runtime.assignable import AssignableCoordination
 from teamsynth.runtime.controller import Controller, ControllerError
 from teamsynth.runtime.deadlock_hold import (
@@ -217,6 +218,9 @@ class Execution:
         #: agents that left the pocket they gave way into, and the teammate whose way they
         #: keep off until it has passed
         self.keeping_off: dict[str, str] = {}
+        #: per agent, the last encoding it saw teammates through belief by: what it senses,
+        #: which the trace records also while its spec models no one (a held agent's wait)
+        self.sensing: dict[str, AgentEncoding] = {}
         #: deadlock resolution: the agents going first, on their way to their targets
         self.going_first: set[str] = set()
         #: deadlock resolution's last resort: the agent held still while a teammate passes
@@ -410,13 +414,17 @@ class Execution:
     def observed(self, name: str) -> dict[str, int | str] | None:
         """What `name` sees or believes of the teammates it models through belief, from
         where it stands at the end of the tick (None without belief, or without a controller
-        yet)."""
+        yet). A held agent waits on a spec that models no teammate; it still looks, and the
+        record comes from the last encoding it believed by."""
         controller = self.team.controllers.get(name)
         if controller is None:
             return None
+        if controller.encoding.beliefs:
+            self.sensing[name] = controller.encoding
+        if name not in self.sensing:
+            return None
         cells = {n: cell_of(s) for n, s in self.team.states.items()}
-        here = cells[name]
-        return observed_record(controller.encoding, cells, here)
+        return observed_record(self.sensing[name], cells, cells[name])
 
     def completed(self) -> bool:
         team, cycles = self.team, self.options.cycles
