@@ -1,7 +1,7 @@
 """One scale run in a fresh process: load a scenario and simulate it, as `teamsynth simulate`.
 
 Run by bench/scale.py as `python bench/scale_worker.py SCENARIO.yaml [--coordination MODE]
-[--cycles N] [--steps N] [--collide] [--layers attractor]`, so that peak memory (read by the
+[--cycles N] [--steps N] [--collide] [--layers slugs|attractor]`, so that peak memory (read by the
 parent from this process's rusage) belongs to one run. The synthesis times come from the
 trace's `synthesis` events (`time_s`), the interface that stays put while the runtime's
 internals change. Prints JSON Lines:
@@ -22,6 +22,7 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Literal
 
 
 def _emit(line: dict) -> None:
@@ -50,7 +51,7 @@ def run(
     cycles: int,
     steps: int | None,
     collide: bool = False,
-    layers: str | None = None,
+    layers: Literal["slugs", "attractor"] | None = None,
 ) -> dict:
     """Simulate, streaming synthesis lines; returns the end line. `collide`: every pair of
     agents can collide, whatever the scenario says (a scenario's `collisions:` for each)."""
@@ -61,7 +62,7 @@ def run(
     from teamsynth.synth.result import SynthOptions
 
     start = time.perf_counter()
-    synth = SynthOptions(strategy_layers=layers)  # type: ignore[arg-type]
+    synth = SynthOptions(strategy_layers=layers)
     options = RunOptions(cycles=cycles, steps=steps, coordination=coordination, synth=synth)
     try:
         scenario = load_scenario(path)

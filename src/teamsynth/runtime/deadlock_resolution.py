@@ -104,16 +104,24 @@ class Crossing:
         waiting = [
             n for n in self.order if n in self.still and n not in self.holding and self.targets[n]
         ]
-        waiting = [n for n in waiting if self.cells[n] not in self.targets[n]]
+        waiting = [n for n in waiting if not self.arrived(n)]
         return bool(waiting) and waiting[0] == name
 
     def keeps_waiting(self, name: str, cell: int) -> bool:
         """Whether `name`, holding a pocket, must not step to `cell` yet: the teammate it gives
         way to has not reached its target, and `cell` is on its way or where it stands."""
         other = self.holding.get(name)
-        if other is None or self.cells[other] in self.targets[other]:
+        if other is None or self.arrived(other):
             return False
-        return cell in self.way(other) or cell == self.cells[other]
+        return cell in self.kept_clear(other)
+
+    def arrived(self, name: str) -> bool:
+        """Whether `name` stands on one of its targets (one giving way to it may move on)."""
+        return self.cells[name] in self.targets[name]
+
+    def kept_clear(self, name: str) -> frozenset[int]:
+        """Where an agent giving way to `name` must not step: its way, and where it stands."""
+        return self.way(name) | {self.cells[name]}
 
     def head_on(self, name: str, planned: State) -> bool:
         """Whether `planned` would leave heading agent `name` facing a heading teammate it

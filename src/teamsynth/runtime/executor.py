@@ -497,13 +497,14 @@ class Execution:
             self.keeping_off[name] = self.holding.pop(name)[0]
         if name in self.keeping_off:
             other = self.keeping_off[name]
-            way = crossing.way(other) | {crossing.cells[other]}
-            if crossing.cells[other] in crossing.targets[other]:
+            if crossing.arrived(other):
                 del self.keeping_off[name]
-            elif cell_of(planned) in way and cell_of(state) not in way:
-                held = hold(state, planned, controller, inputs)
-                if held is not None:
-                    return held
+            else:
+                way = crossing.kept_clear(other)
+                if cell_of(planned) in way and cell_of(state) not in way:
+                    held = hold(state, planned, controller, inputs)
+                    if held is not None:
+                        return held
         if name in self.going_first:
             step = press_on(crossing, name, state, controller, inputs)
             if step is not None:
