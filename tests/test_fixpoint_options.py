@@ -251,9 +251,28 @@ def test_the_split_order_puts_what_the_liveness_reads_above_the_next_state() -> 
     assert formula_orders(spec) == [static, split_order(spec, static)]
 
 
+def test_the_split_order_interleaves_equally_wide_positions_and_keeps_memory_last() -> None:
+    # the guarantee reads both positions (2 bits each, never compared: `static_order` keeps
+    # them apart) and the flag; `prev` (where the system stood) only the relations read. The
+    # read ones go on top, the positions interleaved, and again primed; `prev` after them
+    # primed and last unprimed, the shape CUDD's reordering ends in on a belief Digit's spec
+    spec = parse_slugsin(
+        "[INPUT]\nq@0.0.3\nq@1\n[OUTPUT]\ns\np@0.0.3\np@1\nprev@0.0.3\nprev@1\n"
+        "[SYS_TRANS]\n& ! ^ prev@0.0.3' p@0.0.3 ! ^ prev@1' p@1\n"
+        "[SYS_LIVENESS]\n| s | p@1 q@1\n"
+    )
+    static = static_order(spec)
+    assert static.index("s") < static.index("p@1")  # apart there, q and s loose
+    top = ["q@1", "p@1", "q@0.0.3", "p@0.0.3", "s"]
+    memory = ["prev@1", "prev@0.0.3"]
+    assert split_order(spec, static) == (
+        top + [v + "'" for v in top] + [v + "'" for v in memory] + memory
+    )
+
+
 def test_a_belief_digit_spec_is_solved_in_the_split_order() -> None:
-    """Where CUDD's reordering ends in the split shape (a belief Digit's spec: 1.3 s with
-    reordering against 0.9 s in that order without), the engine starts there."""
+    """Where CUDD's reordering ends in the split shape (a belief Digit's spec), the engine
+    starts there and keeps it (order.split_order has the measurements)."""
     scenario = load_scenario(SCENARIOS / "door-belief.yaml")
     spec = compile_agent(scenario, "digit").spec()
     result = BuiltinBackend().solve(spec, SynthOptions(explicit=False, strategy_layers="attractor"))

@@ -650,3 +650,18 @@ def test_a_line_translated_before_follows_the_declarations_of_this_spec():
     assert narrow != wide and "x@2" in wide and "x@2" not in narrow
     with pytest.raises(SpecSyntaxError, match="x"):
         compile_structured("[OUTPUT]\ny:0...3\n" + line)
+
+
+def test_lines_of_one_shape_are_parsed_once_yet_each_means_what_it_says():
+    """A shape's tree is parsed once and rebuilt with each line's own tokens (infix._parse):
+    names, numbers, primes and columns must all be the line's own."""
+    shape = [("x = 1 -> y' = 4", ~code(X_BITS, 1) | code(Y_BITS, 1, True)),
+             ("y = 6 -> x' = 3", ~code(Y_BITS, 3) | code(X_BITS, 3, True)),
+             ("x' = 2 -> y = 7", ~code(X_BITS, 2, True) | code(Y_BITS, 4))]  # fmt: skip
+    for text, meaning in shape:
+        assert bdd_of(text) == meaning, text
+    # same shape, an unknown name: reported at its own column, not the first line's
+    error = error_of(f"{DECLARATIONS}\n[SYS_TRANS]\nx = 1 -> wrong' = 4\n")
+    assert "unknown variable 'wrong'" in str(error) and error.location.col == 10
+    # a shape seen before, but a number where the first line had a name, is a new shape
+    assert bdd_of("x = 1 -> 3 = y'") == ~code(X_BITS, 1) | code(Y_BITS, 0, True)

@@ -86,28 +86,33 @@ _LEXEME = re.compile(
 )
 
 
+def _tokens(data: str) -> Iterator[Token]:
+    """GRAMMAR's terminals by one regular expression, longest symbol first."""
+    pos, end = 0, len(data.rstrip())
+    while pos < end:
+        m = _LEXEME.match(data, pos)
+        if m is None or m.lastgroup is None:
+            at = len(data) - len(data[pos:].lstrip())
+            raise UnexpectedCharacters(data, at, 1, at + 1)
+        kind, value = m.lastgroup, m[m.lastgroup]
+        if kind == "NAME":
+            kind = KEYWORDS.get(value, kind)
+        elif kind == "SYMBOL":
+            kind = _SYMBOLS[value]
+        start = m.start(kind if kind in ("NAME", "NUMBER") else m.lastgroup)
+        yield Token(kind, value, start, 1, start + 1)
+        pos = m.end()
+
+
 class _Lexer(Lexer):
-    """GRAMMAR's terminals by one regular expression, longest symbol first. Faster than
-    Lark's general lexer, which shows on specs of thousands of lines."""
+    """`_tokens` as Lark's lexer: faster than Lark's general one, which shows on specs of
+    thousands of lines."""
 
     def __init__(self, lexer_conf: object):
         pass
 
     def lex(self, data: str) -> Iterator[Token]:  # type: ignore[override]
-        pos, end = 0, len(data.rstrip())
-        while pos < end:
-            m = _LEXEME.match(data, pos)
-            if m is None or m.lastgroup is None:
-                at = len(data) - len(data[pos:].lstrip())
-                raise UnexpectedCharacters(data, at, 1, at + 1)
-            kind, value = m.lastgroup, m[m.lastgroup]
-            if kind == "NAME":
-                kind = KEYWORDS.get(value, kind)
-            elif kind == "SYMBOL":
-                kind = _SYMBOLS[value]
-            start = m.start(kind if kind in ("NAME", "NUMBER") else m.lastgroup)
-            yield Token(kind, value, start, 1, start + 1)
-            pos = m.end()
+        return _tokens(data)
 
 
 @cache
@@ -182,8 +187,57 @@ def _syntax_error(e: UnexpectedInput, text: str, ctx: Context) -> SpecSyntaxErro
 def _parse(text: str) -> Tree:
     """The parse tree of one line. Cached because resynthesis at run time compiles specs
     that differ from the last one in a few lines (the motion model's hundreds stay); the
-    translator only reads trees, and a line that fails to parse raises and is not cached."""
-    return _parser().parse(text)
+    translator only reads trees, and a line that fails to parse raises and is not cached.
+
+    An LALR parser's moves depend on the terminals' kinds alone, never on their values, so
+    lines of one *shape* (the same kinds in the same sequence: `cell = 14 -> cell' = 15` and
+    `cell = 15 -> cell' = 16`) have one tree but for its tokens. A compiled spec's lines
+    come in few shapes (a belief Digit's 566 formula lines in 132, 8,617 of 28,554 tokens),
+    so each shape is parsed once and its tree rebuilt with each line's own tokens."""
+    tokens = list(_tokens(text))
+    shape = tuple(t.type for t in tokens)
+    recipe = _RECIPES.get(shape)
+    if recipe is not None:
+        return _rebuilt(recipe, tokens)
+    tree = _parser().parse(text)
+    if len(_RECIPES) >= _KEPT:
+        _RECIPES.clear()
+    _RECIPES[shape] = _recipe(tree, {t.start_pos: i for i, t in enumerate(tokens)})
+    return tree
+
+
+#: a tree as a program in post-order: an int pushes the line's token of that index, a pair
+#: (data, n) replaces the last n values by a Tree of them
+_Recipe = tuple["int | tuple[str | Token, int]", ...]
+_RECIPES: dict[tuple[str, ...], _Recipe] = {}
+
+
+def _recipe(tree: Tree, index_at: dict[int | None, int]) -> _Recipe:
+    steps: list[int | tuple[str | Token, int]] = []
+    todo: list[tuple[Tree | Token, bool]] = [(tree, False)]
+    while todo:
+        node, done = todo.pop()
+        if isinstance(node, Token):
+            steps.append(index_at[node.start_pos])
+        elif done:
+            steps.append((node.data, len(node.children)))
+        else:
+            todo.append((node, True))
+            todo.extend((child, False) for child in reversed(node.children))
+    return tuple(steps)
+
+
+def _rebuilt(recipe: _Recipe, tokens: list[Token]) -> Tree:
+    values: list = []
+    for step in recipe:
+        if isinstance(step, int):
+            values.append(tokens[step])
+        else:
+            data, n = step
+            children = values[len(values) - n :]
+            del values[len(values) - n :]
+            values.append(Tree(data, children))
+    return values[0]
 
 
 def translate(text: str, ctx: Context) -> str:

@@ -176,6 +176,22 @@ def compare(op: str, left: list[Bits], right: list[Bits], offset: int) -> str:
 
     `op` is one of = != < <= > >=; `offset` may be negative (it moves to the right side).
     """
+    key = (op, tuple(map(tuple, left)), tuple(map(tuple, right)), offset)
+    done = _COMPARED.get(key)
+    if done is None:
+        if len(_COMPARED) >= _KEPT:
+            _COMPARED.clear()
+        done = _COMPARED[key] = _compare(op, left, right, offset)
+    return done
+
+
+#: comparisons translated, kept: a compiled spec repeats them (a belief Digit's 5,791 are
+#: 1,013 distinct: `cell_quad' = 77` ends hundreds of lines)
+_COMPARED: dict[tuple, str] = {}
+_KEPT = 1 << 14
+
+
+def _compare(op: str, left: list[Bits], right: list[Bits], offset: int) -> str:
     buf = Buffer()
     if offset > 0:
         left = [*left, constant_bits(offset)]

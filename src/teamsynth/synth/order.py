@@ -86,22 +86,38 @@ def static_order(spec: Spec) -> list[str]:
 
 
 def split_order(spec: Spec, static: list[str]) -> list[str]:
-    """`static` (the spec's `static_order`) cut in three, each part in its sequence: the
-    unprimed bits of the units the liveness conditions read, then every primed bit, then the
-    other unprimed bits. It is the shape CUDD's reordering ends in on a belief Digit's spec
-    (measured 2026-12-24: the door's with collisions on solves in 0.9 s under it without
-    reordering, 1.3 s with reordering from CUDD's build order, 45 s under `static`), where
-    the liveness conditions read positions and the transitions also the agent's heading and
-    where it stood a step ago: the sets the fixpoints compute stay small with those last."""
+    """`static` (the spec's `static_order`) cut in four: the unprimed bits of the units the
+    liveness conditions read, the equally wide ones interleaved; the same bits primed, in the
+    same sequence; the other units' primed bits; their unprimed bits. It is the shape CUDD's
+    reordering ends in on a belief Digit's spec, where the liveness conditions read positions
+    (compared with each other where two agents can collide) and the transitions also the
+    agent's heading and where it stood a step ago: the sets the fixpoints compute stay small
+    with those last. Measured 2026-12-24 on the door's Digit with collisions on (fixpoints,
+    attractor route, without reordering): 1.2 s, against 1.8 s with the primed bits in
+    `static`'s sequence (there the teammate's position interleaved with where the agent
+    stood) and 2.7 s with reordering from CUDD's build order."""
     read = {
         unit_of(name)
         for clause in spec.env_liveness + spec.sys_liveness
         for name in clause_names(clause.text)
     }
     pre = [v for v in static if not v.endswith("'")]
-    top = [v for v in pre if unit_of(v) in read]
+    top = _by_width([v for v in pre if unit_of(v) in read])
     bottom = [v for v in pre if unit_of(v) not in read]
-    return top + [v + "'" for v in pre] + bottom
+    return top + [v + "'" for v in top] + [v + "'" for v in bottom] + bottom
+
+
+def _by_width(bits: list[str]) -> list[str]:
+    """`bits` with the bits of equally wide units interleaved, most significant first (as
+    `static_order` lists them), the widths in the order they first occur."""
+    units: dict[str, list[str]] = {}
+    for v in bits:
+        units.setdefault(unit_of(v), []).append(v)
+    out: list[str] = []
+    for width in dict.fromkeys(len(b) for b in units.values()):
+        run = [b for b in units.values() if len(b) == width]
+        out += [b[i] for i in range(width) for b in run]
+    return out
 
 
 def formula_orders(spec: Spec) -> list[list[str]]:
