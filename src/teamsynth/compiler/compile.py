@@ -208,7 +208,8 @@ class CompiledAgent:
         return compile_structured(self.structured, self.source)
 
     def spec(self) -> Spec:
-        return parse_slugsin(self.slugsin(), self.source)
+        # teamsynth's own lines repeat their comparisons: one node each (parse_slugsin)
+        return parse_slugsin(self.slugsin(), self.source, share=True)
 
     @property
     def source(self) -> str:
