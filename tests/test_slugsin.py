@@ -214,8 +214,7 @@ def test_shared_equal_sub_formulas_of_a_spec_are_one_node_across_its_lines():
     assert third.args[1] is not first.args[0].args[1]  # b is not b'
     assert node_count(second) == 7  # a, b', &, !, y', |, &: `& a b'` once (unshared: 10)
     assert truth_table(second, ["a", "b'", "y'"]) == [
-        not (a and b) and (y or (a and b))
-        for a, b, y in itertools.product((False, True), repeat=3)
+        not (a and b) and (y or (a and b)) for a, b, y in itertools.product((False, True), repeat=3)
     ]
     # without `share` (a user's spec, the corpus) every node is as written
     plain = parse_slugsin(text).sys_trans[1].formula
