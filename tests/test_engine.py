@@ -7,24 +7,18 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 from support.backend_contract import BackendContract
 from support.corpus import CORPUS, require_corpus
 from teamsynth.budget import Budget
-from teamsynth.compiler.compile import compile_agent
-from teamsynth.scenario.load import load_scenario
 from teamsynth.slugs.automaton import automaton_to_json
 from teamsynth.slugs.load import load_spec
 from teamsynth.slugs.slugsin import parse_slugsin
-from teamsynth.synth import symbolic
 from teamsynth.synth.builtin import BuiltinBackend
 from teamsynth.synth.fixpoint import cpre, realizable, winning_set
 from teamsynth.synth.result import Semantics, SynthOptions, Verdict
-from teamsynth.synth.symbolic import build, formula_to_bdd
+from teamsynth.synth.symbolic import build
 
 ROOT = Path(__file__).resolve().parents[1]
-SCENARIOS = ROOT / "tests" / "scenarios"
 CORRIDOR = ROOT / "examples" / "corridor.structuredslugs"
 
 
@@ -44,28 +38,6 @@ def game(**sections: str):
 def assert_same(sym, got, expected_expr: str) -> None:
     expected = sym.mgr.add_expr(expected_expr)
     assert got == expected, f"got {sym.mgr.to_expr(got)}, expected {expected_expr}"
-
-
-@pytest.mark.parametrize("limit", [0, 5, 1 << 30])
-def test_the_bdds_built_with_shared_sub_formulas_are_each_sections_lines_built_alone(
-    monkeypatch, limit
-) -> None:
-    """build() hands the BDDs of the last clauses' sub-formulas on to the next clause
-    (symbolic._Recent); kept for none, for a few or for all nodes, every section comes out
-    as the conjunction of its lines, each built on its own."""
-    spec = compile_agent(load_scenario(SCENARIOS / "doorway_belief.yaml"), "walker").spec()
-    assert spec.shared  # a compiled spec: equal sub-formulas are one node
-    monkeypatch.setattr(symbolic._Recent, "LIMIT", limit)
-    sym = build(spec, reorder=False)
-    built = {"ENV_INIT": sym.env_init, "SYS_INIT": sym.sys_init, "ENV_TRANS": sym.env_trans,
-             "SYS_TRANS": sym.sys_trans}  # fmt: skip
-    for section, u in built.items():
-        alone = sym.mgr.true
-        for c in spec.section(section):
-            alone &= formula_to_bdd(sym.mgr, c.formula)
-        assert u == alone, section
-    for section, us in (("ENV_LIVENESS", sym.env_liveness), ("SYS_LIVENESS", sym.sys_liveness)):
-        assert list(us) == [formula_to_bdd(sym.mgr, c.formula) for c in spec.section(section)]
 
 
 def test_trivial_loop_wins_everywhere() -> None:

@@ -201,26 +201,6 @@ def test_a_sixty_entry_buffer_of_doublings_shares_every_entry():
     assert evaluate(f, {"a": True}) is False  # x ^ x
 
 
-def test_shared_equal_sub_formulas_of_a_spec_are_one_node_across_its_lines():
-    """The specs teamsynth compiles repeat comparisons in many lines; parsed with `share`,
-    each is one node, folded (and made a BDD) once instead of once per line."""
-    lines = ["| & a b' x'", "& ! & a b' | y' & a b'", "& a b"]
-    text = HEADER + "[SYS_TRANS]\n" + "\n".join(lines) + "\n"
-    spec = parse_slugsin(text, share=True)
-    assert spec.shared
-    first, second, third = (c.formula for c in spec.sys_trans)
-    assert first.args[0] is second.args[0].args[0] is second.args[1].args[1]
-    assert first.args[0].args[0] is third.args[0]  # the variable a, once
-    assert third.args[1] is not first.args[0].args[1]  # b is not b'
-    assert node_count(second) == 7  # a, b', &, !, y', |, &: `& a b'` once (unshared: 10)
-    assert truth_table(second, ["a", "b'", "y'"]) == [
-        not (a and b) and (y or (a and b)) for a, b, y in itertools.product((False, True), repeat=3)
-    ]
-    # without `share` (a user's spec, the corpus) every node is as written
-    plain = parse_slugsin(text).sys_trans[1].formula
-    assert node_count(plain) == 10 and plain.args[0].args[0] is not plain.args[1].args[1]
-
-
 # --- evaluate() against truth tables --------------------------------------------------------
 
 

@@ -208,8 +208,7 @@ class CompiledAgent:
         return compile_structured(self.structured, self.source)
 
     def spec(self) -> Spec:
-        # teamsynth's own lines repeat their comparisons: one node each (parse_slugsin)
-        return parse_slugsin(self.slugsin(), self.source, share=True)
+        return parse_slugsin(self.slugsin(), self.source)
 
     @property
     def source(self) -> str:

@@ -1,8 +1,7 @@
 """Boolean formulas of slugsin, as a DAG (memory buffers `$`/`?` share sub-formulas).
 
-Nodes compare by identity on purpose: a recalled buffer entry is the *same* node (and so is
-every equal sub-formula of one spec, parse_slugsin), so walkers that memoise by `id()` visit
-shared structure once instead of exponentially often.
+Nodes compare by identity on purpose: a recalled buffer entry is the *same* node, so
+walkers that memoise by `id()` visit shared structure once instead of exponentially often.
 """
 
 from __future__ import annotations
@@ -44,15 +43,9 @@ def var(name: str) -> Formula:
     return Formula("var", name=name)
 
 
-def fold(
-    f: Formula,
-    leaf: Callable[[Formula], T],
-    node: Callable[[str, list[T]], T],
-    memo: dict[int, T] | None = None,
-) -> T:
-    """Bottom-up evaluation, each shared node computed once, without recursion limits;
-    `memo` (node id → value) may carry values over from folds of other formulas."""
-    memo = {} if memo is None else memo
+def fold(f: Formula, leaf: Callable[[Formula], T], node: Callable[[str, list[T]], T]) -> T:
+    """Bottom-up evaluation, each shared node computed once, without recursion limits."""
+    memo: dict[int, T] = {}
     stack: list[tuple[Formula, bool]] = [(f, False)]
     while stack:
         g, expanded = stack.pop()

@@ -58,8 +58,6 @@ class Spec:
     extra: tuple[tuple[str, tuple[str, ...]], ...] = ()
     source: str = "<spec>"
     text: str = field(default="", repr=False, compare=False)
-    #: equal sub-formulas are one node (`parse_slugsin(share=True)`)
-    shared: bool = field(default=False, compare=False)
 
     def section(self, name: str) -> tuple[Clause, ...]:
         return getattr(self, name.lower())
@@ -93,15 +91,7 @@ class _FormulaParser:
     an error message: working them out for every token took a third of parsing a large spec
     (Belief_Evasion, 613 K tokens)."""
 
-    def __init__(
-        self,
-        text: str,
-        line: int,
-        source: str,
-        allowed: set[str],
-        section: str,
-        shared: dict[object, Formula] | None,
-    ):
+    def __init__(self, text: str, line: int, source: str, allowed: set[str], section: str):
         self.text = text
         self.tokens = text.split()
         self.pos = 0
@@ -110,9 +100,6 @@ class _FormulaParser:
         self.allowed = allowed
         self.section = section
         self.declared: set[str] = set()
-        #: the spec's formulas made so far, by operator and operands' identities (variables
-        #: by name), so that equal sub-formulas of a spec are one node; None: not shared
-        self.shared = shared
 
     def column(self, index: int) -> int:
         """The 1-based column of token `index` (one past the text's end for a missing one)."""
@@ -169,7 +156,7 @@ class _FormulaParser:
                 unfinished.append(buffers[-1])
                 continue
             if tok in allowed:  # the common case first: a variable
-                done = self.made("var", (), tok)
+                done = Formula("var", name=tok)
             else:
                 done = self.leaf(tok, self.pos - 1, buffers[-1].parts if buffers else None)
             # hand the finished formula up; each operator or buffer it completes finishes too
@@ -183,19 +170,9 @@ class _FormulaParser:
                     buffers.pop()
                     done = top.parts[-1]  # a buffer stands for its last entry
                 else:
-                    done = self.made(top.op, tuple(top.parts))
+                    done = Formula(top.op, tuple(top.parts))
             else:
                 return done
-
-    def made(self, op: str, args: tuple[Formula, ...], name: str | None = None) -> Formula:
-        """The formula `op` of `args` (a variable: `name`), the one made before if shared."""
-        if self.shared is None:
-            return Formula(op, args, name)
-        key = name if name is not None else (op, *map(id, args))
-        done = self.shared.get(key)
-        if done is None:
-            done = self.shared[key] = Formula(op, args, name)
-        return done
 
     def leaf(self, tok: str, index: int, memory: list[Formula] | None) -> Formula:
         """A constant, a recall `? i` (of the innermost buffer's `memory`) or a variable the
@@ -238,21 +215,13 @@ class _Unfinished:
     parts: list[Formula] = field(default_factory=list)
 
 
-def parse_slugsin(text: str, source: str = "<spec>", *, share: bool = False) -> Spec:
-    """Parse slugsin text. Raises SpecSyntaxError with file:line:col on any problem.
-
-    With `share`, equal sub-formulas of the spec are made one node, and the build makes
-    each one's BDD once (symbolic.build): for the specs teamsynth compiles, whose lines
-    repeat the same comparisons (a belief Digit's 74,684 nodes are 5,970 distinct formulas;
-    its parse 0.18 -> 0.12 s, its build 0.5 -> 0.35 s; a 5 MB spec's parse and build
-    5.7 -> 3.1 s, 148 -> 66 MiB). Without it a spec's nodes are as written, and the build
-    calls CUDD as it always has: CUDD's dynamic reordering, and with it the solve, follows
-    the sequence of those calls (Belief_Evasion, shared: 58 s instead of 22 s)."""
+def parse_slugsin(text: str, source: str = "<spec>") -> Spec:
+    """Parse slugsin text. Raises SpecSyntaxError with file:line:col on any problem."""
     with current().running("parsing the slugsin"), cyclic_gc_paused():
-        return _parse(text, source, share)
+        return _parse(text, source)
 
 
-def _parse(text: str, source: str, share: bool) -> Spec:
+def _parse(text: str, source: str) -> Spec:
     checks = current()
     inputs: list[str] = []
     outputs: list[str] = []
@@ -305,20 +274,19 @@ def _parse(text: str, source: str, share: bool) -> Spec:
     # variables of the extra sections are inputs of SLUGS's other modes: allowed where
     # inputs are, so such specs read (backends then decide whether they can solve them)
     allowed = {s: _allowed(s, ins + extra_vars, outs) for s in FORMULA_SECTIONS}
-    shared: dict[object, Formula] | None = {} if share else None
     for section, lineno, raw in pending:
         checks.advance()
         line = raw.strip()
         # a formula read before stands if the section allows every name in it: its line
         # number, and what else is declared, only show in errors, which are never kept
-        formula = _PARSED.get((line, share))
+        formula = _PARSED.get(line)
         if formula is None or not allowed[section].issuperset(clause_names(line)):
-            parser = _FormulaParser(raw, lineno, source, allowed[section], section, shared)
+            parser = _FormulaParser(raw, lineno, source, allowed[section], section)
             parser.declared = declared
             formula = parser.parse()
             if len(_PARSED) >= _KEPT:
                 _PARSED.clear()
-            _PARSED[line, share] = formula
+            _PARSED[line] = formula
         clauses[section].append(Clause(formula, line, lineno))
     return Spec(
         inputs=ins,
@@ -327,13 +295,12 @@ def _parse(text: str, source: str, share: bool) -> Spec:
         extra=tuple((k, tuple(v)) for k, v in extra.items()),
         source=source,
         text=text,
-        shared=share,
     )
 
 
 #: formulas kept across parses: resynthesis parses specs that differ from the last in a few
 #: lines (formulas are immutable, so specs may share them)
-_PARSED: dict[tuple[str, bool], Formula] = {}
+_PARSED: dict[str, Formula] = {}
 _KEPT = 1 << 14
 
 

@@ -32,5 +32,5 @@ def solve_agent(
         # a counterstrategy is the fixpoint engine's to build
         if result.verdict is not Verdict.UNREALIZABLE or not options.counterstrategy:
             return result
-    spec = parse_slugsin(compiled.slugsin() if text is None else text, compiled.source, share=True)
+    spec = parse_slugsin(compiled.slugsin() if text is None else text, compiled.source)
     return backend.solve(spec, options)

@@ -18,12 +18,9 @@ from teamsynth.synth import cudd, influence
 from teamsynth.synth.influence import Relations
 
 
-def formula_to_bdd(
-    mgr: cudd.BDD, f: Formula, memo: dict[int, cudd.Function] | None = None
-) -> cudd.Function:
+def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
     """The BDD of `f`, bottom up without recursion; the budget is checked at every operator
-    (one line may hold a whole spec's worth of them). `memo` keeps the BDDs of sub-formulas
-    for the formulas built after this one (a spec's lines share them: parse_slugsin)."""
+    (one line may hold a whole spec's worth of them)."""
     checks = budget.current()
 
     def leaf(g: Formula) -> cudd.Function:
@@ -41,7 +38,7 @@ def formula_to_bdd(
             return args[0] | args[1]
         return mgr.apply("xor", args[0], args[1])  # dd.cudd.Function has no `^`
 
-    return fold(f, leaf, node, memo)
+    return fold(f, leaf, node)
 
 
 @dataclass(eq=False)
@@ -97,31 +94,11 @@ class SymbolicSpec:
         return self.mgr.let(names, u) if names else u
 
 
-def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...], recent: _Recent | None) -> cudd.Function:
+def _conjoin(mgr: cudd.BDD, clauses: tuple[Clause, ...]) -> cudd.Function:
     u = mgr.true
     for c in clauses:
-        u &= _clause(mgr, c, recent)
+        u &= _clause(mgr, c)
     return u
-
-
-class _Recent:
-    """The BDDs of the sub-formulas the last few clauses built, for the next clause to take
-    up, in a spec whose equal sub-formulas are one node (`Spec.shared`): a compiled spec's
-    neighbouring lines test the same conditions (a Digit's motion model, four lines per
-    cell, each begins `cell = k`). Kept for the last few clauses only: BDDs kept alive are
-    nodes that CUDD's reordering must move too (a belief Digit's build, kept whole: 0.65 s
-    reordering against 0.2 s; kept for LIMIT nodes: 0.15 s, and 0.07 s instead of 0.29 s
-    making BDDs)."""
-
-    LIMIT = 256
-
-    def __init__(self) -> None:
-        self.memo: dict[int, cudd.Function] = {}
-
-    def for_next(self) -> dict[int, cudd.Function]:
-        if len(self.memo) > self.LIMIT:
-            self.memo.clear()
-        return self.memo
 
 
 _SPLIT_SECTIONS = ("SYS_LIVENESS", "ENV_TRANS", "SYS_TRANS", "ENV_LIVENESS")
@@ -162,9 +139,9 @@ def _and(mgr: cudd.BDD, us: list[cudd.Function]) -> cudd.Function:
     return out
 
 
-def _clause(mgr: cudd.BDD, c: Clause, recent: _Recent | None) -> cudd.Function:
+def _clause(mgr: cudd.BDD, c: Clause) -> cudd.Function:
     budget.current().advance()
-    return formula_to_bdd(mgr, c.formula, None if recent is None else recent.for_next())
+    return formula_to_bdd(mgr, c.formula)
 
 
 def build(spec: Spec, reorder: bool = True, order: list[str] | None = None) -> SymbolicSpec:
@@ -197,19 +174,15 @@ def _build(spec: Spec, mgr: cudd.BDD, order: list[str] | None = None) -> Symboli
             *([clause_names(c.text) for c in spec.section(s)] for s in _SPLIT_SECTIONS)
         )
         split = None if split.trivial else split
-    recent = _Recent() if spec.shared else None
-    env_init, sys_init = (_conjoin(mgr, spec.section(s), recent) for s in ("ENV_INIT", "SYS_INIT"))
+    env_init, sys_init = _conjoin(mgr, spec.env_init), _conjoin(mgr, spec.sys_init)
     if split is None:
-        env_trans, sys_trans = (
-            _conjoin(mgr, spec.section(s), recent) for s in ("ENV_TRANS", "SYS_TRANS")
-        )
+        env_trans, sys_trans = _conjoin(mgr, spec.env_trans), _conjoin(mgr, spec.sys_trans)
     else:  # one BDD per clause, for the relations and the sides (small specs, so far)
-        env = [_clause(mgr, c, recent) for c in spec.env_trans]
-        system = [_clause(mgr, c, recent) for c in spec.sys_trans]
+        env = [_clause(mgr, c) for c in spec.env_trans]
+        system = [_clause(mgr, c) for c in spec.sys_trans]
         env_trans, sys_trans = _and(mgr, env), _and(mgr, system)
-    env_liveness = tuple(_clause(mgr, c, recent) for c in spec.env_liveness)
-    sys_liveness = tuple(_clause(mgr, c, recent) for c in spec.sys_liveness)
-    del recent  # its BDDs are no longer needed
+    env_liveness = tuple(_clause(mgr, c) for c in spec.env_liveness)
+    sys_liveness = tuple(_clause(mgr, c) for c in spec.sys_liveness)
     parts = None if split is None else _parts(mgr, split, spec, env, system)
     return SymbolicSpec(
         spec=spec,
