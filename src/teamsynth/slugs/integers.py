@@ -14,6 +14,7 @@ texts; `"0"` and `"1"` are constants and fold away.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 Bits = list[str]
 
@@ -176,22 +177,23 @@ def compare(op: str, left: list[Bits], right: list[Bits], offset: int) -> str:
 
     `op` is one of = != < <= > >=; `offset` may be negative (it moves to the right side).
     """
-    key = (op, tuple(map(tuple, left)), tuple(map(tuple, right)), offset)
-    done = _COMPARED.get(key)
-    if done is None:
-        if len(_COMPARED) >= _KEPT:
-            _COMPARED.clear()
-        done = _COMPARED[key] = _compare(op, left, right, offset)
-    return done
+    # kept, as infix keeps its parse trees: a compiled spec repeats its comparisons (a belief
+    # Digit's 5,791 are 382 distinct: `cell_quad' = 77` ends hundreds of lines)
+    return _compare(op, _frozen(left), _frozen(right), offset)
 
 
-#: comparisons translated, kept: a compiled spec repeats them (a belief Digit's 5,791 are
-#: 1,013 distinct: `cell_quad' = 77` ends hundreds of lines)
-_COMPARED: dict[tuple, str] = {}
-_KEPT = 1 << 14
+def _frozen(terms: list[Bits]) -> tuple[tuple[str, ...], ...]:
+    return tuple(map(tuple, terms))
 
 
-def _compare(op: str, left: list[Bits], right: list[Bits], offset: int) -> str:
+@lru_cache(maxsize=1 << 14)
+def _compare(
+    op: str,
+    left_terms: tuple[tuple[str, ...], ...],
+    right_terms: tuple[tuple[str, ...], ...],
+    offset: int,
+) -> str:
+    left, right = [list(t) for t in left_terms], [list(t) for t in right_terms]
     buf = Buffer()
     if offset > 0:
         left = [*left, constant_bits(offset)]
