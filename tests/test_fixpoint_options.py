@@ -209,6 +209,20 @@ def test_entangled_integers_are_interleaved_below_the_flags_high_bits_first() ->
     ]  # fmt: skip
 
 
+def test_entanglement_counts_each_shared_sub_formula_once_and_skips_wide_ones() -> None:
+    # e0 = a & (a | b) mixes a with b once. e0 | (e0 & c) mixes {a, b} with {a, b, c}:
+    # a with b and c, b with a and c. e0 is one node (a memory buffer's entry) used twice,
+    # so its a-b counts once: 1 + 2. The second clause's top mixes a across 5 units: no count.
+    spec = parse_slugsin(
+        "[INPUT]\na\nb\nc\nd\ne\n[OUTPUT]\nx\n[SYS_TRANS]\n"
+        "$ 2 & a | a b | ? 0 & ? 0 c\n"
+        "& | a b | a | c | d e\n"
+    )
+    weight = entanglement(c.formula for c in spec.sys_trans)
+    ab, ac, bc = (frozenset(p) for p in ("ab", "ac", "bc"))
+    assert weight == {ab: 3, ac: 1, bc: 1}
+
+
 def test_an_order_is_adopted_only_where_the_relations_stay_small() -> None:
     # p_i' = q_i for i = 1..3: small with each p_i' next to q_i, exponential with the p's
     # (declaration order) above the q's

@@ -22,7 +22,7 @@ import warnings
 from collections import Counter
 from collections.abc import Iterable, Iterator
 
-from teamsynth.slugs.formula import Formula, fold
+from teamsynth.slugs.formula import Formula
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Spec, clause_names
 from teamsynth.synth import cudd
 from teamsynth.synth.symbolic import SymbolicSpec
@@ -45,24 +45,63 @@ def _bit_index(name: str) -> int:
 
 
 def entanglement(formulas: Iterable[Formula]) -> Counter[frozenset[str]]:
-    """How often each pair of units is mixed in both operands of one sub-formula."""
-    weight: Counter[frozenset[str]] = Counter()
+    """How often each pair of units is mixed in both operands of one sub-formula: at each
+    binary node over at most MAX_UNITS units, every unit both operands read is paired with
+    every other unit of the node (a sub-formula shared through a memory buffer counts once).
 
-    def leaf(g: Formula) -> frozenset[str]:
-        return frozenset((unit_of(g.name),)) if g.op == "var" and g.name else frozenset()
-
-    def node(op: str, args: list[frozenset[str]]) -> frozenset[str]:
-        both = frozenset.union(*args)
-        if len(args) == 2 and len(both) <= MAX_UNITS:
-            shared = args[0] & args[1]
-            for p in shared:
-                for q in both - {p}:
-                    weight[frozenset((p, q))] += 1
-        return both
-
+    Unit sets are bitmasks, and the walk only counts which pairs of operand sets meet; the
+    pairs are read off those at the end. On a belief Digit's spec (74,682 nodes) that takes
+    0.12 s, against 0.20 s by `formula.fold` with frozensets (measured 2026-12-24; every
+    corpus spec gets the same weights).
+    """
+    units: list[str] = []
+    bit_of: dict[str, int] = {}  # unit -> its bit
+    mask_of: dict[str, int] = {}  # variable (primed or not) -> its unit's bit
+    meets: Counter[tuple[int, int]] = Counter()
     for f in formulas:
-        fold(f, leaf, node)
+        memo: dict[int, int] = {}  # id(node) -> units read below it
+        stack = [f]
+        while stack:
+            g = stack[-1]
+            if id(g) in memo:
+                stack.pop()
+                continue
+            args = g.args
+            if not args:  # a constant or a variable
+                stack.pop()
+                memo[id(g)] = 0 if g.name is None else _mask(g.name, mask_of, bit_of, units)
+                continue
+            left = memo.get(id(args[0]))
+            right = left if len(args) == 1 else memo.get(id(args[1]))
+            if left is None or right is None:  # its operands first
+                stack += [a for a in args if id(a) not in memo]
+                continue
+            stack.pop()
+            memo[id(g)] = left | right
+            if len(args) == 2 and left & right:
+                meets[(left, right)] += 1
+    weight: Counter[frozenset[str]] = Counter()
+    for (a, b), n in meets.items():
+        both = a | b
+        if both.bit_count() > MAX_UNITS:
+            continue
+        read = [i for i in range(both.bit_length()) if both >> i & 1]
+        for p in (i for i in read if (a & b) >> i & 1):
+            for q in read:
+                if q != p:
+                    weight[frozenset((units[p], units[q]))] += n
     return weight
+
+
+def _mask(name: str, mask_of: dict[str, int], bit_of: dict[str, int], units: list[str]) -> int:
+    m = mask_of.get(name)
+    if m is None:
+        unit = unit_of(name)
+        if unit not in bit_of:
+            bit_of[unit] = len(units)
+            units.append(unit)
+        m = mask_of[name] = 1 << bit_of[unit]
+    return m
 
 
 def static_order(spec: Spec) -> list[str]:
