@@ -27,6 +27,7 @@ from lark.lexer import Lexer
 from teamsynth.errors import InvariantViolation, Location, SpecSyntaxError, check
 from teamsynth.slugs import integers
 from teamsynth.slugs.integers import Variable
+from teamsynth.slugs.parser_tables import cached_lalr
 
 GRAMMAR = r"""
 ?start: iff
@@ -117,7 +118,7 @@ class _Lexer(Lexer):
 
 @cache
 def _parser() -> Lark:
-    return Lark(GRAMMAR, parser="lalr", lexer=_Lexer, maybe_placeholders=False)
+    return cached_lalr(GRAMMAR, "infix", lexer=_Lexer, maybe_placeholders=False)
 
 
 @dataclass(frozen=True)
