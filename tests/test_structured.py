@@ -665,3 +665,20 @@ def test_lines_of_one_shape_are_parsed_once_yet_each_means_what_it_says():
     assert "unknown variable 'wrong'" in str(error) and error.location.col == 10
     # a shape seen before, but a number where the first line had a name, is a new shape
     assert bdd_of("x = 1 -> 3 = y'") == ~code(X_BITS, 1) | code(Y_BITS, 0, True)
+
+
+def test_a_line_of_a_new_shape_is_lexed_once_and_parses_as_before(monkeypatch):
+    """Lark reads the tokens `infix._parse` lexed for the line's shape, not the text again."""
+    from teamsynth.slugs import infix
+
+    calls = []
+    real = infix._tokens
+    monkeypatch.setattr(infix, "_tokens", lambda text: calls.append(text) or real(text))
+    text = "(x = 2 | y' = 5) & !(x' = 1 -> y = 6) & TRUE"  # a shape no other test has
+    tree = infix._parse.__wrapped__(text)
+    assert calls == [text] and not infix._LEXED
+    assert tree == infix._parser().parse(text)  # what Lark makes of the text by itself
+    # y ranges over 3...7: its code is y - 3
+    assert bdd_of(text) == (code(X_BITS, 2) | code(Y_BITS, 2, True)) & ~(
+        ~code(X_BITS, 1, True) | code(Y_BITS, 3)
+    )

@@ -113,7 +113,12 @@ class _Lexer(Lexer):
         pass
 
     def lex(self, data: str) -> Iterator[Token]:  # type: ignore[override]
-        return _tokens(data)
+        lexed = _LEXED.get(data)
+        return iter(lexed) if lexed is not None else _tokens(data)
+
+
+#: the line `_parse` has just lexed (for its shape) and hands to Lark, which would lex it again
+_LEXED: dict[str, list[Token]] = {}
 
 
 @cache
@@ -200,7 +205,11 @@ def _parse(text: str) -> Tree:
     recipe = _RECIPES.get(shape)
     if recipe is not None:
         return _rebuilt(recipe, tokens)
-    tree = _parser().parse(text)
+    _LEXED[text] = tokens
+    try:
+        tree = _parser().parse(text)
+    finally:
+        del _LEXED[text]
     if len(_RECIPES) >= _KEPT:
         _RECIPES.clear()
     _RECIPES[shape] = _recipe(tree, {t.start_pos: i for i, t in enumerate(tokens)})
