@@ -44,6 +44,7 @@ WORKER = BENCH / "worker.py"
 
 sys.path.insert(0, str(BENCH))
 import gridgen  # noqa: E402  (bench/ is not a package)
+import pace  # noqa: E402
 import scale  # noqa: E402
 import slugs_side  # noqa: E402
 from child import run_child  # noqa: E402
@@ -711,6 +712,8 @@ def main(argv: list[str] | None = None) -> int:
     base = run_worker("baseline", Case("-", "-", WORKER, "slugsin"), args.semantics, 60)
     err.print(f"[dim]worker baseline (interpreter + imports): {base.maxrss_mib:.0f} MiB, "
               f"{base.child_cpu_s:.2f} s CPU[/]")  # fmt: skip
+    pace_start = pace.pace_s()
+    err.print(f"[dim]machine pace at the start: {pace_start:.3f} s (bench/pace.py)[/]")
     rows: list[Row] = []
     scale_results: list = []
     campaign: dict | None = None
@@ -742,6 +745,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: reporting what was measured[/]")
     rows = [r for r in rows if r.check is not None]
+    out.meta["pace_s"] = {"start": pace_start, "end": pace.pace_s(), "additions": pace.ADDITIONS}
     out.save(rows, args.semantics, scale_results)
     elapsed = time.monotonic() - started
     if rows:
@@ -759,6 +763,8 @@ def main(argv: list[str] | None = None) -> int:
         console.print(line, markup=False, highlight=False)
     for line in live["lines"] if live else []:
         console.print(line, markup=False, highlight=False)
+    paced = out.meta["pace_s"]
+    console.print(pace.line(paced["start"], paced["end"]), markup=False, highlight=False)
     if not args.no_plot:
         import plot
 

@@ -37,7 +37,8 @@ ROOT = BENCH.parent
 WORKER = BENCH / "scale_worker.py"
 
 sys.path.insert(0, str(BENCH))
-import scalegen  # noqa: E402  (bench/ is not a package)
+import pace  # noqa: E402  (bench/ is not a package)
+import scalegen  # noqa: E402
 from child import run_child  # noqa: E402
 
 GIB = 1024.0  # MiB
@@ -455,6 +456,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out-dir", type=Path, default=ROOT / "build" / "bench")
     args = p.parse_args(argv)
     err = Console(stderr=True, highlight=False)
+    pace_start = pace.pace_s()
     results = run_cases(select(args.quick, args.only), args.out_dir / "scenarios", args.repeat,
                         args.limit_scale, err.print)  # fmt: skip
     write_csv(args.out_dir / "scale.csv", results)
@@ -462,6 +464,7 @@ def main(argv: list[str] | None = None) -> int:
     console.print(table(results, "scale: whole runs, medians of runs"))
     for line in summary_lines(results):
         console.print(line, highlight=False, markup=False)
+    console.print(pace.line(pace_start, pace.pace_s()), highlight=False, markup=False)
     return 0
 
 

@@ -89,6 +89,10 @@ def test_without_a_binary_the_bench_says_it_uses_verdicts_tsv(
     header = (out / "bench.csv").read_text().splitlines()[0].split(",")
     assert header[: len(bench_run.CSV_FIELDS) - 1] == bench_run.CSV_FIELDS[:-1]
     assert (out / "bench.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the machine's pace beside the figures, at the start and at the end (bench/pace.py)
+    paced = json.loads((out / "bench.json").read_text())["pace_s"]
+    assert paced["start"] > 0 and paced["end"] > 0
+    assert f"took {paced['start']:.3f} s at the start, {paced['end']:.3f} s at the end" in stdout
 
 
 def test_a_verdict_that_differs_from_slugs_fails_the_bench(
