@@ -135,42 +135,51 @@ class _FormulaParser:
 
     def formula(self) -> Formula:
         """One formula, by an explicit stack of unfinished operators and memory buffers, so
-        that nesting is bounded by memory, not by Python's recursion limit."""
+        that nesting is bounded by memory, not by Python's recursion limit. The loop reads
+        tokens itself (not through `next_token`): it runs once per token of the spec."""
         unfinished: list[_Unfinished] = []
         buffers: list[_Unfinished] = []  # the buffers among them, innermost last
         checks = current()
         allowed = self.allowed
+        tokens = self.tokens
+        end = len(tokens)
+        arity_of = _ARITY.get
         while True:
-            if self.pos % _TOKENS_PER_CHECK == 0:
+            pos = self.pos
+            if pos % _TOKENS_PER_CHECK == 0:
                 checks.check()
-            tok = self.next_token("a formula")
-            arity = _ARITY.get(tok)
+            if pos >= end:
+                raise self.error("premature end of formula: expected a formula", pos)
+            tok = tokens[pos]
+            self.pos = pos + 1
+            arity = arity_of(tok)
             if arity is not None:
-                unfinished.append(_Unfinished(tok, arity))
+                unfinished.append(_Unfinished(tok, arity, []))
                 continue
-            if tok == "$":
+            if tok in allowed:  # the common case first: a variable
+                done = Formula("var", (), tok)
+            elif tok == "$":
                 n = self.number("the size of a memory buffer")
                 if n == 0:
                     raise self.error("a memory buffer '$ 0' holds no formula", self.pos - 2)
-                buffers.append(_Unfinished("$", n))
+                buffers.append(_Unfinished("$", n, []))
                 unfinished.append(buffers[-1])
                 continue
-            if tok in allowed:  # the common case first: a variable
-                done = Formula("var", name=tok)
             else:
-                done = self.leaf(tok, self.pos - 1, buffers[-1].parts if buffers else None)
+                done = self.leaf(tok, pos, buffers[-1].parts if buffers else None)
             # hand the finished formula up; each operator or buffer it completes finishes too
             while unfinished:
                 top = unfinished[-1]
-                top.parts.append(done)
-                if len(top.parts) < top.size:
+                parts = top.parts
+                parts.append(done)
+                if len(parts) < top.size:
                     break
                 unfinished.pop()
                 if top.op == "$":
                     buffers.pop()
-                    done = top.parts[-1]  # a buffer stands for its last entry
+                    done = parts[-1]  # a buffer stands for its last entry
                 else:
-                    done = Formula(top.op, tuple(top.parts))
+                    done = Formula(top.op, tuple(parts))
             else:
                 return done
 
@@ -206,7 +215,7 @@ _ARITY = {**{op: 2 for op in BINARY}, **{op: 1 for op in UNARY}}
 _TOKENS_PER_CHECK = 4096
 
 
-@dataclass
+@dataclass(slots=True)
 class _Unfinished:
     """An operator (`size` operands) or a memory buffer `$ size` still collecting `parts`."""
 
