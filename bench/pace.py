@@ -1,10 +1,10 @@
 """The machine's pace: how long a fixed piece of pure-Python work takes now.
 
 On the machines this project is measured on, the same work takes up to 1.7x longer in one
-hour than in another (2026-12-24: this loop, at 10^7 additions, took 1.34 s at one time and
-2.1-2.3 s at others, on an otherwise idle machine). Every figure of `make bench` moves with
-it. Printed beside them, the pace says which hour the figures come from; two runs' figures
-compare once each is divided by its run's pace.
+hour than in another, on an otherwise idle machine (2026-12-24: this loop took 0.178 s and,
+minutes later, 0.111 s), and every figure of `make bench` moves with it. Printed
+beside them, the pace says which hour the figures come from; two runs' figures compare once
+each is divided by its run's pace.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import statistics
 import time
 
-#: additions in the loop: about 0.3 s a run on this machine kind, in a fast hour
+#: additions in the loop: 0.11-0.18 s a run on this machine kind
 ADDITIONS = 2 * 10**6
 
 
