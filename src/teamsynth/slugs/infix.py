@@ -209,7 +209,7 @@ def _parse(text: str) -> Tree:
     try:
         tree = _parser().parse(text)
     finally:
-        del _LEXED[text]
+        _LEXED.pop(text, None)  # (another thread may have parsed the same line)
     if len(_RECIPES) >= _KEPT:
         _RECIPES.clear()
     _RECIPES[shape] = _recipe(tree, {t.start_pos: i for i, t in enumerate(tokens)})
