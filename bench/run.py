@@ -745,7 +745,8 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         err.print("[yellow]interrupted: reporting what was measured[/]")
     rows = [r for r in rows if r.check is not None]
-    out.meta["pace_s"] = {"start": pace_start, "end": pace.pace_s(), "additions": pace.ADDITIONS}
+    pace_end = pace.pace_s()
+    out.meta["pace_s"] = {"start": pace_start, "end": pace_end, "additions": pace.ADDITIONS}
     out.save(rows, args.semantics, scale_results)
     elapsed = time.monotonic() - started
     if rows:
@@ -763,8 +764,7 @@ def main(argv: list[str] | None = None) -> int:
         console.print(line, markup=False, highlight=False)
     for line in live["lines"] if live else []:
         console.print(line, markup=False, highlight=False)
-    paced = out.meta["pace_s"]
-    console.print(pace.line(paced["start"], paced["end"]), markup=False, highlight=False)
+    console.print(pace.line(pace_start, pace_end), markup=False, highlight=False)
     if not args.no_plot:
         import plot
 
