@@ -295,8 +295,10 @@ class _Translator:
 
     def __init__(self, ctx: Context):
         self.ctx = ctx
+        self.sets: dict[int, _Set] = {}  # see `_sets_below`
 
     def formula(self, root: Tree | Token, primed: bool) -> str:
+        self.sets = self._sets_below(root, primed)
         todo: list[tuple[Callable, Tree | Token, bool] | _Combine] = [(self._formula, root, primed)]
         values: list = []
         while todo:
@@ -355,6 +357,9 @@ class _Translator:
         if isinstance(node, Token):  # a bare token cannot be a formula: grammar has aliases
             raise self.ctx.error(f"unexpected {node.value!r}", node.column)
         kind = node.data
+        as_set = self.sets.get(id(node))
+        if as_set is not None:
+            return as_set.formula()
         if kind in _BINARY:
             first, steps = _left_spine(node, _BINARY)
 
@@ -403,6 +408,56 @@ class _Translator:
             )
         raise self.ctx.error(self._not_truth_value(node), _col(node))
 
+    def _sets_below(self, root: Tree | Token, primed: bool) -> dict[int, _Set]:
+        """Every `|`, `&` or `!` node below `root` that is one set of
+        values (`integers.member`): comparisons of a single integer variable (primed or
+        not) with numbers, combined by those operators. One pass over the line, by id(node);
+        every other node is translated operator by operator (which reports any error)."""
+        found: dict[int, _Set] = {}
+        results: list[_Set | None] = []  # per node done, in post-order
+        todo: list[tuple[Tree | Token, bool, bool]] = [(root, primed, False)]
+        while todo:
+            node, node_primed, expanded = todo.pop()
+            if not isinstance(node, Tree):
+                results.append(None)
+            elif node.data == "cmp":
+                results.append(self._compared(node, node_primed))
+            elif not expanded:
+                below = node_primed or node.data == "next_"
+                todo.append((node, node_primed, True))
+                todo.extend((k, below, False) for k in reversed(node.children))
+            else:
+                kids = [results.pop() for _ in node.children][::-1]
+                operands = kids[-1:] if node.data == "not_" else kids[::2]  # (not the tokens)
+                done = _combined(node.data, operands) if node.data in _SET_OPS else None
+                if done is not None:
+                    found[id(node)] = done
+                results.append(done)
+        return found
+
+    def _compared(self, node: Tree, primed: bool) -> _Set | None:
+        """A comparison `x op n` (or `n op x`) of an integer variable the line may use, as
+        the set of x's codes where it holds; else None."""
+        left, op, right = node.children
+        if isinstance(left, Tree) and left.data == "number":
+            left, right, op = right, left, _FLIPPED.get(str(op), str(op))
+        if not (isinstance(left, Tree) and left.data == "name"):
+            return None
+        if not (isinstance(right, Tree) and right.data == "number"):
+            return None
+        name, number = str(left.children[0]), str(right.children[0])
+        is_primed = name.endswith("'")
+        if is_primed and primed:  # next(x' …): an error, reported by the plain route
+            return None
+        var = self.ctx.variables.get(name.rstrip("'"))
+        is_primed = is_primed or primed
+        if var is None or not var.is_integer or not self.ctx.allowed(var, is_primed):
+            return None
+        size = 1 << len(var.bits)
+        return _Set(
+            var, is_primed, integers.codes_where(str(op), int(number) - (var.low or 0), size)
+        )
+
     def _not_truth_value(self, node: Tree) -> str:
         if node.data == "number":
             value = node.children[0]
@@ -444,6 +499,39 @@ class _Translator:
             raise self.ctx.error(f"{what} is not supported; use '+' and '-'", op.column)
         raise self.ctx.error("a formula is not a number; expected an integer expression",
                              _col(node))  # fmt: skip
+
+
+#: the operators `_Translator._sets_below` reads as operations on sets
+_SET_OPS = ("disj", "conj", "not_")
+#: a comparison with its sides swapped
+_FLIPPED = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
+
+
+@dataclass(frozen=True)
+class _Set:
+    """The codes of one integer variable (primed or not) at which a sub-formula holds."""
+
+    var: Variable
+    primed: bool
+    codes: integers.Codes
+
+    def formula(self) -> str:
+        tick = "'" if self.primed else ""
+        return integers.member([b + tick for b in self.var.bits], self.codes)
+
+
+def _combined(op: str, kids: list[_Set | None]) -> _Set | None:
+    """`op` (one of _SET_OPS) of its operands' sets, where they are of one variable."""
+    first = kids[0]
+    if first is None or any(k is None or (k.var, k.primed) != (first.var, first.primed)
+                            for k in kids):  # fmt: skip
+        return None
+    size = 1 << len(first.var.bits)
+    if op == "not_":
+        return _Set(first.var, first.primed, integers.complement(first.codes, size))
+    a, b = first.codes, kids[-1].codes  # type: ignore[union-attr]
+    both = integers.union(a, b) if op == "disj" else integers.intersection(a, b, size)
+    return _Set(first.var, first.primed, both)
 
 
 #: a step's answer when its value comes later, from a _Combine

@@ -208,3 +208,67 @@ def _compare(
     else:
         result = less(a, b, or_equal=op == "<=")
     return buf.close(result)
+
+
+#: a set of codes of an integer's bits: sorted, disjoint, non-adjacent half-open intervals
+Codes = tuple[tuple[int, int], ...]
+
+
+def codes_where(op: str, bound: int, size: int) -> Codes:
+    """The codes c in [0, size) with `c op bound` (one of = != < <= > >=)."""
+    if op == "!=":
+        return complement(codes_where("=", bound, size), size)
+    lo, hi = {"=": (bound, bound + 1), "<": (0, bound), "<=": (0, bound + 1),
+              ">": (bound + 1, size), ">=": (bound, size)}[op]  # fmt: skip
+    lo, hi = max(lo, 0), min(hi, size)
+    return ((lo, hi),) if lo < hi else ()
+
+
+def complement(a: Codes, size: int) -> Codes:
+    out, at = [], 0
+    for lo, hi in a:
+        if at < lo:
+            out.append((at, lo))
+        at = hi
+    if at < size:
+        out.append((at, size))
+    return tuple(out)
+
+
+def union(a: Codes, b: Codes) -> Codes:
+    out: list[tuple[int, int]] = []
+    for lo, hi in sorted(a + b):
+        if out and lo <= out[-1][1]:
+            out[-1] = (out[-1][0], max(hi, out[-1][1]))
+        else:
+            out.append((lo, hi))
+    return tuple(out)
+
+
+def intersection(a: Codes, b: Codes, size: int) -> Codes:
+    return complement(union(complement(a, size), complement(b, size)), size)
+
+
+def member(bits: Bits, codes: Codes) -> str:
+    """The formula of `codes` over `bits` (least significant first): a decision on the most
+    significant bit, then on the next, where the set splits, as a BDD would be read. A chain
+    of comparisons of one integer (`x' = 14 | x' = 15 | 22 <= x' & x' <= 24 | …`) is
+    several times smaller this way than comparison by comparison, and so is everything
+    that reads it later (parsing, the variable order, building the BDDs)."""
+
+    def within(part: Codes, lo: int, width: int) -> str:
+        """`part` (the codes met in [lo, lo + 2**width), clipped) over the low `width` bits."""
+        if not part:
+            return "0"
+        if part == ((lo, lo + (1 << width)),):
+            return "1"
+        mid = lo + (1 << (width - 1))
+        one = within(tuple((max(a, mid), b) for a, b in part if b > mid), mid, width - 1)
+        zero = within(tuple((a, min(b, mid)) for a, b in part if a < mid), lo, width - 1)
+        if one == zero:
+            return one
+        bit = bits[width - 1]
+        return disj(conj(bit, one), conj(neg(bit), zero))
+
+    size = 1 << len(bits)
+    return within(tuple((a, min(b, size)) for a, b in codes if a < size), 0, len(bits))
