@@ -10,7 +10,9 @@ refused (a GR(1) section line is a state or transition formula), and `*` is refu
 
 Beyond SLUGS: `^` is translated (SLUGS parses it, then fails), and `-` is subtraction. A
 comparison is decided over the true integers, so `x - y < 0` holds exactly when x < y: sums
-never wrap around or saturate, whatever the variables' ranges.
+never wrap around or saturate, whatever the variables' ranges. And `|`, `&`, `!` of
+comparisons of one integer with numbers become one set of its values (`_Translator._sets_below`):
+the same meaning as comparison by comparison, in fewer formula nodes.
 """
 
 from __future__ import annotations
