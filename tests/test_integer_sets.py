@@ -1,16 +1,19 @@
-"""A line's `|`/`&`/`!` of comparisons of one integer is translated as one set of values
-(`integers.member`): checked here code by code against the comparisons' meaning, computed
-in the test from the values themselves, over ranges that fill their bits and ranges that
-do not (whose unused codes compare by their raw value, as SLUGS's do)."""
+"""A disjunction of comparisons of one integer with numbers (or of ranges of them) is
+translated as one set of values (`integers.member`), everything else comparison by
+comparison: both checked here code by code against the comparisons' meaning, computed in the
+test from the values themselves, over ranges that fill their bits and ranges that do not
+(whose unused codes compare by their raw value, as SLUGS's do)."""
 
 from __future__ import annotations
 
 import textwrap
 
+import pytest
 from dd import cudd
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from teamsynth.errors import SpecSyntaxError
 from teamsynth.slugs import integers
 from teamsynth.slugs.slugsin import parse_slugsin
 from teamsynth.slugs.structured import compile_structured
@@ -122,6 +125,28 @@ def test_a_neighbour_list_compiles_smaller_than_comparison_by_comparison():
     assert len(_prefix(line).split()) < 0.7 * len(_prefix(parts).split())
     # the same function, whichever way it was written
     assert _codes_where(14, 77, line, True) == _codes_where(14, 77, parts, True) == {0, 1, 13, 63}
+
+
+def test_ranges_in_a_disjunction_compile_smaller_than_comparison_by_comparison():
+    line = "22 <= x' & x' <= 24 | x' = 30 | 40 <= x' & x' <= 47"
+    parts = " | ".join(f"({p} & TRUE)" for p in line.split(" | "))
+    assert len(_prefix(line).split()) < 0.8 * len(_prefix(parts).split())
+    expected = {v - 14 for v in [22, 23, 24, 30, *range(40, 48)]}
+    assert _codes_where(14, 77, line, True) == _codes_where(14, 77, parts, True) == expected
+
+
+@pytest.mark.parametrize(
+    ("line", "message", "col"),
+    [
+        ("x = 14 | z = 3", "unknown variable 'z'", 10),
+        ("x = 14 | x' = 3", "variable 'x'' is not allowed in ENV_INIT", 10),
+    ],
+)
+def test_an_error_inside_a_disjunction_is_reported_where_it_is(line, message, col):
+    with pytest.raises(SpecSyntaxError) as caught:
+        compile_structured(f"[INPUT]\nx:14...77\n[ENV_INIT]\n{line}\n", "spec")
+    assert message in str(caught.value)
+    assert caught.value.location.col == col
 
 
 def test_two_variables_or_a_sum_are_translated_operator_by_operator():

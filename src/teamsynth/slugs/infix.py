@@ -10,9 +10,9 @@ refused (a GR(1) section line is a state or transition formula), and `*` is refu
 
 Beyond SLUGS: `^` is translated (SLUGS parses it, then fails), and `-` is subtraction. A
 comparison is decided over the true integers, so `x - y < 0` holds exactly when x < y: sums
-never wrap around or saturate, whatever the variables' ranges. And `|`, `&`, `!` of
-comparisons of one integer with numbers become one set of its values (`_Translator._sets_below`):
-the same meaning as comparison by comparison, in fewer formula nodes.
+never wrap around or saturate, whatever the variables' ranges. And a disjunction of
+comparisons of one integer with numbers, or of ranges of them, becomes one set of its values
+(`_Translator._as_set`): the same meaning as comparison by comparison, in fewer formula nodes.
 """
 
 from __future__ import annotations
@@ -297,10 +297,8 @@ class _Translator:
 
     def __init__(self, ctx: Context):
         self.ctx = ctx
-        self.sets: dict[int, _Set] = {}  # see `_sets_below`
 
     def formula(self, root: Tree | Token, primed: bool) -> str:
-        self.sets = self._sets_below(root, primed)
         todo: list[tuple[Callable, Tree | Token, bool] | _Combine] = [(self._formula, root, primed)]
         values: list = []
         while todo:
@@ -359,9 +357,11 @@ class _Translator:
         if isinstance(node, Token):  # a bare token cannot be a formula: grammar has aliases
             raise self.ctx.error(f"unexpected {node.value!r}", node.column)
         kind = node.data
-        as_set = self.sets.get(id(node))
-        if as_set is not None:
-            return as_set.formula()
+        if kind == "disj":
+            first, steps = _left_spine(node, ("disj",))
+            as_set = self._as_set([first, *(right for _, right in steps)], primed)
+            if as_set is not None:
+                return as_set
         if kind in _BINARY:
             first, steps = _left_spine(node, _BINARY)
 
@@ -410,32 +410,33 @@ class _Translator:
             )
         raise self.ctx.error(self._not_truth_value(node), _col(node))
 
-    def _sets_below(self, root: Tree | Token, primed: bool) -> dict[int, _Set]:
-        """Every `|`, `&` or `!` node below `root` that is one set of
-        values (`integers.member`): comparisons of a single integer variable (primed or
-        not) with numbers, combined by those operators. One pass over the line, by id(node);
-        every other node is translated operator by operator (which reports any error)."""
-        found: dict[int, _Set] = {}
-        results: list[_Set | None] = []  # per node done, in post-order
-        todo: list[tuple[Tree | Token, bool, bool]] = [(root, primed, False)]
-        while todo:
-            node, node_primed, expanded = todo.pop()
-            if not isinstance(node, Tree):
-                results.append(None)
-            elif node.data == "cmp":
-                results.append(self._compared(node, node_primed))
-            elif not expanded:
-                below = node_primed or node.data == "next_"
-                todo.append((node, node_primed, True))
-                todo.extend((k, below, False) for k in reversed(node.children))
+    def _as_set(self, parts: list[Tree | Token], primed: bool) -> str | None:
+        """The disjunction of `parts` as one set of values (`integers.member`), where each
+        part compares one and the same integer variable (primed or not) with a number, or is
+        a conjunction of such comparisons (a range); else None, and the parts are translated
+        one by one (which reports any error in them)."""
+        found: _Set | None = None
+        for part in parts:
+            if not isinstance(part, Tree):
+                return None
+            if part.data == "conj":
+                first, steps = _left_spine(part, ("conj",))
+                terms = [first, *(right for _, right in steps)]
             else:
-                kids = [results.pop() for _ in node.children][::-1]
-                operands = kids[-1:] if node.data == "not_" else kids[::2]  # (not the tokens)
-                done = _combined(node.data, operands) if node.data in _SET_OPS else None
-                if done is not None:
-                    found[id(node)] = done
-                results.append(done)
-        return found
+                terms = [part]
+            values: _Set | None = None
+            for term in terms:
+                if not isinstance(term, Tree) or term.data != "cmp":
+                    return None
+                one = self._compared(term, primed)
+                if one is None or (values is not None and not values.same_variable(one)):
+                    return None
+                values = one if values is None else values.meet(one)
+            assert values is not None  # (a spine has a first term)
+            if found is not None and not found.same_variable(values):
+                return None
+            found = values if found is None else found.join(values)
+        return None if found is None else found.formula()
 
     def _compared(self, node: Tree, primed: bool) -> _Set | None:
         """A comparison `x op n` (or `n op x`) of an integer variable the line may use, as
@@ -503,8 +504,6 @@ class _Translator:
                              _col(node))  # fmt: skip
 
 
-#: the operators `_Translator._sets_below` reads as operations on sets
-_SET_OPS = ("disj", "conj", "not_")
 #: a comparison with its sides swapped
 _FLIPPED = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
 
@@ -517,23 +516,19 @@ class _Set:
     primed: bool
     codes: integers.Codes
 
+    def same_variable(self, other: _Set) -> bool:
+        return self.var == other.var and self.primed == other.primed
+
+    def meet(self, other: _Set) -> _Set:
+        size = 1 << len(self.var.bits)
+        return _Set(self.var, self.primed, integers.intersection(self.codes, other.codes, size))
+
+    def join(self, other: _Set) -> _Set:
+        return _Set(self.var, self.primed, integers.union(self.codes, other.codes))
+
     def formula(self) -> str:
         tick = "'" if self.primed else ""
         return integers.member([b + tick for b in self.var.bits], self.codes)
-
-
-def _combined(op: str, kids: list[_Set | None]) -> _Set | None:
-    """`op` (one of _SET_OPS) of its operands' sets, where they are of one variable."""
-    first = kids[0]
-    if first is None or any(k is None or (k.var, k.primed) != (first.var, first.primed)
-                            for k in kids):  # fmt: skip
-        return None
-    size = 1 << len(first.var.bits)
-    if op == "not_":
-        return _Set(first.var, first.primed, integers.complement(first.codes, size))
-    a, b = first.codes, kids[-1].codes  # type: ignore[union-attr]
-    both = integers.union(a, b) if op == "disj" else integers.intersection(a, b, size)
-    return _Set(first.var, first.primed, both)
 
 
 #: a step's answer when its value comes later, from a _Combine
