@@ -12,33 +12,62 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 
 from teamsynth import budget
-from teamsynth.slugs.formula import Formula, fold
+from teamsynth.slugs.formula import Formula
 from teamsynth.slugs.slugsin import FORMULA_SECTIONS, Clause, Spec, clause_names
 from teamsynth.synth import cudd, influence
 from teamsynth.synth.influence import Relations
 
 
 def formula_to_bdd(mgr: cudd.BDD, f: Formula) -> cudd.Function:
-    """The BDD of `f`, bottom up without recursion; the budget is checked at every operator
-    (one line may hold a whole spec's worth of them)."""
+    """The BDD of `f`, bottom up without recursion, each shared node once; the budget is
+    checked every CHECK_EVERY operators (one line may hold a whole spec's worth of them).
+
+    One loop with the operators inline, not `formula.fold` with callbacks: on a belief
+    Digit's clauses (57k formula nodes) that is 0.07 s instead of 0.14 s, in every build."""
     checks = budget.current()
-
-    def leaf(g: Formula) -> cudd.Function:
-        if g.op == "var":
-            return mgr.var(g.name)
-        return mgr.true if g.op == "1" else mgr.false
-
-    def node(op: str, args: list[cudd.Function]) -> cudd.Function:
-        checks.check()
+    memo: dict[int, cudd.Function] = {}  # id(node) -> its BDD
+    stack = [f]
+    done = 0
+    while stack:
+        g = stack[-1]
+        if id(g) in memo:
+            stack.pop()
+            continue
+        op, args = g.op, g.args
+        if not args:  # a variable or a constant
+            stack.pop()
+            memo[id(g)] = mgr.var(g.name) if op == "var" else _constant(mgr, op)
+            continue
+        a = memo.get(id(args[0]))
         if op == "!":
-            return ~args[0]
-        if op == "&":
-            return args[0] & args[1]
-        if op == "|":
-            return args[0] | args[1]
-        return mgr.apply("xor", args[0], args[1])  # dd.cudd.Function has no `^`
+            if a is None:  # its operand first
+                stack.append(args[0])
+                continue
+            u = ~a
+        else:
+            b = memo.get(id(args[1]))
+            if a is None or b is None:  # its operands first (the right one is done first)
+                if a is None:
+                    stack.append(args[0])
+                if b is None:
+                    stack.append(args[1])
+                continue
+            # (dd.cudd.Function has no `^`)
+            u = a & b if op == "&" else a | b if op == "|" else mgr.apply("xor", a, b)
+        stack.pop()
+        memo[id(g)] = u
+        done += 1
+        if done % CHECK_EVERY == 0:
+            checks.check()
+    return memo[id(f)]
 
-    return fold(f, leaf, node)
+
+#: operators between two looks at the budget (a look costs about as much as an operator)
+CHECK_EVERY = 64
+
+
+def _constant(mgr: cudd.BDD, op: str) -> cudd.Function:
+    return mgr.true if op == "1" else mgr.false
 
 
 @dataclass(eq=False)
