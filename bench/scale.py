@@ -124,13 +124,15 @@ CASES: tuple[ScaleCase, ...] = (
     ),
     # the door with collision avoidance forced on between Digit and the quadcopter: SLUGS's
     # route takes 904 CPre steps there, the attractor route 337 (the run ends in a deadlock
-    # at the door, where the waiting quadcopter stands in Digit's only way)
+    # at the door, where the waiting quadcopter stands in Digit's only way). The run's own
+    # layers are the attractor route's, and carry the targets; SLUGS's, which a run steps
+    # only when asked (`--layers slugs`), are timed beside them for comparison
     *(
         ScaleCase(
             f"door through belief, collisions on{note}",
             path=_study("door-belief"),
             limit_s=300,
-            targets=STUDY_BELIEF,
+            targets=STUDY_BELIEF if layers is None else (),
             collide=True,
             layers=layers,
         )
