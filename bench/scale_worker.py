@@ -22,7 +22,10 @@ import json
 import sys
 import time
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from teamsynth.synth.result import StrategyLayers
 
 
 def _emit(line: dict) -> None:
@@ -51,7 +54,7 @@ def run(
     cycles: int,
     steps: int | None,
     collide: bool = False,
-    layers: Literal["slugs", "attractor"] | None = None,
+    layers: StrategyLayers | None = None,
 ) -> dict:
     """Simulate, streaming synthesis lines; returns the end line. `collide`: every pair of
     agents can collide, whatever the scenario says (a scenario's `collisions:` for each)."""
@@ -88,13 +91,15 @@ def run(
 
 
 def main(argv: list[str] | None = None) -> int:
+    from teamsynth.synth.result import STRATEGY_LAYERS
+
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("scenario", type=Path)
     p.add_argument("--coordination", default="resynthesis", choices=("resynthesis", "assignable"))
     p.add_argument("--cycles", type=int, default=2)
     p.add_argument("--steps", type=int, default=None)
     p.add_argument("--collide", action="store_true", help="every pair of agents can collide")
-    p.add_argument("--layers", default=None, choices=("slugs", "attractor"))
+    p.add_argument("--layers", default=None, choices=STRATEGY_LAYERS)
     args = p.parse_args(argv)
     _emit(run(args.scenario, args.coordination, args.cycles, args.steps, args.collide, args.layers))
     return 0

@@ -33,7 +33,7 @@ from teamsynth.synth.order import (
     split_order,
     static_order,
 )
-from teamsynth.synth.result import Semantics, SynthOptions
+from teamsynth.synth.result import STRATEGY_LAYERS, Semantics, SynthOptions
 from teamsynth.synth.symbolic import build
 from teamsynth.synth.verify import verify
 
@@ -325,3 +325,8 @@ def test_a_learned_order_keeps_the_place_of_variables_its_spec_lacked() -> None:
     # a spec without s and t settled on c above a above b: s stays on top, t below b
     assert merged(("c", "a", "b"), before) == ("s", "c", "a", "b", "t")
     assert merged(("c",), ()) == ("c",)
+
+
+def test_the_layers_a_solve_can_be_asked_for_are_the_engines_by_name():
+    # the CLI's --layers choices and SynthOptions.strategy_layers come from STRATEGY_LAYERS
+    assert set(STRATEGY_LAYERS) == {m.value for m in Layers} - {Layers.NONE.value}

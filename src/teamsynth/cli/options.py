@@ -5,13 +5,13 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable
-from typing import Any, Literal
+from typing import Any
 
 import click
 
 from teamsynth import budget
 from teamsynth.errors import TeamsynthError
-from teamsynth.synth.result import Semantics, SynthOptions
+from teamsynth.synth.result import STRATEGY_LAYERS, Semantics, StrategyLayers, SynthOptions
 
 
 class FiniteFloatRange(click.FloatRange):
@@ -131,7 +131,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
         reorder: bool,
         static_order: bool,
         graph: bool,
-        layers: Literal["slugs", "attractor"] | None,
+        layers: StrategyLayers | None,
         robotics_semantics: bool,
         **kwargs: Any,
     ) -> Any:
@@ -197,7 +197,7 @@ def backend_options(command: Callable[..., Any]) -> Callable[..., Any]:
             ),
             click.option(
                 "--layers",
-                type=click.Choice(["slugs", "attractor"]),
+                type=click.Choice(STRATEGY_LAYERS),
                 help="The strategy the fixpoints yield (builtin): slugs, SLUGS's own (the "
                 "same automaton); attractor, a winning strategy in fewer fixpoint steps "
                 "(the realizability check's route), whose moves may differ from SLUGS's. "

@@ -55,7 +55,8 @@ class WinningIterates:
 
 
 class Layers(enum.Enum):
-    """Which strategy layers the fixpoints find (every choice finds the same W)."""
+    """Which strategy layers the fixpoints find (every choice finds the same W). A solve is
+    asked for one by name (`result.STRATEGY_LAYERS`: all but NONE)."""
 
     #: SLUGS's, per Y-step and assumption: an automaton extracted from them is SLUGS's own
     SLUGS = "slugs"

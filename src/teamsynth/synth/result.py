@@ -5,7 +5,7 @@ from __future__ import annotations
 import enum
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, get_args
 
 from teamsynth.errors import InvariantViolation
 from teamsynth.slugs.automaton import Automaton
@@ -36,6 +36,12 @@ class Semantics(enum.Enum):
     ROBOTICS = "robotics"
 
 
+#: the strategy layers a solve can be asked for (`SynthOptions.strategy_layers`), by the names
+#: the engine's `fixpoint.Layers` gives them (a test keeps the two equal)
+StrategyLayers = Literal["slugs", "attractor"]
+STRATEGY_LAYERS: tuple[StrategyLayers, ...] = get_args(StrategyLayers)
+
+
 @dataclass(frozen=True)
 class SynthOptions:
     semantics: Semantics = Semantics.STANDARD
@@ -59,7 +65,7 @@ class SynthOptions:
     #: "attractor", that faster route's, a winning strategy whose moves may differ
     #: (synth/fixpoint.py, `Layers`); None, SLUGS's, unless the use has a default of its own
     #: (a run's controllers stepped on BDDs take the attractor route's: runtime/resynthesis.py)
-    strategy_layers: Literal["slugs", "attractor"] | None = None
+    strategy_layers: StrategyLayers | None = None
     #: solve a spec without inputs by explicit graph search where one is at hand (same
     #: verdict and automaton as the fixpoints, in milliseconds: see synth/graph.py)
     graph: bool = True
