@@ -415,7 +415,8 @@ class _Translator:
         part compares one and the same integer variable (primed or not) with a number, or is
         a conjunction of such comparisons (a range); else None, and the parts are translated
         one by one (which reports any error in them)."""
-        found: _Set | None = None
+        found: _Set | None = None  # the first part's variable, and each part's codes
+        pieces: list[integers.Codes] = []
         for part in parts:
             if not isinstance(part, Tree):
                 return None
@@ -435,8 +436,11 @@ class _Translator:
             assert values is not None  # (a spine has a first term)
             if found is not None and not found.same_variable(values):
                 return None
-            found = values if found is None else found.join(values)
-        return None if found is None else found.formula()
+            found = found or values
+            pieces.append(values.codes)
+        if found is None:
+            return None
+        return _Set(found.var, found.primed, integers.union(*pieces)).formula()
 
     def _compared(self, node: Tree, primed: bool) -> _Set | None:
         """A comparison `x op n` (or `n op x`) of an integer variable the line may use, as
@@ -522,9 +526,6 @@ class _Set:
     def meet(self, other: _Set) -> _Set:
         size = 1 << len(self.var.bits)
         return _Set(self.var, self.primed, integers.intersection(self.codes, other.codes, size))
-
-    def join(self, other: _Set) -> _Set:
-        return _Set(self.var, self.primed, integers.union(self.codes, other.codes))
 
     def formula(self) -> str:
         tick = "'" if self.primed else ""

@@ -235,9 +235,10 @@ def complement(a: Codes, size: int) -> Codes:
     return tuple(out)
 
 
-def union(a: Codes, b: Codes) -> Codes:
+def union(*sets: Codes) -> Codes:
+    """All of `sets` together, sorted once (a disjunction of thousands of values stays linear)."""
     out: list[tuple[int, int]] = []
-    for lo, hi in sorted(a + b):
+    for lo, hi in sorted(interval for codes in sets for interval in codes):
         if out and lo <= out[-1][1]:
             out[-1] = (out[-1][0], max(hi, out[-1][1]))
         else:
