@@ -415,32 +415,34 @@ class _Translator:
         part compares one and the same integer variable (primed or not) with a number, or is
         a conjunction of such comparisons (a range); else None, and the parts are translated
         one by one (which reports any error in them)."""
-        found: _Set | None = None  # the first part's variable, and each part's codes
-        pieces: list[integers.Codes] = []
+        first: _Set | None = None  # every comparison must be of its variable
+        pieces: list[integers.Codes] = []  # each part's codes
         for part in parts:
             if not isinstance(part, Tree):
                 return None
             if part.data == "conj":
-                first, steps = _left_spine(part, ("conj",))
-                terms = [first, *(right for _, right in steps)]
+                head, steps = _left_spine(part, ("conj",))
+                terms = [head, *(right for _, right in steps)]
             else:
                 terms = [part]
-            values: _Set | None = None
+            codes: integers.Codes | None = None
             for term in terms:
                 if not isinstance(term, Tree) or term.data != "cmp":
                     return None
                 one = self._compared(term, primed)
-                if one is None or (values is not None and not values.same_variable(one)):
+                if one is None or (first is not None and not first.same_variable(one)):
                     return None
-                values = one if values is None else values.meet(one)
-            assert values is not None  # (a spine has a first term)
-            if found is not None and not found.same_variable(values):
-                return None
-            found = found or values
-            pieces.append(values.codes)
-        if found is None:
+                first = first or one
+                codes = (
+                    one.codes
+                    if codes is None
+                    else integers.intersection(codes, one.codes, one.size)
+                )
+            assert codes is not None  # (a spine has a first term)
+            pieces.append(codes)
+        if first is None:
             return None
-        return _Set(found.var, found.primed, integers.union(*pieces)).formula()
+        return _Set(first.var, first.primed, integers.union(*pieces)).formula()
 
     def _compared(self, node: Tree, primed: bool) -> _Set | None:
         """A comparison `x op n` (or `n op x`) of an integer variable the line may use, as
@@ -460,10 +462,8 @@ class _Translator:
         is_primed = is_primed or primed
         if var is None or not var.is_integer or not self.ctx.allowed(var, is_primed):
             return None
-        size = 1 << len(var.bits)
-        return _Set(
-            var, is_primed, integers.codes_where(str(op), int(number) - (var.low or 0), size)
-        )
+        code = int(number) - (var.low or 0)  # x's bits hold its value minus the minimum
+        return _Set(var, is_primed, integers.codes_where(str(op), code, 1 << len(var.bits)))
 
     def _not_truth_value(self, node: Tree) -> str:
         if node.data == "number":
@@ -523,9 +523,10 @@ class _Set:
     def same_variable(self, other: _Set) -> bool:
         return self.var == other.var and self.primed == other.primed
 
-    def meet(self, other: _Set) -> _Set:
-        size = 1 << len(self.var.bits)
-        return _Set(self.var, self.primed, integers.intersection(self.codes, other.codes, size))
+    @property
+    def size(self) -> int:
+        """How many codes the variable's bits hold."""
+        return 1 << len(self.var.bits)
 
     def formula(self) -> str:
         tick = "'" if self.primed else ""
